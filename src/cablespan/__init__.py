@@ -1,0 +1,24 @@
+"""cablespan: where a cable-driven parallel robot can hold any wrench.
+
+The closure test is the cone-distance algorithm of the seed paper ("A New Distance
+Algorithm and Its Application to General Force-Closure Test"): see :mod:`cablespan.cone`.
+"""
+
+from .closure import ClosureResult, closure_test, regular_simplex, seed_simplex
+from .cone import ConeDistance, FiniteSet, LinearImage, SupportSet, Union, cone_distance
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ClosureResult",
+    "ConeDistance",
+    "FiniteSet",
+    "LinearImage",
+    "SupportSet",
+    "Union",
+    "__version__",
+    "closure_test",
+    "cone_distance",
+    "regular_simplex",
+    "seed_simplex",
+]

@@ -1,0 +1,155 @@
+"""Seed §IV: force closure as n+1 cone distances (Propositions 1 and 2).
+
+A set of primitive wrenches W ⊂ R^n positively spans R^n (the system is *force-closure*, for a cable
+robot *wrench-closure*) iff the n+1 vertices ``w_1 … w_{n+1}`` of an origin-centred simplex all lie
+in ``co W`` (Proposition 1), i.e. iff ``d(w_v, co W) = 0`` for every v (Proposition 2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .cone import ConeDistance, as_support_set, cone_distance
+
+__all__ = ["ClosureResult", "closure_test", "regular_simplex", "seed_simplex"]
+
+
+def regular_simplex(n: int) -> np.ndarray:
+    """The n+1 vertices of an origin-centred regular simplex in R^n, as unit vectors.
+
+    Parameters
+    ----------
+    n : int
+        Dimension, n ≥ 1.
+
+    Returns
+    -------
+    ndarray, shape (n+1, n)
+        One vertex per row; ``|w_v| = 1``, ``Σ w_v = 0`` and ``w_u·w_v = −1/n`` for u ≠ v.
+
+    Notes
+    -----
+    The standard basis e_1 … e_{n+1} of R^{n+1} is centred on its centroid and written in the
+    orthonormal Helmert basis of the hyperplane ``Σ x = 0``, then scaled to unit length.
+    """
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise ValueError(f"regular_simplex: expected an integer n ≥ 1, got {n!r}")
+    n = int(n)
+    # Helmert basis: h_k = (1, …, 1, −k, 0, …) / sqrt(k (k+1)), k = 1 … n (k ones).
+    H = np.zeros((n, n + 1))
+    for k in range(1, n + 1):
+        H[k - 1, :k] = 1.0
+        H[k - 1, k] = -float(k)
+        H[k - 1] /= np.sqrt(k * (k + 1.0))
+    V = H.T  # rows: e_v expressed in the Helmert basis (the centroid drops out, H 1 = 0)
+    return V / np.linalg.norm(V, axis=1, keepdims=True)
+
+
+def seed_simplex() -> np.ndarray:
+    """The seed's own origin-centred regular 6-simplex of Section V (for reproducing Fig. 2).
+
+    The extracted text garbles w5⁰…w7⁰; reconstructed from the requirement that all pairwise
+    distances be 2√2, the vertices before centring are
+
+    * w1⁰…w4⁰ = (1,1,1,0,0,0), (−1,−1,1,0,0,0), (−1,1,−1,0,0,0), (1,−1,−1,0,0,0);
+    * w5⁰ = (0,0,0,√5,0,0);
+    * w6⁰ = (0,0,0,√5/5, 2√30/5, 0);
+    * w7⁰ = (0,0,0,√5/5, 2/√30, √42/3);
+
+    and ``w_v = w_v⁰ − (1/7) Σ w_u⁰``. Returns an array of shape (7, 6), one vertex per row (not
+    unit vectors: their common length is √(24/7)).
+    """
+    s5, s30, s42 = np.sqrt(5.0), np.sqrt(30.0), np.sqrt(42.0)
+    W0 = np.array(
+        [
+            [1, 1, 1, 0, 0, 0],
+            [-1, -1, 1, 0, 0, 0],
+            [-1, 1, -1, 0, 0, 0],
+            [1, -1, -1, 0, 0, 0],
+            [0, 0, 0, s5, 0, 0],
+            [0, 0, 0, s5 / 5, 2 * s30 / 5, 0],
+            [0, 0, 0, s5 / 5, 2 / s30, s42 / 3],
+        ],
+        dtype=float,
+    )
+    return W0 - W0.mean(axis=0)
+
+
+@dataclass(frozen=True)
+class ClosureResult:
+    """Outcome of :func:`closure_test`.
+
+    Attributes
+    ----------
+    closed : bool
+        True iff every target lies in the cone (Proposition 2).
+    distances : ndarray, shape (n+1,)
+        ``d(w_v, co W)`` per target; NaN for targets skipped after an early exit.
+    iterations : ndarray of int, shape (n+1,)
+        Outer iterations per target (0 for skipped targets).
+    converged : bool
+        False if any target stopped at the iteration cap (possible only for sets that are not
+        finite); then ``closed`` is the best verdict available, not a proof.
+    details : tuple of ConeDistance
+        The full cone-distance result per computed target.
+    """
+
+    closed: bool
+    distances: np.ndarray
+    iterations: np.ndarray
+    converged: bool
+    details: tuple[ConeDistance, ...]
+
+
+def closure_test(generators: Any, targets: Any = None, *, early_exit: bool = False) -> ClosureResult:
+    """Force / wrench closure of ``generators`` by Proposition 2.
+
+    Parameters
+    ----------
+    generators : array_like, shape (m, n), or a support-mapping set
+        The primitive wrenches W (rows), or a set answering ``h``/``s``.
+    targets : array_like, shape (k, n), optional
+        Points that positively span R^n; default ``regular_simplex(n)``.
+    early_exit : bool
+        Stop at the first target found outside the cone (the remaining distances are NaN).
+
+    Returns
+    -------
+    ClosureResult
+    """
+    if isinstance(generators, np.ndarray) or isinstance(generators, list | tuple):
+        A = np.asarray(generators, dtype=float)
+        if A.ndim != 2:
+            raise ValueError(f"generators: expected an array of shape (m, n), got shape {A.shape}")
+        n = A.shape[1]
+    else:
+        A = as_support_set(generators)
+        n = A.dim
+    T = regular_simplex(n) if targets is None else np.asarray(targets, dtype=float)
+    if T.ndim != 2 or T.shape[1] != n or T.shape[0] < n + 1:
+        raise ValueError(
+            f"targets: expected an array of shape (k ≥ {n + 1}, {n}), got shape {T.shape}"
+        )
+    distances = np.full(T.shape[0], np.nan)
+    iterations = np.zeros(T.shape[0], dtype=np.int64)
+    details = []
+    closed = True
+    for v, w in enumerate(T):
+        res = cone_distance(A, w)
+        details.append(res)
+        distances[v] = res.distance
+        iterations[v] = res.iterations
+        if not res.inside:
+            closed = False
+            if early_exit:
+                break
+    return ClosureResult(
+        closed=closed,
+        distances=distances,
+        iterations=iterations,
+        converged=all(d.converged for d in details),
+        details=tuple(details),
+    )

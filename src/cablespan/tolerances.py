@@ -1,0 +1,65 @@
+"""The numerical tolerances of cablespan, defined in one place.
+
+Every decision that compares a floating-point number with zero goes through the values here. They
+are *relative*: each one is multiplied by a scale taken from the data of the problem at hand, so
+multiplying the generators or the query point by 1e-6 or 1e6 gives the same answer up to that scale.
+
+The cone-distance iteration (:func:`cablespan.cone_distance`) works with **unit** generators
+internally: ``co A`` does not change when a generator is scaled by a positive number, so the angular
+test below is independent of the generators' lengths.
+
+``ANGLE`` (τ)
+    The seed's termination tolerance ε on ``h_A(r_k)`` is taken as ``ε_k = τ·|r_k| + floor_k``
+    (with unit generators). When ``h(r_k) ≤ τ|r_k|`` every generator makes an angle of at least
+    ``90° − asin τ`` with the residual ``r_k``, and then
+
+        d_k − τ·|b|  ≤  d(b, co A)  ≤  d_k ,
+
+    because ``co A`` lies inside the circular cone ``{x : r̂·x ≤ τ|x|}`` whose distance from ``b``
+    (with ``r_k ⊥ p_k``, ``|r_k| = |b|·sin β``) is ``|b|·sin(β − asin τ) ≥ |r_k| − τ|b|``.
+    So τ is the relative accuracy of the distance.
+
+``ROUNDING`` (γ)
+    The residual ``r_k = b − Σ c_i a_i`` is computed with an absolute rounding error of about
+    ``n·u·(|b| + Σ c_i |a_i|)``, u the unit roundoff. ``floor_k = γ·n·u·(|b| + Σ c_i|a_i|)`` is
+    that error with a safety factor γ. A residual below the floor is indistinguishable from zero:
+    the point is in the cone *at working precision*, and the distance is reported as exactly 0.
+    A support value below the floor is likewise no evidence of a separating direction.
+
+``GRAM_PIVOT``
+    A generator whose component orthogonal to the active generators has squared length
+    ``λ ≤ GRAM_PIVOT`` (unit generators) is numerically in their span: adding it would make the Gram
+    matrix singular. Theorem 2 of the seed rules this out in exact arithmetic (``r_k`` is orthogonal
+    to the active span and ``r_k·a > ε``, so ``λ ≥ (ε/|r_k|)² ≥ τ²``), hence ``GRAM_PIVOT < τ²``
+    only ever catches rounding.
+
+``ITERATION_CAP_PER_DIM``
+    For a set that is not finite the iteration converges only in the limit (Theorem 3); it stops
+    after ``ITERATION_CAP_PER_DIM·n + ITERATION_CAP_BASE`` outer iterations and says so. For a finite
+    set the count is a guard against rounding-induced cycling only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Unit roundoff of float64.
+UNIT_ROUNDOFF: float = float(np.finfo(np.float64).eps) / 2.0
+
+#: τ: relative accuracy of the distance (angular termination tolerance on h_A(r_k)).
+ANGLE: float = 1e-12
+
+#: γ: safety factor on the rounding error of the residual.
+ROUNDING: float = 16.0
+
+#: λ threshold (squared sine of the angle between a new generator and the active span).
+GRAM_PIVOT: float = 1e-26
+
+#: Outer-iteration cap for sets that are not finite: ITERATION_CAP_PER_DIM * n + ITERATION_CAP_BASE.
+ITERATION_CAP_PER_DIM: int = 200
+ITERATION_CAP_BASE: int = 1000
+
+
+def rounding_floor(n: int, scale: float) -> float:
+    """Absolute rounding floor of a residual in R^n whose terms have total magnitude ``scale``."""
+    return ROUNDING * n * UNIT_ROUNDOFF * scale
