@@ -104,7 +104,9 @@ class ClosureResult:
     details: tuple[ConeDistance, ...]
 
 
-def closure_test(generators: Any, targets: Any = None, *, early_exit: bool = False) -> ClosureResult:
+def closure_test(
+    generators: Any, targets: Any = None, *, early_exit: bool = False
+) -> ClosureResult:
     """Force / wrench closure of ``generators`` by Proposition 2.
 
     Parameters

@@ -8,8 +8,8 @@ A set ``A ⊂ R^n`` enters the algorithm only through its support function ``h_A
 (3) and a support mapping ``s_A(r)`` with ``r·s_A(r) = h_A(r)``. Two ways to pass one:
 
 * an array of shape (m, n), one generator per row (a finite set);
-* any object with methods ``h(r)`` and ``s(r)``; objects derived from :class:`SupportSet` also answer
-  both at once through ``support(r)`` and may give an upper bound ``radius`` on ``|a|``.
+* any object with methods ``h(r)`` and ``s(r)``; objects derived from :class:`SupportSet`
+  also answer both at once through ``support(r)`` and may give an upper bound ``radius`` on ``|a|``.
 
 Sets compose without sampling: :class:`Union` is Theorem 1(a), :class:`LinearImage` Theorem 1(b).
 """
@@ -94,7 +94,9 @@ class Union(SupportSet):
         self.sets = tuple(as_support_set(s) for s in sets)
         dims = {s.dim for s in self.sets}
         if len(dims) != 1:
-            raise ValueError(f"Union: expected sets of one dimension, got dimensions {sorted(dims)}")
+            raise ValueError(
+                f"Union: expected sets of one dimension, got dimensions {sorted(dims)}"
+            )
         self.dim = dims.pop()
         radii = [s.radius for s in self.sets]
         self.radius = None if any(x is None for x in radii) else float(max(radii))
@@ -172,11 +174,11 @@ def _check_generators(generators: Any) -> np.ndarray:
     try:
         A = np.asarray(generators, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"generators: expected a numeric array of shape (m, n), got {exc}") from None
+        raise ValueError(f"generators: expected a numeric array (m, n), got {exc}") from None
     if A.ndim != 2:
         raise ValueError(f"generators: expected an array of shape (m, n), got shape {A.shape}")
     if A.shape[0] == 0:
-        raise ValueError(f"generators: expected at least one generator (m ≥ 1), got shape {A.shape}")
+        raise ValueError(f"generators: expected at least one row (m ≥ 1), got shape {A.shape}")
     if A.shape[1] == 0:
         raise ValueError(f"generators: expected dimension n ≥ 1, got shape {A.shape}")
     if not np.all(np.isfinite(A)):
@@ -295,12 +297,12 @@ class _ActiveCone:
         if not lam > tol.GRAM_PIVOT:  # also catches NaN
             return False
         ar = float(a @ self.r)
-        l = self.size
-        M = np.empty((l + 1, l + 1))
-        M[:l, :l] = self.M + np.outer(w, w) / lam
-        M[:l, l] = -w / lam
-        M[l, :l] = -w / lam
-        M[l, l] = 1.0 / lam
+        k = self.size
+        M = np.empty((k + 1, k + 1))
+        M[:k, :k] = self.M + np.outer(w, w) / lam
+        M[:k, k] = -w / lam
+        M[k, :k] = -w / lam
+        M[k, k] = 1.0 / lam
         self.M = M
         self.c = np.append(self.c - w * (ar / lam), ar / lam)
         self.r = self.r - (ar / lam) * a_perp
@@ -316,8 +318,8 @@ class _ActiveCone:
         """Remove column ``i``: the inverse of the reduced Gram matrix by (17).
 
         (17) reads ``(A_iᵀA_i)⁻¹ = C11 + C12 B21 C11 / (B22 C22)``; by (15), ``B21 C11 = −B22 C21``,
-        so this is ``C11 − C12 C21 / C22``, the form evaluated here. The coefficients then follow from
-        (5)–(7) with the stored ``A_iᵀ b``.
+        so this is ``C11 − C12 C21 / C22``, the form evaluated here. The coefficients then follow
+        from (5)–(7) with the stored ``A_iᵀ b``.
         """
         keep = [j for j in range(self.size) if j != i]
         C12 = self.M[keep, i]

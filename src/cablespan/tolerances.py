@@ -35,8 +35,8 @@ test below is independent of the generators' lengths.
 
 ``ITERATION_CAP_PER_DIM``
     For a set that is not finite the iteration converges only in the limit (Theorem 3); it stops
-    after ``ITERATION_CAP_PER_DIM·n + ITERATION_CAP_BASE`` outer iterations and says so. For a finite
-    set the count is a guard against rounding-induced cycling only.
+    after ``ITERATION_CAP_PER_DIM·n + ITERATION_CAP_BASE`` outer iterations and says
+    so. For a finite set the count is a guard against rounding-induced cycling only.
 """
 
 from __future__ import annotations
