@@ -92,12 +92,13 @@ class Union(SupportSet):
         if not sets:
             raise ValueError("Union: expected at least one set, got none")
         self.sets = tuple(as_support_set(s) for s in sets)
-        dims = {s.dim for s in self.sets}
+        dims = {s.dim for s in self.sets if s.dim is not None}
         if len(dims) != 1:
-            raise ValueError(
-                f"Union: expected sets of one dimension, got dimensions {sorted(dims)}"
-            )
+            raise ValueError(f"Union: expected sets of one dimension, got {sorted(dims)}")
         self.dim = dims.pop()
+        for member in self.sets:  # duck-typed members learn their dimension from the others
+            if member.dim is None:
+                member.dim = self.dim
         radii = [s.radius for s in self.sets]
         self.radius = None if any(x is None for x in radii) else float(max(radii))
 
