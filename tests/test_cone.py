@@ -177,9 +177,17 @@ def test_iterations_and_active_are_reported():
     [
         (np.array([[np.nan, 1.0]]), [1.0, 0.0], r"generators: expected finite numbers, got nan"),
         (np.array([[1.0, np.inf]]), [1.0, 0.0], r"generators: expected finite numbers, got inf"),
-        (np.ones(3), [1.0, 0.0, 0.0], r"generators: expected an array of shape \(m, n\), got shape"),
+        (
+            np.ones(3),
+            [1.0, 0.0, 0.0],
+            r"generators: expected an array of shape \(m, n\), got shape",
+        ),
         (np.ones((0, 3)), [1.0, 0.0, 0.0], r"expected at least one row .* got shape \(0, 3\)"),
-        (np.ones((2, 3)), [1.0, 0.0], r"point: expected a vector of shape \(3,\), got shape \(2,\)"),
+        (
+            np.ones((2, 3)),
+            [1.0, 0.0],
+            r"point: expected a vector of shape \(3,\), got shape \(2,\)",
+        ),
         (np.ones((2, 2)), [1.0, np.nan], r"point: expected finite numbers, got \[1.0, nan\]"),
         ([["a", "b"]], [1.0, 0.0], r"generators: expected a numeric array"),
     ],
@@ -283,7 +291,10 @@ def test_duck_typed_set_and_compositions():
     # Labels of a set are the points themselves (duck set) or (member, row) for unions.
     assert all(isinstance(lbl, tuple) for lbl in res.active)
     np.testing.assert_allclose(
-        sum(c * G @ (P[j] if i == 0 else j) for c, (i, j) in zip(res.coefficients, res.active)),
+        sum(
+            c * G @ (P[j] if i == 0 else j)
+            for c, (i, j) in zip(res.coefficients, res.active, strict=True)
+        ),
         res.point,
         atol=1e-12,
     )
@@ -295,5 +306,7 @@ def test_duck_typed_set_and_compositions():
 def test_composition_errors():
     with pytest.raises(ValueError, match="Union: expected sets of one dimension, got \\[2, 3\\]"):
         Union(FiniteSet(np.eye(2)), FiniteSet(np.eye(3)))
-    with pytest.raises(ValueError, match="LinearImage: G has 2 columns but the set has dimension 3"):
+    with pytest.raises(
+        ValueError, match="LinearImage: G has 2 columns but the set has dimension 3"
+    ):
         LinearImage(np.eye(2), FiniteSet(np.eye(3)))

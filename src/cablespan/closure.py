@@ -3,6 +3,16 @@
 A set of primitive wrenches W ⊂ R^n positively spans R^n (the system is *force-closure*, for a cable
 robot *wrench-closure*) iff the n+1 vertices ``w_1 … w_{n+1}`` of an origin-centred simplex all lie
 in ``co W`` (Proposition 1), i.e. iff ``d(w_v, co W) = 0`` for every v (Proposition 2).
+
+**The decision margin.** Let ρ be the inradius of the simplex ``conv{w_v}`` (ρ = 1/n for
+:func:`regular_simplex`). If the system is *not* closed, ``co W`` is a closed convex cone other
+than R^n and so lies in a half-space ``{x : c·x ≥ 0}``, |c| = 1; the ball of radius ρ about the
+origin lies in the simplex, so some vertex has ``c·w_v ≤ −ρ`` and hence ``d(w_v, co W) ≥ ρ``. If it
+*is* closed, every distance is 0. A verdict taken at ``max_v d_v < ρ/2`` therefore cannot be
+flipped by any numerical error below ρ/2, and it stays a proof when the iteration stops early on a
+set that is not finite: the computed distances are upper bounds of the true ones. Open systems can
+still have some targets very close to the cone (say 1e-9): their distances are reported as
+computed, but the verdict is carried by a target at least ρ away.
 """
 
 from __future__ import annotations
@@ -14,7 +24,13 @@ import numpy as np
 
 from .cone import ConeDistance, as_support_set, cone_distance
 
-__all__ = ["ClosureResult", "closure_test", "regular_simplex", "seed_simplex"]
+__all__ = [
+    "ClosureResult",
+    "closure_test",
+    "regular_simplex",
+    "seed_simplex",
+    "simplex_inradius",
+]
 
 
 def regular_simplex(n: int) -> np.ndarray:
@@ -46,6 +62,30 @@ def regular_simplex(n: int) -> np.ndarray:
         H[k - 1] /= np.sqrt(k * (k + 1.0))
     V = H.T  # rows: e_v expressed in the Helmert basis (the centroid drops out, H 1 = 0)
     return V / np.linalg.norm(V, axis=1, keepdims=True)
+
+
+def simplex_inradius(targets: np.ndarray) -> float:
+    """Inradius ρ of ``conv(targets)`` about the origin, for n+1 targets in R^n (else 0.0).
+
+    ρ is the smallest distance from the origin to a facet; 0.0 if the origin is not interior (the
+    targets then do not positively span R^n) or if there are more than n+1 targets (the margin is
+    then not used and closure needs every distance to be exactly zero).
+    """
+    T = np.asarray(targets, dtype=float)
+    k, n = T.shape
+    if k != n + 1:
+        return 0.0
+    rho = np.inf
+    for v in range(k):
+        F = np.delete(T, v, axis=0)  # facet opposite vertex v: {x : g·x = 1} through F's rows
+        try:
+            g = np.linalg.solve(F, np.ones(n))
+        except np.linalg.LinAlgError:
+            return 0.0
+        if not g @ T[v] < 1.0:  # the origin must be on the same side as the opposite vertex
+            return 0.0
+        rho = min(rho, 1.0 / float(np.linalg.norm(g)))
+    return float(rho)
 
 
 def seed_simplex() -> np.ndarray:
@@ -85,7 +125,7 @@ class ClosureResult:
     Attributes
     ----------
     closed : bool
-        True iff every target lies in the cone (Proposition 2).
+        True iff every target lies in the cone (Proposition 2), decided at half the margin.
     distances : ndarray, shape (n+1,)
         ``d(w_v, co W)`` per target; NaN for targets skipped after an early exit.
     iterations : ndarray of int, shape (n+1,)
@@ -95,6 +135,8 @@ class ClosureResult:
         finite); then ``closed`` is the best verdict available, not a proof.
     details : tuple of ConeDistance
         The full cone-distance result per computed target.
+    margin : float
+        ρ, the inradius of the targets' simplex: an open system has a target at least ρ away.
     """
 
     closed: bool
@@ -102,6 +144,7 @@ class ClosureResult:
     iterations: np.ndarray
     converged: bool
     details: tuple[ConeDistance, ...]
+    margin: float = 0.0
 
 
 def closure_test(
@@ -138,13 +181,14 @@ def closure_test(
     distances = np.full(T.shape[0], np.nan)
     iterations = np.zeros(T.shape[0], dtype=np.int64)
     details = []
+    rho = simplex_inradius(T)
     closed = True
     for v, w in enumerate(T):
         res = cone_distance(A, w)
         details.append(res)
         distances[v] = res.distance
         iterations[v] = res.iterations
-        if not res.inside:
+        if not (res.inside or res.distance < 0.5 * rho):
             closed = False
             if early_exit:
                 break
@@ -154,4 +198,5 @@ def closure_test(
         iterations=iterations,
         converged=all(d.converged for d in details),
         details=tuple(details),
+        margin=rho,
     )
