@@ -6,19 +6,25 @@ Algorithm and Its Application to General Force-Closure Test"): see :mod:`cablesp
 
 from .closure import ClosureResult, closure_test, regular_simplex, seed_simplex
 from .cone import ConeDistance, FiniteSet, LinearImage, SupportSet, Union, cone_distance
+from .robot import CableRobot, load_robot
+from .workspace import WrenchClosure, wrench_closure
 
 __version__ = "0.1.0"
 
 __all__ = [
+    "CableRobot",
     "ClosureResult",
     "ConeDistance",
     "FiniteSet",
     "LinearImage",
     "SupportSet",
     "Union",
+    "WrenchClosure",
     "__version__",
     "closure_test",
     "cone_distance",
+    "load_robot",
     "regular_simplex",
     "seed_simplex",
+    "wrench_closure",
 ]

@@ -1,0 +1,797 @@
+"""Cable robots: the config schema, loading and validation, and :class:`CableRobot`.
+
+A robot is one TOML file. Coordinates in metres, tensions in newtons; keys that take degrees end
+in ``_deg``. Frames (see the GUIDE): anchors ``a_i`` are in the world frame W, attachments ``b_i``
+in the platform frame P, a pose is ``world_T_platform``.
+
+Schema
+------
+::
+
+    name = "ipanema_1"                       # required, string
+    description = "IPAnema 1, 8 cables"      # optional
+    motion = "spatial"                       # required: "planar-point" (x, y; n = 2),
+                                             #   "planar" (x, y, θ; n = 3),
+                                             #   "spatial-point" (x, y, z; n = 3), "spatial" (n = 6)
+
+    [source]                                 # optional; all keys optional strings
+    repository = "darwinlau/CASPR"
+    commit = "a6971ee"
+    file = "data/model_config/models/.../IPAnema_1_cables.xml"
+    cable_set = "original"
+    notes = "free text: what was changed when transcribing"
+
+    [platform]                               # optional; used by later (static/gravity) analyses
+    mass = 10.0                              #   kg, > 0
+    com = [0.0, 0.0, 0.0]                    #   centre of mass in P, 3 numbers
+    inertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # about the com, in P; symmetric 3×3, kg m²
+
+    [[cables]]                               # one table per cable, at least one
+    name = "c1"                              #   required, unique
+    anchor = [-2.0, 1.5, 2.0]                #   required, in W: 2 numbers for planar motions
+                                             #   ([x, y]), 3 for spatial ones
+    attachment = [-0.06, 0.06, 0.0]          #   in P, same length as anchor; required for
+                                             #   "planar"/"spatial", omitted for point masses
+    tension = [0.0, 720.0]                   #   optional [min, max], 0 ≤ min ≤ max
+
+    [sweep]                                  # optional: the default sweep (`cablespan sweep FILE`)
+    x = [-2.0, 2.0]                          #   bounds per axis [min, max], min ≤ max;
+    y = [-1.5, 1.5]                          #   x, y always, z for spatial motions only
+    z = [0.0, 2.0]
+    resolution = 0.05                        #   grid step in m, > 0 (the same on every axis)
+    # orientation: at most one of the following (none = identity / θ = 0)
+    rpy_deg = [0.0, 0.0, 0.0]                #   spatial: one orientation, roll-pitch-yaw (degrees)
+    theta_deg = 0.0                          #   planar: one orientation θ (degrees)
+    [sweep.orientations]                     #   or an orientation set, chosen by `kind`:
+    kind = "rpy_grid"                        #   spatial: roll_deg, pitch_deg, yaw_deg = [min, max],
+    roll_deg = [-10, 10]                     #     counts = [k_roll, k_pitch, k_yaw] (≥ 1 each)
+    pitch_deg = [-10, 10]
+    yaw_deg = [0, 0]
+    counts = [3, 3, 1]
+    # kind = "theta_range": planar; theta_deg = [min, max], count = k
+    # kind = "uniform_so3": spatial; count = N, seed = 0 (optional)
+    # kind = "tilt_cone":   spatial; max_tilt_deg = 15, count = N, nominal_rpy_deg = [0, 0, 0]
+    #                        (optional), seed = 0 (optional)
+
+Point-mass robots have no orientation keys at all.
+
+Internal representation: ``anchors`` and ``attachments`` are always arrays of shape (m, 3); planar
+robots store z = 0 (the planar motion is in the world xy plane, θ about z). Point masses have zero
+attachments. ``tension_limits`` is an (m, 2) array; a cable without limits gets ``[0, inf]``.
+
+Validation
+----------
+The file is parsed with :mod:`tomllib` and validated in two steps: pydantic (strict numbers, no NaN
+or infinity, no unknown or missing keys, a tagged union for the orientation set) checks each value
+against its type; hand-written checks then cover what depends on several values (vector lengths
+that depend on ``motion``, duplicate names, min ≤ max, coincident cables). Either step raises a
+:class:`~cablespan.errors.ConfigError` of one line, ``file: location: what was expected, what
+came``, e.g. ``robots/x.toml: cables[2] ('c3').anchor: expected 3 numbers, got 2``. Fewer
+than n + 1 cables is a warning (:func:`warnings.warn`), not an error: no pose of such a robot
+is wrench-closure.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import tomllib
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+import pinocchio as pin
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from .errors import ConfigError
+from .orientation import OrientationSet
+
+__all__ = [
+    "MOTIONS",
+    "CableRobot",
+    "DefaultSweep",
+    "PlatformInertia",
+    "load_robot",
+]
+
+#: motion class -> (wrench dimension n, position dimension d, rigid platform?)
+MOTIONS: dict[str, tuple[int, int, bool]] = {
+    "planar-point": (2, 2, False),
+    "planar": (3, 2, True),
+    "spatial-point": (3, 3, False),
+    "spatial": (6, 3, True),
+}
+
+
+# --------------------------------------------------------------------------------------------------
+# Public frozen records
+# --------------------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class DefaultSweep:
+    """The default sweep of a robot: a position grid times an orientation set.
+
+    Attributes
+    ----------
+    axes : tuple of str
+        ``("x", "y")`` for planar motions, ``("x", "y", "z")`` for spatial ones.
+    bounds : tuple of (min, max)
+        Bounds per axis, metres, in the order of ``axes``.
+    resolution : float
+        Grid step in metres (the same on every axis).
+    orientations : OrientationSet
+        Orientation(s) at every position (radians inside).
+    """
+
+    axes: tuple[str, ...]
+    bounds: tuple[tuple[float, float], ...]
+    resolution: float
+    orientations: OrientationSet = field(default_factory=OrientationSet)
+
+    def axis_values(self) -> list[np.ndarray]:
+        """Grid coordinates per axis: ``lo, lo + h, …`` up to ``hi`` (included when on the grid)."""
+        out = []
+        for lo, hi in self.bounds:
+            k = math.floor((hi - lo) / self.resolution * (1 + 1e-12) + 1e-9) + 1
+            out.append(lo + self.resolution * np.arange(k))
+        return out
+
+    def positions(self) -> np.ndarray:
+        """All grid positions, shape (P, len(axes)), the last axis varying fastest."""
+        vals = self.axis_values()
+        grid = np.meshgrid(*vals, indexing="ij")
+        return np.stack([g.reshape(-1) for g in grid], axis=1)
+
+    @property
+    def n_positions(self) -> int:
+        return int(np.prod([len(v) for v in self.axis_values()]))
+
+    @property
+    def n_poses(self) -> int:
+        return self.n_positions * len(self.orientations)
+
+
+@dataclass(frozen=True)
+class PlatformInertia:
+    """Mass (kg), centre of mass (P, m) and inertia about the com (P, kg m²) of the platform."""
+
+    mass: float | None = None
+    com: tuple[float, float, float] | None = None
+    inertia: tuple[tuple[float, ...], ...] | None = None
+
+
+# --------------------------------------------------------------------------------------------------
+# pydantic schema (types only; cross-field rules are checked by hand afterwards)
+# --------------------------------------------------------------------------------------------------
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+Int = Annotated[int, Field(strict=True)]
+_STRICT = ConfigDict(extra="forbid", strict=True)
+
+
+class _Source(BaseModel):
+    model_config = _STRICT
+    repository: str | None = None
+    commit: str | None = None
+    file: str | None = None
+    cable_set: str | None = None
+    notes: str | None = None
+
+
+class _Platform(BaseModel):
+    model_config = _STRICT
+    mass: Num | None = None
+    com: list[Num] | None = None
+    inertia: list[list[Num]] | None = None
+
+
+class _Cable(BaseModel):
+    model_config = _STRICT
+    name: str
+    anchor: list[Num]
+    attachment: list[Num] | None = None
+    tension: list[Num] | None = None
+
+
+class _RpyGrid(BaseModel):
+    model_config = _STRICT
+    kind: Literal["rpy_grid"]
+    roll_deg: list[Num]
+    pitch_deg: list[Num]
+    yaw_deg: list[Num]
+    counts: list[Int]
+
+
+class _ThetaRange(BaseModel):
+    model_config = _STRICT
+    kind: Literal["theta_range"]
+    theta_deg: list[Num]
+    count: Int
+
+
+class _UniformSO3(BaseModel):
+    model_config = _STRICT
+    kind: Literal["uniform_so3"]
+    count: Int
+    seed: Int = 0
+
+
+class _TiltCone(BaseModel):
+    model_config = _STRICT
+    kind: Literal["tilt_cone"]
+    max_tilt_deg: Num
+    count: Int
+    nominal_rpy_deg: list[Num] = [0.0, 0.0, 0.0]
+    seed: Int = 0
+
+
+_Orientations = Annotated[
+    _RpyGrid | _ThetaRange | _UniformSO3 | _TiltCone, Field(discriminator="kind")
+]
+_ORIENTATION_TAGS = ("rpy_grid", "theta_range", "uniform_so3", "tilt_cone")
+
+
+class _Sweep(BaseModel):
+    model_config = _STRICT
+    x: list[Num]
+    y: list[Num]
+    z: list[Num] | None = None
+    resolution: Num
+    rpy_deg: list[Num] | None = None
+    theta_deg: Num | None = None
+    orientations: _Orientations | None = None
+
+
+class _Config(BaseModel):
+    model_config = _STRICT
+    name: str
+    description: str = ""
+    motion: Literal["planar-point", "planar", "spatial-point", "spatial"]
+    source: _Source | None = None
+    platform: _Platform | None = None
+    cables: list[_Cable] = Field(min_length=1)
+    sweep: _Sweep | None = None
+
+
+# --------------------------------------------------------------------------------------------------
+# Error formatting
+# --------------------------------------------------------------------------------------------------
+def _cable_label(raw: Any, i: int) -> str:
+    name = None
+    try:
+        name = raw["cables"][i].get("name")
+    except (KeyError, IndexError, TypeError, AttributeError):
+        pass
+    return f"cables[{i}] ({name!r})" if isinstance(name, str) else f"cables[{i}]"
+
+
+def _location(loc: tuple, raw: Any) -> str:
+    parts: list[str] = []
+    items = [x for x in loc if x not in _ORIENTATION_TAGS]
+    k = 0
+    while k < len(items):
+        item = items[k]
+        if item == "cables" and k + 1 < len(items) and isinstance(items[k + 1], int):
+            parts.append(("." if parts else "") + _cable_label(raw, items[k + 1]))
+            k += 2
+            continue
+        if isinstance(item, int):
+            parts.append(f"[{item}]")
+        else:
+            parts.append(("." if parts else "") + str(item))
+        k += 1
+    return "".join(parts)
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return repr(value)
+
+
+def _pydantic_message(err: dict) -> tuple[tuple, str]:
+    kind, loc, value = err["type"], tuple(err["loc"]), err.get("input")
+    if kind == "missing":
+        return loc[:-1], f"missing required key {loc[-1]!r}"
+    if kind == "extra_forbidden":
+        return loc[:-1], f"unknown key {loc[-1]!r}"
+    if kind == "finite_number":
+        return loc, f"expected a finite number, got {value!r}"
+    if kind in ("float_type", "float_parsing"):
+        return loc, f"expected a number, got {_describe(value)}"
+    if kind in ("int_type", "int_parsing", "int_from_float"):
+        return loc, f"expected an integer, got {_describe(value)}"
+    if kind == "string_type":
+        return loc, f"expected a string, got {_describe(value)}"
+    if kind == "list_type":
+        return loc, f"expected a list, got {_describe(value)}"
+    if kind in ("model_type", "model_attributes_type", "dict_type"):
+        return loc, f"expected a table, got {_describe(value)}"
+    if kind == "literal_error":
+        expected = err.get("ctx", {}).get("expected", "")
+        return loc, f"expected one of {expected}, got {_describe(value)}"
+    if kind == "union_tag_invalid":
+        return (*loc, "kind"), (
+            f"expected kind one of {', '.join(map(repr, _ORIENTATION_TAGS))}, "
+            f"got {_describe(err.get('ctx', {}).get('tag'))}"
+        )
+    if kind == "union_tag_not_found":
+        return loc, "missing required key 'kind'"
+    if kind == "too_short" and loc == ("cables",):
+        return loc, "expected at least one cable, got none"
+    return loc, err["msg"]
+
+
+# --------------------------------------------------------------------------------------------------
+# Hand-written checks
+# --------------------------------------------------------------------------------------------------
+class _Checker:
+    def __init__(self, path: Path | None, raw: Any):
+        self.path = path
+        self.raw = raw
+
+    def fail(self, location: str, message: str) -> None:
+        raise ConfigError(self.path, location, message)
+
+    def vector(self, v: list[float], length: int, location: str) -> np.ndarray:
+        if len(v) != length:
+            self.fail(location, f"expected {length} numbers, got {len(v)}")
+        return np.asarray(v, dtype=float)
+
+    def interval(self, v: list[float], location: str, what: str = "min") -> tuple[float, float]:
+        lo, hi = self.vector(v, 2, location)
+        if lo > hi:
+            self.fail(location, f"expected [{what}, max] with {what} ≤ max, got [{lo:g}, {hi:g}]")
+        return float(lo), float(hi)
+
+
+def _check_cables(cfg: _Config, ck: _Checker) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    _, d, rigid = MOTIONS[cfg.motion]
+    m = len(cfg.cables)
+    anchors = np.zeros((m, 3))
+    attachments = np.zeros((m, 3))
+    limits = np.tile([0.0, np.inf], (m, 1))
+    seen: dict[str, int] = {}
+    for i, c in enumerate(cfg.cables):
+        label = _cable_label(ck.raw, i)
+        if c.name in seen:
+            j = seen[c.name]
+            ck.fail(f"{label}.name", f"duplicate cable name {c.name!r} (also cables[{j}])")
+        seen[c.name] = i
+        anchors[i, :d] = ck.vector(c.anchor, d, f"{label}.anchor")
+        if rigid:
+            if c.attachment is None:
+                ck.fail(label, f"missing required key 'attachment' (motion {cfg.motion!r})")
+            attachments[i, :d] = ck.vector(c.attachment, d, f"{label}.attachment")
+        elif c.attachment is not None:
+            ck.fail(
+                f"{label}.attachment",
+                f"expected no attachment for a point mass (motion {cfg.motion!r}): omit the key",
+            )
+        if c.tension is not None:
+            lo, hi = ck.interval(c.tension, f"{label}.tension")
+            if lo < 0:
+                ck.fail(f"{label}.tension", f"expected min ≥ 0 (cables only pull), got {lo:g}")
+            limits[i] = lo, hi
+    for i in range(m):
+        for j in range(i):
+            if np.array_equal(anchors[i], anchors[j]) and np.array_equal(
+                attachments[i], attachments[j]
+            ):
+                ck.fail(
+                    _cable_label(ck.raw, i),
+                    f"same anchor and attachment as {_cable_label(ck.raw, j)}: "
+                    "expected distinct cables",
+                )
+    return anchors, attachments, limits
+
+
+def _check_orientations(cfg: _Config, sw: _Sweep, ck: _Checker) -> OrientationSet:
+    planar = cfg.motion in ("planar-point", "planar")
+    rigid = MOTIONS[cfg.motion][2]
+    given = [k for k in ("rpy_deg", "theta_deg", "orientations") if getattr(sw, k) is not None]
+    if len(given) > 1:
+        ck.fail("sweep", f"expected at most one of rpy_deg, theta_deg, orientations; got {given}")
+    if not given:
+        return OrientationSet()
+    key = given[0]
+    if not rigid:
+        ck.fail(f"sweep.{key}", f"expected no orientation for a point mass (motion {cfg.motion!r})")
+    o = sw.orientations
+    if planar:
+        allowed = ("theta_deg", "theta_range")
+    else:
+        allowed = ("rpy_deg", "rpy_grid", "uniform_so3", "tilt_cone")
+    name = o.kind if o is not None else key
+    if name not in allowed:
+        where = f"sweep.{key}" + (".kind" if o is not None else "")
+        ck.fail(where, f"expected one of {', '.join(allowed)} for motion {cfg.motion!r}")
+    rad = math.radians
+    if key == "rpy_deg":
+        rpy = ck.vector(sw.rpy_deg, 3, "sweep.rpy_deg")
+        return OrientationSet(kind="fixed", rpy=tuple(float(rad(a)) for a in rpy))
+    if key == "theta_deg":
+        return OrientationSet(kind="fixed", theta=rad(sw.theta_deg))
+    base = "sweep.orientations"
+    if isinstance(o, _RpyGrid):
+        ranges = tuple(
+            tuple(rad(a) for a in ck.interval(getattr(o, k), f"{base}.{k}"))
+            for k in ("roll_deg", "pitch_deg", "yaw_deg")
+        )
+        counts = ck.vector(o.counts, 3, f"{base}.counts").astype(int)
+        if np.any(counts < 1):
+            ck.fail(f"{base}.counts", f"expected counts ≥ 1, got {counts.tolist()}")
+        return OrientationSet(kind="rpy_grid", ranges=ranges, counts=tuple(int(c) for c in counts))
+    if isinstance(o, _ThetaRange):
+        lo, hi = ck.interval(o.theta_deg, f"{base}.theta_deg")
+        if o.count < 1:
+            ck.fail(f"{base}.count", f"expected count ≥ 1, got {o.count}")
+        return OrientationSet(kind="theta_range", ranges=((rad(lo), rad(hi)),), counts=(o.count,))
+    if o.count < 1:
+        ck.fail(f"{base}.count", f"expected count ≥ 1, got {o.count}")
+    if isinstance(o, _UniformSO3):
+        return OrientationSet(kind="uniform_so3", count=o.count, seed=o.seed)
+    if not 0.0 <= o.max_tilt_deg <= 180.0:
+        ck.fail(f"{base}.max_tilt_deg", f"expected 0 ≤ max_tilt_deg ≤ 180, got {o.max_tilt_deg:g}")
+    nominal = ck.vector(o.nominal_rpy_deg, 3, f"{base}.nominal_rpy_deg")
+    return OrientationSet(
+        kind="tilt_cone",
+        rpy=tuple(float(rad(a)) for a in nominal),
+        max_tilt=rad(o.max_tilt_deg),
+        count=o.count,
+        seed=o.seed,
+    )
+
+
+def _check_sweep(cfg: _Config, ck: _Checker) -> DefaultSweep | None:
+    sw = cfg.sweep
+    if sw is None:
+        return None
+    d = MOTIONS[cfg.motion][1]
+    axes = ("x", "y", "z")[:d]
+    if d == 2 and sw.z is not None:
+        ck.fail("sweep.z", f"expected no z bounds for a planar robot (motion {cfg.motion!r})")
+    if d == 3 and sw.z is None:
+        ck.fail("sweep", "missing required key 'z'")
+    bounds = tuple(ck.interval(getattr(sw, a), f"sweep.{a}") for a in axes)
+    if not sw.resolution > 0:
+        ck.fail("sweep.resolution", f"expected a step > 0 (metres), got {sw.resolution:g}")
+    return DefaultSweep(
+        axes=axes,
+        bounds=bounds,
+        resolution=float(sw.resolution),
+        orientations=_check_orientations(cfg, sw, ck),
+    )
+
+
+def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
+    p = cfg.platform
+    if p is None:
+        return None
+    if p.mass is not None and not p.mass > 0:
+        ck.fail("platform.mass", f"expected a mass > 0 (kg), got {p.mass:g}")
+    com = None if p.com is None else tuple(ck.vector(p.com, 3, "platform.com").tolist())
+    inertia = None
+    if p.inertia is not None:
+        rows = p.inertia
+        if len(rows) != 3 or any(len(r) != 3 for r in rows):
+            ck.fail("platform.inertia", "expected a 3×3 matrix (3 lists of 3 numbers)")
+        I3 = np.asarray(rows, dtype=float)
+        if not np.allclose(I3, I3.T, rtol=0, atol=1e-12 * max(1.0, np.abs(I3).max())):
+            ck.fail("platform.inertia", "expected a symmetric matrix")
+        inertia = tuple(tuple(r) for r in I3.tolist())
+    return PlatformInertia(mass=p.mass, com=com, inertia=inertia)
+
+
+# --------------------------------------------------------------------------------------------------
+# The robot
+# --------------------------------------------------------------------------------------------------
+class CableRobot:
+    """A cable-driven parallel robot: its geometry and its pinocchio model.
+
+    Build one with :func:`load_robot` (from a TOML file) or :meth:`from_arrays`.
+
+    Attributes
+    ----------
+    name, description : str
+    motion : str
+        ``"planar-point"``, ``"planar"``, ``"spatial-point"`` or ``"spatial"``.
+    n : int
+        Wrench-space dimension (2, 3, 3, 6).
+    m : int
+        Number of cables.
+    anchors : ndarray, shape (m, 3)
+        ``a_i`` in W (planar robots: z = 0).
+    attachments : ndarray, shape (m, 3)
+        ``b_i`` in P (point masses: zeros; planar robots: z = 0).
+    cable_names : tuple of str
+    tension_limits : ndarray, shape (m, 2)
+        ``[min, max]`` per cable in N; ``[0, inf]`` where the config gives none.
+    platform : PlatformInertia or None
+    default_sweep : DefaultSweep or None
+    source : dict
+        The ``[source]`` table (repository, commit, file, cable_set, notes), possibly empty.
+    path : Path or None
+        The config file (None for :meth:`from_arrays`).
+    source_hash : str
+        sha256 hex digest of the file's bytes; for :meth:`from_arrays`, of the motion and arrays.
+    warnings : tuple of str
+        Non-fatal findings (e.g. fewer than n + 1 cables).
+    scale : float
+        Length scale of the geometry (largest of the anchors' bounding-box diagonal and the
+        attachments' norms); the zero-length-cable tolerance is relative to it.
+    model : pin.Model
+        The platform joint (free-flyer / planar / translation / two prismatic joints) with one
+        frame per attachment, named after the cable.
+    frame_ids : tuple of int
+        Frame index of each attachment in ``model``.
+    """
+
+    def __init__(
+        self,
+        *,
+        motion: str,
+        anchors: np.ndarray,
+        attachments: np.ndarray,
+        cable_names: tuple[str, ...],
+        tension_limits: np.ndarray | None = None,
+        name: str = "robot",
+        description: str = "",
+        platform: PlatformInertia | None = None,
+        default_sweep: DefaultSweep | None = None,
+        source: dict | None = None,
+        path: Path | None = None,
+        source_hash: str = "",
+    ):
+        if motion not in MOTIONS:
+            raise ValueError(f"motion: expected one of {', '.join(MOTIONS)}, got {motion!r}")
+        self.motion = motion
+        self.n, self._d, self.rigid = MOTIONS[motion]
+        self.anchors = np.array(anchors, dtype=float)
+        self.attachments = np.array(attachments, dtype=float)
+        self.anchors.setflags(write=False)
+        self.attachments.setflags(write=False)
+        self.m = self.anchors.shape[0]
+        self.cable_names = tuple(cable_names)
+        limits = np.tile([0.0, np.inf], (self.m, 1)) if tension_limits is None else tension_limits
+        self.tension_limits = np.array(limits, dtype=float)
+        self.tension_limits.setflags(write=False)
+        self.name = name
+        self.description = description
+        self.platform = platform
+        self.default_sweep = default_sweep
+        self.source = dict(source or {})
+        self.path = path
+        self.source_hash = source_hash
+        spread = float(np.linalg.norm(np.ptp(self.anchors, axis=0))) if self.m else 0.0
+        reach = float(np.max(np.linalg.norm(self.attachments, axis=1))) if self.m else 0.0
+        self.scale = max(spread, reach) or 1.0
+        found = []
+        if self.m < self.n + 1:
+            found.append(
+                f"{self.m} cables < n + 1 = {self.n + 1} (motion {motion!r}): "
+                "no pose can be wrench-closure"
+            )
+        self.warnings = tuple(found)
+        self.model, self.frame_ids = self._build_model()
+
+    # -- construction ------------------------------------------------------------------------------
+    @classmethod
+    def from_arrays(
+        cls,
+        motion: str,
+        anchors: Any,
+        attachments: Any = None,
+        name: str | None = None,
+        *,
+        cable_names: Any = None,
+        tension_limits: Any = None,
+    ) -> CableRobot:
+        """A robot from arrays.
+
+        Parameters
+        ----------
+        motion : {"planar-point", "planar", "spatial-point", "spatial"}
+        anchors : array_like, shape (m, 2) or (m, 3)
+            In W. Planar robots take (m, 2), or (m, 3) with z = 0.
+        attachments : array_like, shape (m, 2) or (m, 3), optional
+            In P; required for rigid platforms, zero (or omitted) for point masses.
+        name : str, optional
+        cable_names : sequence of str, optional (default ``c1 … cm``)
+        tension_limits : array_like, shape (m, 2), optional
+        """
+        if motion not in MOTIONS:
+            raise ValueError(f"motion: expected one of {', '.join(MOTIONS)}, got {motion!r}")
+        _, d, rigid = MOTIONS[motion]
+        A = _as_points(anchors, d, "anchors")
+        m = A.shape[0]
+        if attachments is None:
+            if rigid:
+                raise ValueError(f"attachments: required for motion {motion!r}")
+            B = np.zeros((m, 3))
+        else:
+            B = _as_points(attachments, d, "attachments")
+            if B.shape[0] != m:
+                raise ValueError(f"attachments: expected {m} rows (one per anchor), got {B.shape}")
+            if not rigid and np.any(B != 0):
+                raise ValueError(f"attachments: expected zeros for a point mass ({motion!r})")
+        names = tuple(f"c{i + 1}" for i in range(m)) if cable_names is None else tuple(cable_names)
+        if len(names) != m or len(set(names)) != m:
+            raise ValueError(f"cable_names: expected {m} distinct names, got {names}")
+        limits = None
+        if tension_limits is not None:
+            limits = np.asarray(tension_limits, dtype=float)
+            if limits.shape != (m, 2) or np.any(np.isnan(limits)):
+                raise ValueError(f"tension_limits: expected shape ({m}, 2), got {limits.shape}")
+        digest = hashlib.sha256(motion.encode())
+        for arr in (A, B):
+            digest.update(np.ascontiguousarray(arr, dtype="<f8").tobytes())
+        # a default sweep over the anchors' bounding box: ~50 steps per axis planar, ~20 spatial
+        lo, hi = A[:, :d].min(axis=0), A[:, :d].max(axis=0)
+        step = float(np.max(hi - lo)) / (50 if d == 2 else 20) or 0.1
+        sweep = DefaultSweep(
+            axes=("x", "y", "z")[:d],
+            bounds=tuple((float(a), float(b)) for a, b in zip(lo, hi, strict=True)),
+            resolution=step,
+        )
+        robot = cls(
+            motion=motion,
+            anchors=A,
+            attachments=B,
+            cable_names=names,
+            tension_limits=limits,
+            name=name or "robot",
+            default_sweep=sweep,
+            source_hash=digest.hexdigest(),
+        )
+        for w in robot.warnings:
+            warnings.warn(f"{robot.name}: {w}", stacklevel=2)
+        return robot
+
+    def _build_model(self) -> tuple[pin.Model, tuple[int, ...]]:
+        model = pin.Model()
+        model.name = self.name
+        root = pin.SE3.Identity()
+        if self.motion == "spatial":
+            joint = model.addJoint(0, pin.JointModelFreeFlyer(), root, "platform")
+        elif self.motion == "planar":
+            joint = model.addJoint(0, pin.JointModelPlanar(), root, "platform")
+        elif self.motion == "spatial-point":
+            joint = model.addJoint(0, pin.JointModelTranslation(), root, "platform")
+        else:  # planar point: x then y prismatic joints
+            jx = model.addJoint(0, pin.JointModelPX(), root, "platform_x")
+            joint = model.addJoint(jx, pin.JointModelPY(), root, "platform")
+        if self.platform is not None and self.platform.mass is not None:
+            com = np.zeros(3) if self.platform.com is None else np.array(self.platform.com)
+            inertia = np.zeros((3, 3)) if self.platform.inertia is None else self.platform.inertia
+            model.appendBodyToJoint(
+                joint, pin.Inertia(self.platform.mass, com, np.array(inertia)), root
+            )
+        body = model.addJointFrame(joint, -1)
+        ids = []
+        for name, b in zip(self.cable_names, self.attachments, strict=True):
+            frame = pin.Frame(name, joint, body, pin.SE3(np.eye(3), b), pin.FrameType.OP_FRAME)
+            ids.append(model.addFrame(frame))
+        return model, tuple(ids)
+
+    # -- poses -------------------------------------------------------------------------------------
+    def pose(self, position: Any, orientation: Any = None) -> pin.SE3:
+        """``world_T_platform`` from a position ((2,) or (3,)) and a rotation matrix / θ (rad)."""
+        from .orientation import from_matrix, from_theta
+
+        p = np.zeros(3)
+        v = np.asarray(position, dtype=float).reshape(-1)
+        if v.shape[0] not in (self._d, 3) or not np.all(np.isfinite(v)):
+            raise ValueError(f"position: expected {self._d} finite numbers, got {v.tolist()}")
+        p[: v.shape[0]] = v
+        if orientation is None:
+            R = np.eye(3)
+        elif self.motion in ("planar", "planar-point"):
+            R = from_theta(float(orientation))
+        else:
+            R = from_matrix(orientation)
+        return pin.SE3(R, p)
+
+    def configuration(self, pose: pin.SE3) -> np.ndarray:
+        """The pinocchio configuration q of ``pose`` (planar robots: the in-plane part of it)."""
+        p = np.asarray(pose.translation)
+        if self.motion == "spatial":
+            return pin.SE3ToXYZQUAT(pose)
+        if self.motion == "spatial-point":
+            return p.copy()
+        if self.motion == "planar-point":
+            return p[:2].copy()
+        R = np.asarray(pose.rotation)
+        theta = math.atan2(R[1, 0], R[0, 0])
+        return np.array([p[0], p[1], math.cos(theta), math.sin(theta)])
+
+    def attachment_points(self, pose: pin.SE3) -> np.ndarray:
+        """Attachment points ``p + R b_i`` in W, shape (m, 3), by pinocchio forward kinematics."""
+        data = self.model.createData()
+        pin.forwardKinematics(self.model, data, self.configuration(pose))
+        pin.updateFramePlacements(self.model, data)
+        return np.array([data.oMf[f].translation for f in self.frame_ids]).reshape(-1, 3)
+
+    def structure_matrix(self, pose: pin.SE3) -> np.ndarray:
+        """The structure matrix at ``pose``, shape (n, m): the pinocchio reference path.
+
+        Column i is the unit cable wrench ``[u_i ; (R b_i) × u_i]`` reduced to the robot's wrench
+        space: (fx, fy) planar point, (fx, fy, mz) planar, f spatial point, (f, m) spatial.
+        A zero-length cable gives a zero column (see :mod:`cablespan.structure`).
+        """
+        from .structure import structure_matrix_pinocchio
+
+        return structure_matrix_pinocchio(self, pose)
+
+    def __repr__(self) -> str:
+        where = f", path={str(self.path)!r}" if self.path else ""
+        return f"CableRobot(name={self.name!r}, motion={self.motion!r}, m={self.m}{where})"
+
+
+def _as_points(values: Any, d: int, what: str) -> np.ndarray:
+    try:
+        X = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{what}: expected a numeric array (m, {d}), got {exc}") from None
+    if X.ndim != 2 or X.shape[1] not in (2, 3) or X.shape[0] < 1 or (d == 3 and X.shape[1] != 3):
+        raise ValueError(f"{what}: expected an array of shape (m, {d}) or (m, 3), got {X.shape}")
+    if not np.all(np.isfinite(X)):
+        raise ValueError(f"{what}: expected finite numbers, got NaN or infinity")
+    if d == 2 and X.shape[1] == 3 and np.any(X[:, 2] != 0):
+        raise ValueError(f"{what}: a planar robot lies in z = 0, got nonzero z")
+    out = np.zeros((X.shape[0], 3))
+    out[:, : X.shape[1]] = X
+    return out
+
+
+def load_robot(path: str | Path) -> CableRobot:
+    """Load and validate a robot config (TOML); see the module docstring for the schema.
+
+    Raises
+    ------
+    ConfigError
+        One line: ``file: location: what was expected, what came``.
+    """
+    path = Path(path)
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise ConfigError(path, None, f"cannot read file: {exc.strerror or exc}") from None
+    if not data.strip():
+        raise ConfigError(path, None, "empty file: expected a robot config (TOML)")
+    try:
+        raw = tomllib.loads(data.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ConfigError(path, None, f"expected UTF-8 text, got {exc.reason}") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(path, None, f"TOML syntax error: {exc}") from None
+    try:
+        cfg = _Config.model_validate(raw)
+    except ValidationError as exc:
+        loc, message = _pydantic_message(exc.errors()[0])
+        raise ConfigError(path, _location(loc, raw) or None, message) from None
+    ck = _Checker(path, raw)
+    anchors, attachments, limits = _check_cables(cfg, ck)
+    robot = CableRobot(
+        motion=cfg.motion,
+        anchors=anchors,
+        attachments=attachments,
+        cable_names=tuple(c.name for c in cfg.cables),
+        tension_limits=limits,
+        name=cfg.name,
+        description=cfg.description,
+        platform=_check_platform(cfg, ck),
+        default_sweep=_check_sweep(cfg, ck),
+        source=cfg.source.model_dump(exclude_none=True) if cfg.source else {},
+        path=path,
+        source_hash=hashlib.sha256(data).hexdigest(),
+    )
+    for w in robot.warnings:
+        warnings.warn(f"{path}: {w}", stacklevel=2)
+    return robot

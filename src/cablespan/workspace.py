@@ -1,0 +1,86 @@
+"""Wrench closure of a cable robot at many poses.
+
+A pose is *wrench-closure* when the cables, pulling with nonnegative tensions, can balance any
+wrench: the columns of the structure matrix positively span R^n. By Proposition 2 of the seed this
+holds iff every vertex of a regular n-simplex around the origin lies in the cone of the columns,
+i.e. has cone distance 0 (:mod:`cablespan.closure`). Poses on the boundary of the workspace and
+invalid poses (a zero-length cable) are not closed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from . import batch
+from .structure import structure_matrices
+
+if TYPE_CHECKING:
+    from .robot import CableRobot
+
+__all__ = ["WrenchClosure", "closure_batch", "wrench_closure"]
+
+#: The batch closure function, ``(W (N, n, m), valid (N,), targets=None, distances=False) ->
+#: BatchClosure``. The single indirection through which this module calls it: point it at the
+#: compiled kernel (:mod:`cablespan.kernel`) once that honours the same contract.
+closure_batch = batch.closure_batch_reference
+
+
+@dataclass(frozen=True)
+class WrenchClosure:
+    """Per-pose outcome of :func:`wrench_closure`.
+
+    Attributes
+    ----------
+    closure : ndarray of bool, shape (N,)
+        True where the pose is wrench-closure (the interior of the workspace).
+    valid : ndarray of bool, shape (N,)
+        False where a cable has zero length (such poses are not closed).
+    iterations : ndarray of int, shape (N,)
+        Outer iterations of the cone-distance algorithm, summed over the targets computed.
+    distances : ndarray, shape (N, n + 1), or None
+        Cone distance of each regular-simplex target (0 = inside); only with ``distances=True``.
+    """
+
+    closure: np.ndarray
+    valid: np.ndarray
+    iterations: np.ndarray
+    distances: np.ndarray | None = None
+
+
+def wrench_closure(
+    robot: CableRobot, positions: Any, orientations: Any = None, distances: bool = False
+) -> WrenchClosure:
+    """Wrench closure of ``robot`` at each pose.
+
+    Parameters
+    ----------
+    robot : CableRobot
+    positions : array_like, shape (N, 2) or (N, 3)
+        Platform origins in W ((N, 2) planar, (N, 3) spatial; a single position is accepted).
+    orientations : optional
+        Spatial robots: ``world_R_platform`` as (3, 3) for all poses or (N, 3, 3) per pose.
+        Planar robots: θ (radians) as a number or shape (N,). None: identity / θ = 0.
+    distances : bool
+        Return all n + 1 target distances; otherwise the test may stop at the first target found
+        outside the cone.
+
+    Returns
+    -------
+    WrenchClosure
+
+    Raises
+    ------
+    ValueError
+        Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
+    """
+    W, valid = structure_matrices(robot, positions, orientations)
+    res = closure_batch(W, valid, distances=distances)
+    return WrenchClosure(
+        closure=np.asarray(res.closure, dtype=bool) & valid,
+        valid=valid,
+        iterations=np.asarray(res.iterations),
+        distances=None if res.distances is None else np.asarray(res.distances),
+    )
