@@ -1,0 +1,93 @@
+"""``cablespan grasp FILE``: the force-closure test of a grasp file (seed §IV, Proposition 2)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from ..closure import regular_simplex, seed_simplex
+from ..grasp import SOFT_FINGER_MODELS, force_closure, load_grasp
+
+HELP = "Force-closure test of a grasp (TOML file of contacts), by the seed cone distance."
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="grasp file, e.g. robots/gold_ingot_b.toml")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument(
+        "--soft-model",
+        choices=sorted(SOFT_FINGER_MODELS),
+        default=None,
+        help="friction model of every soft finger (overrides the file's soft_finger_model)",
+    )
+    parser.add_argument(
+        "--targets",
+        choices=("regular", "seed"),
+        default="regular",
+        help="simplex targets: cablespan's regular simplex (default) or the seed's of Section V",
+    )
+    parser.add_argument(
+        "--repeat",
+        type=_positive_int,
+        default=5,
+        metavar="N",
+        help="time the test N times and report the median (default 5)",
+    )
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer N ≥ 1, got {text!r}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    grasp = load_grasp(args.file, soft_finger_model=args.soft_model)
+    targets = seed_simplex() if args.targets == "seed" else regular_simplex(6)
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        result = force_closure(grasp, targets)
+        times.append(time.perf_counter() - t0)
+    ms = 1e3 * float(np.median(times))
+    kinds = [c.kind for c in grasp.contacts]
+    if args.json:
+        out = {
+            "file": str(args.file),
+            "name": grasp.name,
+            "contacts": [
+                {"name": nm, "kind": c.kind, "mu": c.mu, "mu_spin": c.mu_spin}
+                for nm, c in zip(grasp.contact_names, grasp.contacts, strict=True)
+            ],
+            "soft_finger_model": grasp.soft_finger_model,
+            "targets": args.targets,
+            "closed": bool(result.closed),
+            "distances": [float(d) for d in result.distances],
+            "iterations": [int(k) for k in result.iterations],
+            "converged": bool(result.converged),
+            "margin": float(result.margin),
+            "time_ms_median": ms,
+            "repeat": args.repeat,
+        }
+        print(json.dumps(out))
+        return 0
+    verdict = "force-closure" if result.closed else "NOT force-closure"
+    print(f"{grasp.name}: {verdict}")
+    named = [f"{n} {k}" for n, k in zip(grasp.contact_names, kinds, strict=True)]
+    print(f"  contacts: {', '.join(named)}")
+    print(
+        f"  targets: {args.targets} 6-simplex (margin ρ = {result.margin:.4g}; closed iff d < ρ/2)"
+    )
+    for v, (d, k) in enumerate(zip(result.distances, result.iterations, strict=True), start=1):
+        print(f"  d(w{v}, co W) = {d:.6g}   ({k} iterations)")
+    if not result.converged:
+        print("  warning: some target stopped at the iteration cap; the verdict is not a proof")
+    print(f"  time per force-closure test: {ms:.2f} ms (median of {args.repeat})")
+    return 0

@@ -1,0 +1,685 @@
+"""Seed §IV: the general force-closure test of multifingered grasps and fixtures.
+
+Reference: the seed paper, "A New Distance Algorithm and Its Application to General Force-Closure
+Test" (shared/reference/000_1e4aa46ed88830c2.txt), Section IV and the Appendix. Equation numbers
+below are the paper's.
+
+A contact i sits at ``q_i`` (object frame) with unit *inward* normal ``n_i`` and two unit tangents
+``o_i``, ``t_i`` with ``n_i = o_i × t_i``. Its contact force ``f_i``, expressed in ``{n_i, o_i,
+t_i}`` (normal component first; for a soft finger the spin moment about ``n_i`` last), must lie in
+the friction cone ``F_i`` of (18)–(21). ``F_i = co U_i`` (22) for the *primitive contact force set*
+``U_i`` with unit normal force, (23)–(26):
+
+========  ==============================================================================
+FPC       ``U = {1}``                                                    (23)
+PCwF      ``U = {(1, f2, f3) : √(f2² + f3²) = μ}``                       (24)
+SFCl      ``U = {(1, f2, f3, f4) : √(f2² + f3²)/μ + |f4|/μ_s = 1}``     (25)
+SFCe      ``U = {(1, f2, f3, f4) : (f2² + f3²)/μ² + f4²/μ_s'² = 1}``    (26)
+========  ==============================================================================
+
+The grasp matrix ``G_i`` (6×1, 6×3, 6×4; force first, then moment about the object origin) maps
+``U_i`` to the primitive contact wrench set ``W_i = G_i(U_i)`` (27), and the grasp is force-closure
+iff the n+1 = 7 vertices of an origin-centred simplex lie in ``co W`` with ``W = ∪ W_i`` (28)–(29),
+i.e. iff all seven cone distances vanish (Proposition 2). The support function of ``W`` follows
+from Theorem 1: (30) for the union, (31)–(32) for the linear images, and (33)–(36) for the primitive
+sets, implemented exactly below (the friction cones are never linearised).
+
+Grasps are also read from TOML files (:func:`load_grasp`); see ``robots/gold_ingot_a.toml`` for the
+format.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import tolerances as tol
+from .closure import ClosureResult, closure_test, regular_simplex
+from .cone import FiniteSet, LinearImage, SupportSet, Union
+from .errors import ConfigError
+
+__all__ = [
+    "CONTACT_KINDS",
+    "NORMAL_TOLERANCE",
+    "Contact",
+    "Grasp",
+    "PointContactWithFriction",
+    "SoftFingerElliptic",
+    "SoftFingerLinear",
+    "force_closure",
+    "grasp_matrix",
+    "load_grasp",
+    "parse_grasp",
+    "wrench_set",
+]
+
+#: The contact kinds of the seed, §IV-A, with the number of components of the contact force.
+CONTACT_KINDS: dict[str, int] = {"FPC": 1, "PCwF": 3, "SFCl": 4, "SFCe": 4}
+
+#: A normal is accepted when ``| |n| − 1 | ≤ NORMAL_TOLERANCE`` and is then renormalised to unit
+#: length; anything further from unit length is rejected (it is more likely a typo than rounding).
+NORMAL_TOLERANCE: float = 1e-6
+
+#: Which contact kinds take which coefficients.
+_USES_MU = {"PCwF", "SFCl", "SFCe"}
+_USES_MU_SPIN = {"SFCl", "SFCe"}
+
+
+# --------------------------------------------------------------------------------------------------
+# Primitive contact force sets U_i (23)–(26) and their support mappings (33)–(36)
+# --------------------------------------------------------------------------------------------------
+class PointContactWithFriction(SupportSet):
+    """PCwF: ``U = {(1, f2, f3) : √(f2² + f3²) = μ}`` (24), the rim of the friction cone (19).
+
+    Support (34): ``h_U(u) = u1 + h_T`` with ``h_T = μ √(u2² + u3²)`` and
+    ``s_U(u) = (1, μ² u2 / h_T, μ² u3 / h_T)``. When ``h_T = 0`` every point of U is a support
+    point; ``(1, μ, 0)`` is returned. Every point has length ``√(1 + μ²)``, the :attr:`radius`.
+    Labels are the support points (contact-frame forces) as tuples.
+    """
+
+    dim = 3
+
+    def __init__(self, mu: float):
+        self.mu = _check_coefficient(mu, "mu", "PCwF")
+        self.radius = math.sqrt(1.0 + self.mu**2)
+
+    def support(self, r: np.ndarray) -> tuple[float, np.ndarray, Any]:
+        u1, u2, u3 = float(r[0]), float(r[1]), float(r[2])
+        tn = math.hypot(u2, u3)
+        h_t = self.mu * tn
+        if tn > 0.0:  # μ² u / h_T = μ u / |u|, the form that cannot overflow
+            s = (1.0, self.mu * u2 / tn, self.mu * u3 / tn)
+        else:
+            s = (1.0, self.mu, 0.0)
+        return u1 + h_t, np.array(s), s
+
+
+class SoftFingerLinear(SupportSet):
+    """SFCl: ``U = {(1, f2, f3, f4) : √(f2² + f3²)/μ + |f4|/μ_s = 1}`` (25), linear model (20).
+
+    ``T = U − e1`` is a bicone: the circle of radius μ in the tangent plane and the two vertices
+    ``(0, 0, ±μ_s)``. Support (35): ``h_T = max{μ √(u2² + u3²), μ_s |u4|}`` attained on the circle
+    (``s = (1, μ² u2/h_T, μ² u3/h_T, 0)``) when ``μ √(u2² + u3²) ≥ μ_s |u4|``, otherwise at a vertex
+    (``s = (1, 0, 0, μ_s² u4/h_T) = (1, 0, 0, ±μ_s)``). When ``h_T = 0``, ``(1, μ, 0, 0)``.
+    :attr:`radius` is ``√(1 + max(μ, μ_s)²)`` (the farthest points are a vertex or the circle).
+    """
+
+    dim = 4
+
+    def __init__(self, mu: float, mu_spin: float):
+        self.mu = _check_coefficient(mu, "mu", "SFCl")
+        self.mu_spin = _check_coefficient(mu_spin, "mu_spin", "SFCl")
+        self.radius = math.sqrt(1.0 + max(self.mu, self.mu_spin) ** 2)
+
+    def support(self, r: np.ndarray) -> tuple[float, np.ndarray, Any]:
+        u1, u2, u3, u4 = float(r[0]), float(r[1]), float(r[2]), float(r[3])
+        tn = math.hypot(u2, u3)
+        h_circle = self.mu * tn
+        h_vertex = self.mu_spin * abs(u4)
+        if h_circle >= h_vertex:
+            if tn > 0.0:
+                s = (1.0, self.mu * u2 / tn, self.mu * u3 / tn, 0.0)
+            else:  # h_T = 0: any point of U
+                s = (1.0, self.mu, 0.0, 0.0)
+            h_t = h_circle
+        else:
+            s = (1.0, 0.0, 0.0, math.copysign(self.mu_spin, u4))
+            h_t = h_vertex
+        return u1 + h_t, np.array(s), s
+
+
+class SoftFingerElliptic(SupportSet):
+    """SFCe: ``U = {(1, f2, f3, f4) : (f2² + f3²)/μ² + f4²/μ_s'² = 1}`` (26), elliptic model (21).
+
+    ``T = U − e1`` is an ellipsoid with semi-axes (μ, μ, μ_s'). Support (36):
+    ``h_T = √(μ²(u2² + u3²) + μ_s'² u4²)``, ``s = (1, μ² u2/h_T, μ² u3/h_T, μ_s'² u4/h_T)``; when
+    ``h_T = 0``, ``(1, μ, 0, 0)``. :attr:`radius` is ``√(1 + max(μ, μ_s')²)``.
+    """
+
+    dim = 4
+
+    def __init__(self, mu: float, mu_spin: float):
+        self.mu = _check_coefficient(mu, "mu", "SFCe")
+        self.mu_spin = _check_coefficient(mu_spin, "mu_spin", "SFCe")
+        self.radius = math.sqrt(1.0 + max(self.mu, self.mu_spin) ** 2)
+
+    def support(self, r: np.ndarray) -> tuple[float, np.ndarray, Any]:
+        u1, u2, u3, u4 = float(r[0]), float(r[1]), float(r[2]), float(r[3])
+        mu, ms = self.mu, self.mu_spin
+        # h_T = |D τ| with D = diag(μ, μ, μ_s'); s_T = D² τ / h_T = D (Dτ/|Dτ|).
+        a2, a3, a4 = mu * u2, mu * u3, ms * u4
+        h_t = math.hypot(a2, a3, a4)
+        if h_t > 0.0:
+            s = (1.0, mu * (a2 / h_t), mu * (a3 / h_t), ms * (a4 / h_t))
+        else:
+            s = (1.0, mu, 0.0, 0.0)
+        return u1 + h_t, np.array(s), s
+
+
+# --------------------------------------------------------------------------------------------------
+# Contacts
+# --------------------------------------------------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Contact:
+    """One contact of a grasp or fixture (seed §IV-A).
+
+    Parameters
+    ----------
+    kind : {"FPC", "PCwF", "SFCl", "SFCe"}
+        Frictionless point contact, point contact with friction, soft finger with the linear (20)
+        or the elliptic (21) friction model.
+    position : array_like, shape (3,)
+        ``q_i``, the contact point in the object frame (m).
+    normal : array_like, shape (3,)
+        ``n_i``, the unit *inward* normal (the direction the finger pushes). Accepted when its
+        length is within :data:`NORMAL_TOLERANCE` of 1, then renormalised; rejected otherwise.
+    mu : float, optional
+        Coulomb friction coefficient μ > 0; required for PCwF, SFCl, SFCe. Giving one for an FPC
+        is an error (it would be silently meaningless).
+    mu_spin : float, optional
+        Spin coefficient μ_s (SFCl) or μ_s' (SFCe) > 0, a length (m): the largest spin moment about
+        the normal per unit normal force. Required for SFCl and SFCe, an error for FPC and PCwF.
+
+    Raises
+    ------
+    ValueError
+        With what was expected and what came, for any rule above.
+    """
+
+    kind: str
+    position: np.ndarray
+    normal: np.ndarray
+    mu: float | None = None
+    mu_spin: float | None = None
+
+    def __post_init__(self):
+        if not isinstance(self.kind, str) or self.kind not in CONTACT_KINDS:
+            raise ValueError(f"kind: expected one of {', '.join(CONTACT_KINDS)}, got {self.kind!r}")
+        q = _check_vector3(self.position, "position")
+        n = _check_vector3(self.normal, "normal")
+        length = float(np.linalg.norm(n))
+        if not abs(length - 1.0) <= NORMAL_TOLERANCE:
+            raise ValueError(
+                f"normal: expected a unit vector (length within {NORMAL_TOLERANCE:g} of 1), "
+                f"got length {length:.9g}"
+            )
+        n = n / length
+        q.setflags(write=False)
+        n.setflags(write=False)
+        object.__setattr__(self, "position", q)
+        object.__setattr__(self, "normal", n)
+        mu, mu_spin = self.mu, self.mu_spin
+        if self.kind in _USES_MU:
+            if mu is None:
+                raise ValueError(
+                    f"mu: expected a friction coefficient > 0 for {self.kind}, got none"
+                )
+            mu = _check_coefficient(mu, "mu", self.kind)
+        elif mu is not None:
+            raise ValueError(f"mu: expected none for a frictionless contact (FPC), got {mu!r}")
+        if self.kind in _USES_MU_SPIN:
+            if mu_spin is None:
+                raise ValueError(
+                    f"mu_spin: expected a spin coefficient > 0 (a length) for {self.kind}, got none"
+                )
+            mu_spin = _check_coefficient(mu_spin, "mu_spin", self.kind)
+        elif mu_spin is not None:
+            raise ValueError(
+                f"mu_spin: expected none for {self.kind} (only soft fingers SFCl/SFCe resist "
+                f"spin), got {mu_spin!r}"
+            )
+        object.__setattr__(self, "mu", mu)
+        object.__setattr__(self, "mu_spin", mu_spin)
+
+    @property
+    def frame(self) -> np.ndarray:
+        """The contact frame ``[n o t]``, shape (3, 3), columns orthonormal with ``n = o × t``.
+
+        ``o`` is the normalised ``n × e`` for the world axis ``e`` least aligned with ``n``, and
+        ``t = n × o`` (then ``o × t = o × (n × o) = n``). Friction cones are symmetric about ``n``,
+        so the choice of ``o`` does not change ``W_i``, only its parametrisation.
+        """
+        n = self.normal
+        e = np.zeros(3)
+        e[int(np.argmin(np.abs(n)))] = 1.0
+        o = np.cross(n, e)
+        o /= np.linalg.norm(o)
+        t = np.cross(n, o)
+        return np.column_stack([n, o, t])
+
+    @property
+    def grasp_matrix(self) -> np.ndarray:
+        """``G_i`` of seed §IV-A, shape (6, k) with k = 1, 3, 4 for FPC, PCwF, SFC."""
+        return grasp_matrix(self.kind, self.position, self.frame)
+
+    @property
+    def primitive_set(self) -> SupportSet:
+        """``U_i`` (23)–(26) in contact coordinates, as a support-mapping set."""
+        if self.kind == "FPC":
+            return FiniteSet([[1.0]])
+        if self.kind == "PCwF":
+            return PointContactWithFriction(self.mu)
+        if self.kind == "SFCl":
+            return SoftFingerLinear(self.mu, self.mu_spin)
+        return SoftFingerElliptic(self.mu, self.mu_spin)
+
+    @property
+    def wrench_set(self) -> SupportSet:
+        """``W_i = G_i(U_i)`` (27); for an FPC the single wrench ``[n; q × n]``.
+
+        Support by Theorem 1(b), (31)–(32): ``h_{W_i}(r) = h_{U_i}(G_iᵀ r)``.
+        """
+        G = self.grasp_matrix
+        if self.kind == "FPC":
+            return FiniteSet(G.T)
+        return LinearImage(G, self.primitive_set)
+
+    def with_kind(self, kind: str) -> Contact:
+        """The same contact with another kind (for switching the soft-finger model)."""
+        return Contact(kind, self.position, self.normal, self.mu, self.mu_spin)
+
+    def __repr__(self) -> str:
+        extra = "" if self.mu is None else f", mu={self.mu:g}"
+        extra += "" if self.mu_spin is None else f", mu_spin={self.mu_spin:g}"
+        return (
+            f"Contact({self.kind!r}, position={self.position.tolist()}, "
+            f"normal={self.normal.tolist()}{extra})"
+        )
+
+
+def grasp_matrix(kind: str, position: Any, frame: Any) -> np.ndarray:
+    """The grasp matrix ``G_i`` of one contact (seed §IV-A).
+
+    Parameters
+    ----------
+    kind : {"FPC", "PCwF", "SFCl", "SFCe"}
+    position : array_like, shape (3,)
+        ``q_i``.
+    frame : array_like, shape (3, 3)
+        Columns ``n_i, o_i, t_i``.
+
+    Returns
+    -------
+    ndarray, shape (6, k)
+        FPC ``[n; q×n]`` (k = 1); PCwF ``[n o t; q×n q×o q×t]`` (k = 3); SFC additionally the
+        column ``[0; n]`` for the spin moment (k = 4). Force rows first, then moment rows.
+    """
+    if kind not in CONTACT_KINDS:
+        raise ValueError(f"kind: expected one of {', '.join(CONTACT_KINDS)}, got {kind!r}")
+    q = np.asarray(position, dtype=float)
+    F = np.asarray(frame, dtype=float)
+    k = min(CONTACT_KINDS[kind], 3)
+    forces = F[:, :k]
+    G = np.vstack([forces, np.cross(q, forces.T).T])
+    if CONTACT_KINDS[kind] == 4:
+        G = np.column_stack([G, np.concatenate([np.zeros(3), F[:, 0]])])
+    return G
+
+
+def wrench_set(contacts: Iterable[Contact]) -> SupportSet:
+    """``W = ∪ W_i`` (29): the primitive wrench set of a grasp; support by Theorem 1(a), (30).
+
+    Labels reported by the cone distance are ``(contact index, label in W_i)``; the inner label is
+    the primitive contact force (a tuple) for PCwF/SFC and ``0`` for an FPC.
+    """
+    contacts = _contact_list(contacts)
+    return Union(*[c.wrench_set for c in contacts])
+
+
+def force_closure(contacts: Iterable[Contact] | Grasp, targets: Any = None) -> ClosureResult:
+    """Seed Proposition 2: is the grasp force-closure?
+
+    Parameters
+    ----------
+    contacts : sequence of Contact, or Grasp
+        At least one contact.
+    targets : array_like, shape (k ≥ 7, 6), optional
+        Points that positively span R^6; default ``regular_simplex(6)``
+        (:func:`cablespan.closure.seed_simplex` reproduces the seed's Fig. 2).
+
+    Returns
+    -------
+    ClosureResult
+        ``closed`` (all distances zero), ``distances`` ``d(w_v, co W)`` per target, ``iterations``
+        per target, ``converged`` and the per-target ``details``.
+
+    Notes
+    -----
+    The friction cones are curved, so the distance iteration converges in the limit only
+    (Theorem 3); a point of the cone's interior is reached in finitely many steps, but a point
+    outside is approached to the relative accuracy of :mod:`cablespan.tolerances`. ``converged``
+    is False if an iteration cap stopped a target.
+    """
+    if isinstance(contacts, Grasp):
+        contacts = contacts.contacts
+    W = wrench_set(contacts)
+    raw = closure_test(W, targets)
+    T = regular_simplex(6) if targets is None else np.asarray(targets, dtype=float)
+    return _certified(raw, T, W.radius)
+
+
+def _certified(raw: ClosureResult, T: np.ndarray, radius: float) -> ClosureResult:
+    """Re-derive each distance from the certificate the cone distance returned.
+
+    Every :class:`~cablespan.cone.ConeDistance` carries a point ``p = Σ c_j a_j`` with ``c_j ≥ 0``
+    and ``a_j ∈ W``, so ``p ∈ co W`` and ``|w_v − p|`` is an upper bound of ``d(w_v, co W)`` (and so
+    is ``|w_v|``, as 0 ∈ co W). The cone distance's ``"interior"`` exit reports exactly 0 from its
+    recursively updated residual; on the ill-conditioned active sets that a curved friction cone
+    produces near a verdict change, that residual can drift far from ``w_v − p`` (observed: 0
+    reported with ``|w_v − p| ≈ 0.96``, a false *closed*). Here the distance is ``|w_v − p|``, set
+    to exactly 0 when it is below the rounding floor of :mod:`cablespan.tolerances`, and the verdict
+    is taken as in :func:`cablespan.closure.closure_test`: all distances below half the simplex
+    inradius (a proof of closure, since they are upper bounds). ``radius`` bounds ``|a_j|`` (for the
+    rounding scale ``|w_v| + Σ c_j |a_j|``).
+    """
+    n = T.shape[1]
+    distances = np.array(raw.distances, dtype=float)
+    for v, res in enumerate(raw.details):
+        b = T[v]
+        p = np.asarray(res.point, dtype=float)
+        gap = float(np.linalg.norm(b - p))
+        scale = float(np.linalg.norm(b) + radius * np.sum(np.abs(res.coefficients)))
+        d = min(max(gap, float(res.distance)), float(np.linalg.norm(b)))
+        distances[v] = 0.0 if gap <= tol.rounding_floor(n, scale) else d
+    computed = distances[: len(raw.details)]
+    rho = raw.margin
+    if len(raw.details) < T.shape[0]:  # early exit: some targets were not computed
+        closed = False
+    elif rho > 0.0:
+        closed = bool(np.all(computed < 0.5 * rho))
+    else:
+        closed = bool(np.all(computed == 0.0))
+    return ClosureResult(
+        closed=closed,
+        distances=distances,
+        iterations=raw.iterations,
+        converged=raw.converged,
+        details=raw.details,
+        margin=rho,
+    )
+
+
+def _contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
+    if isinstance(contacts, Grasp):
+        contacts = contacts.contacts
+    if isinstance(contacts, Contact):
+        contacts = [contacts]
+    contacts = list(contacts)
+    if not contacts:
+        raise ValueError("contacts: expected at least one Contact, got none")
+    for i, c in enumerate(contacts):
+        if not isinstance(c, Contact):
+            raise ValueError(f"contacts[{i}]: expected a Contact, got {type(c).__name__}")
+    return contacts
+
+
+# --------------------------------------------------------------------------------------------------
+# Grasp files
+# --------------------------------------------------------------------------------------------------
+#: Soft-finger models: the file field ``soft_finger_model`` and the CLI flag ``--soft-model``.
+SOFT_FINGER_MODELS = {"linear": "SFCl", "elliptic": "SFCe"}
+
+_TOP_KEYS = {"name", "description", "mu", "mu_spin", "soft_finger_model", "contacts"}
+_CONTACT_KEYS = {"name", "kind", "position", "normal", "mu", "mu_spin"}
+_FILE_KINDS = (*CONTACT_KINDS, "SFC")
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    """A grasp read from a file: its contacts and where it came from.
+
+    Attributes
+    ----------
+    name : str
+    contacts : tuple of Contact
+    contact_names : tuple of str
+    description : str
+    soft_finger_model : {"linear", "elliptic"}
+        The model used for contacts of kind "SFC".
+    path : Path or None
+    """
+
+    name: str
+    contacts: tuple[Contact, ...]
+    contact_names: tuple[str, ...]
+    description: str = ""
+    soft_finger_model: str = "linear"
+    path: Path | None = None
+
+
+def load_grasp(path: str | Path, *, soft_finger_model: str | None = None) -> Grasp:
+    """Read and validate a grasp TOML file.
+
+    Parameters
+    ----------
+    path : str or Path
+    soft_finger_model : {"linear", "elliptic"}, optional
+        Overrides the file's ``soft_finger_model`` and the model of *every* soft finger in it
+        (including contacts written as "SFCl"/"SFCe").
+
+    Returns
+    -------
+    Grasp
+
+    Raises
+    ------
+    ConfigError
+        ``file: location: message`` naming the contact and field, e.g.
+        ``grasp.toml: contacts[2] (C3).normal: expected 3 numbers, got 2``.
+
+    Notes
+    -----
+    File format::
+
+        name = "gold_ingot_b"             # optional
+        description = "..."               # optional
+        mu = 0.5                          # optional default μ for contacts with friction
+        mu_spin = 0.03                    # optional default μ_s (m) for soft fingers
+        soft_finger_model = "linear"      # optional, "linear" (SFCl) or "elliptic" (SFCe)
+
+        [[contacts]]
+        name = "C1"                       # optional, default "C<k>"
+        kind = "SFC"                      # FPC, PCwF, SFCl, SFCe, or SFC (use soft_finger_model)
+        position = [0.0, -1.5, 0.8660254037844386]
+        normal = [0.0, 0.8660254037844386, 0.5]
+        mu = 0.5                          # optional, overrides the default
+        mu_spin = 0.03                    # optional, overrides the default
+
+    Defaults ``mu``/``mu_spin`` apply only to the kinds that use them; a per-contact ``mu`` on an
+    FPC (or ``mu_spin`` on an FPC/PCwF) is an error.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(path, None, "cannot read the file: it does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(path, None, f"cannot read the file: {exc}") from None
+    return parse_grasp(text, path=path, soft_finger_model=soft_finger_model)
+
+
+def parse_grasp(
+    text: str, *, path: str | Path | None = None, soft_finger_model: str | None = None
+) -> Grasp:
+    """Parse grasp TOML ``text`` (see :func:`load_grasp`); ``path`` only names it in errors."""
+    if not text.strip():
+        raise ConfigError(path, None, "expected a grasp ([[contacts]] tables), got an empty file")
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(path, None, f"not valid TOML: {exc}") from None
+
+    _reject_unknown(data, _TOP_KEYS, path, None)
+    name = _get_str(data, "name", path, None, default=path.stem if path else "grasp")
+    description = _get_str(data, "description", path, None, default="")
+    mu_default = _get_coefficient(data, "mu", path, None)
+    spin_default = _get_coefficient(data, "mu_spin", path, None)
+    file_model = _get_str(data, "soft_finger_model", path, None, default="linear")
+    if file_model not in SOFT_FINGER_MODELS:
+        raise ConfigError(
+            path, "soft_finger_model", f"expected 'linear' or 'elliptic', got {file_model!r}"
+        )
+    if soft_finger_model is not None and soft_finger_model not in SOFT_FINGER_MODELS:
+        raise ConfigError(
+            path,
+            "soft_finger_model",
+            f"expected 'linear' or 'elliptic' (override), got {soft_finger_model!r}",
+        )
+    model = soft_finger_model or file_model
+
+    if "contacts" not in data:
+        raise ConfigError(path, "contacts", "missing key: expected [[contacts]] tables")
+    raw = data["contacts"]
+    if not isinstance(raw, list) or not all(isinstance(c, Mapping) for c in raw):
+        raise ConfigError(
+            path, "contacts", f"expected an array of tables [[contacts]], got {_describe(raw)}"
+        )
+    if not raw:
+        raise ConfigError(path, "contacts", "expected at least one contact, got none")
+
+    contacts, names = [], []
+    for i, entry in enumerate(raw):
+        cname = entry.get("name", f"C{i + 1}")
+        where = f"contacts[{i}] ({cname})" if isinstance(cname, str) else f"contacts[{i}]"
+        _reject_unknown(entry, _CONTACT_KEYS, path, where)
+        cname = _get_str(entry, "name", path, where, default=f"C{i + 1}")
+        if "kind" not in entry:
+            raise ConfigError(
+                path, f"{where}.kind", f"missing key: expected one of {', '.join(_FILE_KINDS)}"
+            )
+        kind = entry["kind"]
+        if not isinstance(kind, str) or kind not in _FILE_KINDS:
+            raise ConfigError(
+                path, f"{where}.kind", f"expected one of {', '.join(_FILE_KINDS)}, got {kind!r}"
+            )
+        soft = kind in ("SFC", "SFCl", "SFCe")
+        if kind == "SFC" or (soft and soft_finger_model is not None):
+            kind = SOFT_FINGER_MODELS[model]
+        position = _get_vector3(entry, "position", path, where)
+        normal = _get_vector3(entry, "normal", path, where)
+        mu = _get_coefficient(entry, "mu", path, where)
+        mu_spin = _get_coefficient(entry, "mu_spin", path, where)
+        if mu is not None and kind not in _USES_MU:
+            raise ConfigError(path, f"{where}.mu", f"expected no mu for {kind}, got {mu!r}")
+        if mu_spin is not None and kind not in _USES_MU_SPIN:
+            raise ConfigError(
+                path, f"{where}.mu_spin", f"expected no mu_spin for {kind}, got {mu_spin!r}"
+            )
+        if kind in _USES_MU and mu is None:
+            mu = mu_default
+            if mu is None:
+                raise ConfigError(
+                    path, f"{where}.mu", f"missing key: {kind} needs mu (or a top-level mu)"
+                )
+        if kind in _USES_MU_SPIN and mu_spin is None:
+            mu_spin = spin_default
+            if mu_spin is None:
+                raise ConfigError(
+                    path,
+                    f"{where}.mu_spin",
+                    f"missing key: {kind} needs mu_spin (or a top-level mu_spin)",
+                )
+        try:
+            contact = Contact(kind, position, normal, mu=mu, mu_spin=mu_spin)
+        except ValueError as exc:
+            field, _, message = str(exc).partition(": ")
+            raise ConfigError(path, f"{where}.{field}", message) from None
+        contacts.append(contact)
+        names.append(cname)
+    return Grasp(
+        name=name,
+        contacts=tuple(contacts),
+        contact_names=tuple(names),
+        description=description,
+        soft_finger_model=model,
+        path=None if path is None else Path(path),
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# Checks
+# --------------------------------------------------------------------------------------------------
+def _check_vector3(value: Any, name: str) -> np.ndarray:
+    if isinstance(value, str | bytes):
+        raise ValueError(f"{name}: expected 3 finite numbers, got the string {value!r}")
+    try:
+        v = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name}: expected 3 finite numbers, got {value!r}") from None
+    if v.shape != (3,):
+        raise ValueError(f"{name}: expected 3 finite numbers (shape (3,)), got shape {v.shape}")
+    if not np.all(np.isfinite(v)):
+        raise ValueError(f"{name}: expected 3 finite numbers, got {v.tolist()}")
+    return v
+
+
+def _check_coefficient(value: Any, name: str, kind: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise ValueError(f"{name}: expected a number > 0 for {kind}, got {value!r}")
+    x = float(value)
+    if not (math.isfinite(x) and x > 0.0):
+        raise ValueError(f"{name}: expected a finite number > 0 for {kind}, got {x!r}")
+    return x
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if isinstance(value, Mapping):
+        return "a table"
+    return repr(value)
+
+
+def _reject_unknown(table: Mapping, allowed: set[str], path, where: str | None) -> None:
+    unknown = sorted(set(table) - allowed)
+    if unknown:
+        loc = unknown[0] if where is None else f"{where}.{unknown[0]}"
+        raise ConfigError(path, loc, f"unknown key: expected one of {', '.join(sorted(allowed))}")
+
+
+def _get_str(table: Mapping, key: str, path, where: str | None, *, default: str) -> str:
+    if key not in table:
+        return default
+    value = table[key]
+    if not isinstance(value, str):
+        loc = key if where is None else f"{where}.{key}"
+        raise ConfigError(path, loc, f"expected a string, got {_describe(value)}")
+    return value
+
+
+def _get_coefficient(table: Mapping, key: str, path, where: str | None) -> float | None:
+    if key not in table:
+        return None
+    value = table[key]
+    loc = key if where is None else f"{where}.{key}"
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ConfigError(path, loc, f"expected a number > 0, got {_describe(value)}")
+    x = float(value)
+    if not (math.isfinite(x) and x > 0.0):
+        raise ConfigError(path, loc, f"expected a finite number > 0, got {value!r}")
+    return x
+
+
+def _get_vector3(table: Mapping, key: str, path, where: str) -> list[float]:
+    loc = f"{where}.{key}"
+    if key not in table:
+        raise ConfigError(path, loc, "missing key: expected 3 numbers")
+    value = table[key]
+    if not isinstance(value, list):
+        raise ConfigError(path, loc, f"expected 3 numbers, got {_describe(value)}")
+    if len(value) != 3:
+        raise ConfigError(path, loc, f"expected 3 numbers, got {len(value)}")
+    for j, x in enumerate(value):
+        if isinstance(x, bool) or not isinstance(x, int | float):
+            raise ConfigError(path, f"{loc}[{j}]", f"expected a number, got {_describe(x)}")
+        if not math.isfinite(x):
+            raise ConfigError(path, f"{loc}[{j}]", f"expected a finite number, got {x!r}")
+    return [float(x) for x in value]
