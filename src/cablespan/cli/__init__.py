@@ -12,6 +12,8 @@ from ..errors import CablespanError
 #: subcommand name -> module in this package (each defines HELP, add_args(parser), run(args))
 SUBCOMMANDS = {
     "grasp": "grasp",
+    "info": "info",
+    "check": "check",
 }
 
 

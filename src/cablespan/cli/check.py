@@ -1,0 +1,109 @@
+"""``cablespan check FILE --position X Y [Z]``: wrench closure of one pose, with the evidence."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+import numpy as np
+
+from ..closure import regular_simplex, simplex_inradius
+from ..errors import CablespanError
+from ..orientation import from_rpy
+from ..structure import cable_vectors
+from ..workspace import wrench_closure
+from .info import load_quietly
+
+HELP = "Check one pose of a robot for wrench closure (verdict, n+1 distances, cables)."
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/ipanema_1.toml")
+    parser.add_argument(
+        "--position",
+        nargs="+",
+        type=float,
+        required=True,
+        metavar="X",
+        help="platform origin in the world frame, metres: X Y (planar) or X Y Z (spatial)",
+    )
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument(
+        "--rpy-deg",
+        nargs=3,
+        type=float,
+        metavar=("R", "P", "Y"),
+        help="spatial orientation, roll-pitch-yaw in degrees (R = Rz(Y) Ry(P) Rx(R))",
+    )
+    group.add_argument("--theta-deg", type=float, metavar="T", help="planar orientation, degrees")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+
+
+def run(args: argparse.Namespace) -> int:
+    robot, notes = load_quietly(args.file)
+    planar = robot.motion in ("planar", "planar-point")
+    d = 2 if planar else 3
+    if len(args.position) != d:
+        raise CablespanError(
+            f"--position: expected {d} numbers for motion {robot.motion!r}, "
+            f"got {len(args.position)}"
+        )
+    if not all(math.isfinite(x) for x in args.position):
+        raise CablespanError(f"--position: expected finite numbers, got {args.position}")
+    if args.rpy_deg is not None and robot.motion != "spatial":
+        raise CablespanError(f"--rpy-deg: only for spatial robots, not motion {robot.motion!r}")
+    if args.theta_deg is not None and robot.motion != "planar":
+        raise CablespanError(f"--theta-deg: only for planar robots, not motion {robot.motion!r}")
+    if args.rpy_deg is not None:
+        orientation = from_rpy(*np.radians(args.rpy_deg))
+    elif args.theta_deg is not None:
+        orientation = math.radians(args.theta_deg)
+    else:
+        orientation = None
+    P = np.asarray([args.position], dtype=float)
+    res = wrench_closure(robot, P, orientation, distances=True)
+    L, _ = cable_vectors(robot, P, orientation)
+    lengths = np.linalg.norm(L[0], axis=1)
+    directions = np.divide(
+        L[0], lengths[:, None], out=np.zeros_like(L[0]), where=lengths[:, None] > 0
+    )
+    margin = simplex_inradius(regular_simplex(robot.n))
+    out = {
+        "robot": robot.name,
+        "motion": robot.motion,
+        "position": args.position,
+        "rpy_deg": args.rpy_deg,
+        "theta_deg": args.theta_deg,
+        "closed": bool(res.closure[0]),
+        "valid": bool(res.valid[0]),
+        "distances": res.distances[0].tolist(),
+        "margin": margin,
+        "iterations": int(res.iterations[0]),
+        "cables": [
+            {"name": name, "length": float(length), "direction": u[:d].tolist()}
+            for name, length, u in zip(robot.cable_names, lengths, directions, strict=True)
+        ],
+        "warnings": notes,
+    }
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
+    if args.rpy_deg is not None:
+        pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
+    if args.theta_deg is not None:
+        pose += f" θ {args.theta_deg:g} deg"
+    verdict = "wrench-closure" if out["closed"] else "NOT wrench-closure"
+    if not out["valid"]:
+        verdict += " (invalid pose: a cable has zero length)"
+    print(f"{robot.name} at {pose}: {verdict}")
+    dist = ", ".join(f"{x:.3g}" for x in out["distances"])
+    print(f"  distances to the {robot.n + 1} simplex targets: [{dist}]")
+    print(f"  (closed iff all are 0; an open pose has one ≥ ρ = {margin:.3g})")
+    for c in out["cables"]:
+        u = ", ".join(f"{x:+.4f}" for x in c["direction"])
+        print(f"  {c['name']:<8} length {c['length']:.4f} m  direction ({u})")
+    for w in notes:
+        print(f"  warning: {w}")
+    return 0

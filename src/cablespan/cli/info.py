@@ -1,0 +1,120 @@
+"""``cablespan info FILE``: a summary of a robot config."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import warnings
+
+import numpy as np
+
+from ..robot import CableRobot, load_robot
+
+HELP = "Summarise a cable robot config: motion, cables, default sweep, source, warnings."
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/ipanema_1.toml")
+    parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+
+
+def load_quietly(path: str) -> tuple[CableRobot, list[str]]:
+    """Load a robot, collecting its warnings instead of printing them."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        robot = load_robot(path)
+    return robot, [str(w.message) for w in caught]
+
+
+def _vec(v: np.ndarray, d: int) -> str:
+    return "(" + ", ".join(f"{x:g}" for x in v[:d]) + ")"
+
+
+def summary(robot: CableRobot) -> dict:
+    """The facts ``info`` prints, as plain JSON-able data."""
+    d = 2 if robot.motion in ("planar", "planar-point") else 3
+    sweep = robot.default_sweep
+    out = {
+        "name": robot.name,
+        "description": robot.description,
+        "path": None if robot.path is None else str(robot.path),
+        "sha256": robot.source_hash,
+        "motion": robot.motion,
+        "n": robot.n,
+        "m": robot.m,
+        "cables": [
+            {
+                "name": name,
+                "anchor": a[:d].tolist(),
+                "attachment": b[:d].tolist() if robot.rigid else None,
+                "tension": [lo, hi if math.isfinite(hi) else None],
+            }
+            for name, a, b, (lo, hi) in zip(
+                robot.cable_names,
+                robot.anchors,
+                robot.attachments,
+                robot.tension_limits.tolist(),
+                strict=True,
+            )
+        ],
+        "source": robot.source,
+        "warnings": list(robot.warnings),
+    }
+    if sweep is not None:
+        o = sweep.orientations
+        out["default_sweep"] = {
+            "bounds": dict(zip(sweep.axes, [list(b) for b in sweep.bounds], strict=True)),
+            "resolution": sweep.resolution,
+            "orientations": {"kind": o.kind, "count": len(o)},
+            "positions": sweep.n_positions,
+            "poses": sweep.n_poses,
+        }
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    robot, _ = load_quietly(args.file)
+    s = summary(robot)
+    if args.json:
+        print(json.dumps(s))
+        return 0
+    d = 2 if robot.motion in ("planar", "planar-point") else 3
+    print(f"{s['name']}: {s['description']}")
+    print(f"  file      {s['path']} (sha256 {s['sha256'][:12]}…)")
+    print(f"  motion    {s['motion']} (n = {s['n']}), {s['m']} cables")
+    header = f"  {'cable':<8} {'anchor (W)':<28}"
+    if robot.rigid:
+        header += f" {'attachment (P)':<28}"
+    print(header + " tension [N]")
+    for c, a, b in zip(s["cables"], robot.anchors, robot.attachments, strict=True):
+        lo, hi = c["tension"]
+        line = f"  {c['name']:<8} {_vec(a, d):<28}"
+        if robot.rigid:
+            line += f" {_vec(b, d):<28}"
+        print(line + f" [{lo:g}, {'inf' if hi is None else f'{hi:g}'}]")
+    sweep = robot.default_sweep
+    if sweep is None:
+        print("  sweep     none (no [sweep] table)")
+    else:
+        bounds = ", ".join(
+            f"{a} [{lo:g}, {hi:g}]" for a, (lo, hi) in zip(sweep.axes, sweep.bounds, strict=True)
+        )
+        o = sweep.orientations
+        print(f"  sweep     {bounds}, step {sweep.resolution:g} m")
+        print(
+            f"            orientations: {o.kind} ({len(o)}); "
+            f"{sweep.n_positions} positions, {sweep.n_poses} poses"
+        )
+    src = robot.source
+    if src:
+        where = " ".join(
+            str(src[k]) for k in ("repository", "commit", "file", "cable_set") if k in src
+        )
+        if where:
+            print(f"  source    {where}")
+        if "notes" in src:
+            print(f"  notes     {src['notes']}")
+    for w in s["warnings"]:
+        print(f"  warning   {w}")
+    return 0
