@@ -1,0 +1,955 @@
+"""Compiled batch closure: the seed's cone distance (§III) and closure test (§IV) in numba.
+
+Two entry points, both parallel over poses (``prange`` over chunks of consecutive poses, one chunk
+per task, all per-thread scratch of fixed size, no Python per pose):
+
+* :func:`closure_batch` — the contract of :func:`cablespan.batch.closure_batch_reference`: same
+  arguments, same labels, distances to rounding;
+* :func:`closure_poses` — the same test on structure matrices built inside the kernel from the
+  geometry (anchors, attachments, positions, orientations), so that no (N, n, m) array exists.
+
+The per-target iteration is the reference :func:`cablespan.cone.cone_distance` transcribed
+operation by operation: unit generators; add a generator by (8)–(12) with ``λ = |a − A w|²``; drop
+one by (17) in the form ``C11 − C12 C21 / C22``; the Lawson–Hanson subproblem on ``A_{k+1}``; one
+refinement step; stop when ``h ≤ τ|r| + noise`` (noise = max(rounding floor, max |a_i·r| over the
+active generators)), "interior" when ``|r| ≤ noise`` or n generators are active. The closure
+decision is the reference's (:func:`cablespan.closure.closure_test`): a target passes iff its
+distance is exactly 0 or below ``ρ/2``, ρ the inradius of the targets' simplex.
+
+Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`closure_batch`):
+
+``early_exit``
+    stop at the first target that fails (only when distances are not asked);
+``margin_cut``
+    stop a target's iteration as soon as ``|r_k| < ρ/2``: the distance only decreases from there
+    (Theorem 2), so the reference's verdict on that target is already known;
+``warm_targets`` / ``warm_poses``
+    start a target's iteration from an active set carried over: from the previous target of the
+    same pose, or from the same target of the previous pose of the chunk (poses in a chunk are
+    processed in order by one thread, so neighbouring grid poses warm each other);
+``one_query``
+    the one-query closure test (:func:`_one_query`), falling back to the simplex test whenever its
+    proven margin is smaller than the simplex's.
+
+Tolerances are those of :mod:`cablespan.tolerances`, passed to the compiled code as arguments (not
+frozen into the on-disk cache). The only tolerance added here is none: the zero-length test on a
+cable uses :func:`cablespan.tolerances.rounding_floor` on the length's own terms.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from . import tolerances as tol
+from .batch import BatchClosure
+from .closure import regular_simplex, simplex_inradius
+
+__all__ = ["MOTIONS", "PoseClosure", "closure_batch", "closure_poses"]
+
+#: Motion codes of :func:`closure_poses`: name -> (code, wrench dimension n).
+MOTIONS: dict[str, tuple[int, int]] = {
+    "planar_point": (0, 2),
+    "planar_rigid": (1, 3),
+    "spatial_point": (2, 3),
+    "spatial_rigid": (3, 6),
+}
+
+# Indices into the flags array.
+_EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT = range(5)
+# Indices into the parameters array.
+_P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO = range(5)
+
+
+def _params(rho: float) -> np.ndarray:
+    return np.array(
+        [tol.ANGLE, tol.GRAM_PIVOT, tol.ROUNDING, tol.UNIT_ROUNDOFF, rho], dtype=np.float64
+    )
+
+
+# --------------------------------------------------------------------------------------------------
+# The active cone: (8)–(12), (17), projection, refinement, noise
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False)
+def _norm(y, n):
+    s = 0.0
+    for d in range(n):
+        s += y[d] * y[d]
+    return math.sqrt(s)
+
+
+@njit(cache=True, fastmath=False)
+def _dot(U, j, y, n):
+    s = 0.0
+    for d in range(n):
+        s += U[j, d] * y[d]
+    return s
+
+
+@njit(cache=True, fastmath=False)
+def _add(U, j, keyval, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
+    """Append unit generator ``U[j]`` to the ``kk`` active ones by (8)–(12); False if λ ≤ pivot."""
+    for i in range(kk):
+        ai = act[i]
+        s = 0.0
+        for d in range(n):
+            s += U[ai, d] * U[j, d]
+        v[i] = s
+    for i in range(kk):
+        s = 0.0
+        for ll in range(kk):
+            s += M[i, ll] * v[ll]
+        w[i] = s
+    lam = 0.0
+    for d in range(n):
+        s = 0.0
+        for i in range(kk):
+            s += U[act[i], d] * w[i]
+        ap[d] = U[j, d] - s
+        lam += ap[d] * ap[d]
+    if not lam > gram:  # also catches NaN
+        return False
+    ar = _dot(U, j, r, n)
+    for i in range(kk):
+        for ll in range(kk):
+            M[i, ll] = M[i, ll] + w[i] * w[ll] / lam
+    for i in range(kk):
+        M[i, kk] = -w[i] / lam
+        M[kk, i] = -w[i] / lam
+    M[kk, kk] = 1.0 / lam
+    q = ar / lam
+    for i in range(kk):
+        c[i] = c[i] - w[i] * q
+    c[kk] = q
+    for d in range(n):
+        r[d] = r[d] - q * ap[d]
+    act[kk] = j
+    key[kk] = keyval
+    Atb[kk] = _dot(U, j, b, n)
+    return True
+
+
+@njit(cache=True, fastmath=False)
+def _drop(U, i, kk, n, act, key, M, Atb, c, x):
+    """Remove active column ``i`` by (17) (``C11 − C12 C21/C22``); returns the new size."""
+    C22 = M[i, i]
+    ok = C22 > 0.0 and C22 < np.inf
+    if ok:
+        for p in range(kk):
+            if p == i:
+                continue
+            for q in range(kk):
+                if q == i:
+                    continue
+                M[p, q] = M[p, q] - M[p, i] * M[q, i] / C22
+    for p in range(kk - 1):
+        sp = p if p < i else p + 1
+        for q in range(kk - 1):
+            sq = q if q < i else q + 1
+            M[p, q] = M[sp, sq]
+        act[p] = act[sp]
+        key[p] = key[sp]
+        Atb[p] = Atb[sp]
+        c[p] = c[sp]
+        x[p] = x[sp]
+    kk -= 1
+    if not ok and kk > 0:  # rounding destroyed positive definiteness: rebuild (as the reference)
+        G = np.empty((kk, kk))
+        for p in range(kk):
+            for q in range(kk):
+                s = 0.0
+                for d in range(n):
+                    s += U[act[p], d] * U[act[q], d]
+                G[p, q] = s
+        P = np.linalg.pinv(G)
+        for p in range(kk):
+            for q in range(kk):
+                M[p, q] = P[p, q]
+    return kk
+
+
+@njit(cache=True, fastmath=False)
+def _residual(U, kk, n, b, r, act, c):
+    """``r = b − A_k c`` (the reference's ``b − cols @ c``)."""
+    for d in range(n):
+        s = 0.0
+        for i in range(kk):
+            s += U[act[i], d] * c[i]
+        r[d] = b[d] - s
+
+
+@njit(cache=True, fastmath=False)
+def _project(U, kk, n, b, r, act, M, Atb, c):
+    """(5)–(7): ``c = M A_kᵀ b``, ``r = b − A_k c``."""
+    for i in range(kk):
+        s = 0.0
+        for ll in range(kk):
+            s += M[i, ll] * Atb[ll]
+        c[i] = s
+    _residual(U, kk, n, b, r, act, c)
+
+
+@njit(cache=True, fastmath=False)
+def _refine(U, kk, n, b, r, act, M, c, v):
+    """One step of iterative refinement: ``c += M A_kᵀ (b − A_k c)``."""
+    if kk == 0:
+        return
+    _residual(U, kk, n, b, r, act, c)
+    for i in range(kk):
+        v[i] = _dot(U, act[i], r, n)
+    for i in range(kk):
+        s = 0.0
+        for ll in range(kk):
+            s += M[i, ll] * v[ll]
+        c[i] = c[i] + s
+    _residual(U, kk, n, b, r, act, c)
+
+
+@njit(cache=True, fastmath=False)
+def _noise(U, kk, n, bnorm, r, act, c, prm):
+    """The rounding level of ``r·a``: max(floor, max |a_i·r| over the active generators)."""
+    s = 0.0
+    for i in range(kk):
+        s += abs(c[i])
+    scale = bnorm + s
+    out = prm[_P_ROUNDING] * n * prm[_P_UNIT] * scale
+    for i in range(kk):
+        t = abs(_dot(U, act[i], r, n))
+        if t > out:
+            out = t
+    return out
+
+
+@njit(cache=True, fastmath=False)
+def _support(U, nzi, mz, r, n):
+    """``h_A(r)`` over the nonzero unit generators and the first index attaining it."""
+    best = -np.inf
+    bj = -1
+    for jj in range(mz):
+        j = nzi[jj]
+        val = _dot(U, j, r, n)
+        if val > best:
+            best = val
+            bj = j
+    return best, bj
+
+
+@njit(cache=True, fastmath=False)
+def _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm):
+    """Lawson–Hanson on the pool ``A_{k+1}`` (see ``_ActiveCone.solve_subproblem``); new size."""
+    guard = 4 * (n + 1) * (n + 1)
+    for _ in range(guard):
+        imin = -1
+        amin = np.inf
+        for i in range(kk):
+            if c[i] < 0.0:
+                a = x[i] / (x[i] - c[i])
+                if a < amin:
+                    amin = a
+                    imin = i
+        if imin >= 0:
+            alpha = min(max(amin, 0.0), 1.0)
+            for i in range(kk):
+                x[i] = max(x[i] + alpha * (c[i] - x[i]), 0.0)
+            kk = _drop(U, imin, kk, n, act, key, M, Atb, c, x)
+            _project(U, kk, n, b, r, act, M, Atb, c)
+            continue
+        for i in range(kk):
+            x[i] = c[i]
+        best = -1
+        best_val = _noise(U, kk, n, bnorm, r, act, c, prm) + prm[_P_ANGLE] * _norm(r, n)
+        for kp in range(npool):
+            taken = False
+            for i in range(kk):
+                if key[i] == kp:
+                    taken = True
+                    break
+            if taken:
+                continue
+            val = _dot(U, pool[kp], r, n)
+            if val > best_val:
+                best = kp
+                best_val = val
+        if best < 0:
+            return kk
+        if not _add(U, pool[best], best, kk, n, b, r, act, key, M, Atb, c, v, w, ap, prm[_P_GRAM]):
+            return kk
+        kk += 1
+        x[kk - 1] = 0.0
+    return kk
+
+
+@njit(cache=True, fastmath=False)
+def _distance_of(U, kk, n, b, act, c, ap):
+    """``|b − Σ max(c_i, 0) a_i|``: the reference's reported distance."""
+    for d in range(n):
+        s = 0.0
+        for i in range(kk):
+            ci = c[i] if c[i] > 0.0 else 0.0
+            s += U[act[i], d] * ci
+        ap[d] = b[d] - s
+    return _norm(ap, n)
+
+
+# Query outcomes.
+_INSIDE, _OUTSIDE, _CUT = 0, 1, 2
+
+
+@njit(cache=True, fastmath=False)
+def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
+    """Distance from ``b`` to the cone of the rows of ``U`` (seed §III), optionally warm-started.
+
+    ``st`` is the per-thread scratch tuple. ``seed[:nseed]`` are generator indices to start from
+    (empty: the reference's cold start). ``cut > 0`` stops as soon as ``|r_k| < cut``.
+
+    Returns ``(outcome, distance, iterations, size, noise)``; the active indices are ``act[:size]``.
+    """
+    act, key, M, Atb, c, x, r, v, w, ap, pool = st
+    bnorm = _norm(b, n)
+    if bnorm == 0.0:
+        return _INSIDE, 0.0, 0, 0, 0.0
+    for d in range(n):
+        r[d] = b[d]
+    kk = 0
+    if mz == 0:
+        return _OUTSIDE, bnorm, 0, 0, 0.0
+    gram = prm[_P_GRAM]
+    angle = prm[_P_ANGLE]
+    have_h = False
+    h = 0.0
+    j = -1
+    if nseed == 0:
+        h, j = _support(U, nzi, mz, b, n)
+        have_h = True
+        if h <= 0.0:  # "polar": p = 0
+            return _OUTSIDE, bnorm, 0, 0, 0.0
+    else:
+        npool = 0
+        for s in range(nseed):
+            if _add(U, seed[s], npool, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
+                pool[npool] = seed[s]
+                npool += 1
+                kk += 1
+        for i in range(kk):
+            x[i] = 0.0  # the origin: a feasible start for Lawson–Hanson on the seed set
+        kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm)
+        _refine(U, kk, n, b, r, act, M, c, v)
+    cap = m + 10 * n
+    iterations = 0
+    while True:
+        rnorm = _norm(r, n)
+        nz = _noise(U, kk, n, bnorm, r, act, c, prm)
+        if rnorm <= nz or kk == n:
+            return _INSIDE, 0.0, iterations, kk, nz
+        if cut > 0.0 and rnorm < cut:
+            return _CUT, rnorm, iterations, kk, nz
+        if not have_h:
+            h, j = _support(U, nzi, mz, r, n)
+            have_h = True
+        eps = angle * rnorm + nz
+        if h <= eps or iterations >= cap:
+            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz
+        for i in range(kk):
+            pool[i] = act[i]
+            key[i] = i
+            x[i] = c[i]
+        pool[kk] = j
+        x[kk] = 0.0
+        if not _add(U, j, kk, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
+            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz  # stalled
+        kk += 1
+        kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, kk, prm)
+        _refine(U, kk, n, b, r, act, M, c, v)
+        iterations += 1
+        new_norm = _norm(r, n)
+        h, j = _support(U, nzi, mz, r, n)
+        if new_norm >= rnorm and new_norm > _noise(U, kk, n, bnorm, r, act, c, prm):
+            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz  # stalled
+
+
+# --------------------------------------------------------------------------------------------------
+# The one-query closure test
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False)
+def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
+    """The one-query closure test. Returns (verdict, iterations, size): 1 closed, 0 open, −1 unsure.
+
+    **Claim.** Let ``â_1 … â_n`` be linearly independent unit generators among the columns of W.
+    Then W positively spans R^n iff ``rank W = n`` and ``q = −Σ â_i ∈ co W``.
+
+    *Proof.* (⇐) co W then contains ``â_1 … â_n`` and ``−Σ â_i``; these positively span R^n: any
+    ``x = Σ x_i â_i`` (the â_i are a basis) equals ``Σ (x_i + t) â_i + t (−Σ â_i)``, and with
+    ``t ≥ max(0, −min x_i)`` every coefficient is ≥ 0; so co W = R^n. (⇒) closure means
+    co W = R^n, so rank W = n and q ∈ co W. ∎
+
+    **The margin.** If W is not closed, co W = K ≠ R^n is a closed convex cone, so its polar
+    ``K° = {y : y·x ≤ 0 ∀ x ∈ K}`` holds a unit y. With ``s = −Aᵀ y ≥ 0`` (A = [â_1 … â_n],
+    â_i ∈ K): ``d(q, K) ≥ y·q = Σ s_i ≥ |s| = |Aᵀ y| ≥ σ_min(A)`` (Moreau). And the computed
+    distance is the distance to a subcone, an upper bound of ``d(q, K)``. So, exactly as the
+    reference decides at half the simplex inradius ρ, this test decides at ``σ/2`` with
+    ``σ = 1/|R⁻¹|_F ≤ σ_min(A)`` (A = QR): closed iff ``d(q, co W) < σ/2`` — a verdict that no
+    numerical error below σ/2 can flip. The iteration may stop as soon as ``|r_k| < σ/2``.
+
+    **Consistency with the reference.** The basis is chosen by pivoted modified Gram–Schmidt on
+    the unit generators (largest residual first), which maximises the margin; rank < n is declared
+    when the largest squared residual is ≤ ``GRAM_PIVOT``, the reference's own test for "in the
+    active span". The verdict is used only when ``σ ≥ ρ``, i.e. when its proven margin is at
+    least the reference's; otherwise (−1) the caller runs the simplex test itself.
+    """
+    gram = prm[_P_GRAM]
+    for jj in range(mz):
+        j = nzi[jj]
+        for d in range(n):
+            E[j, d] = U[j, d]
+    # Pivoted modified Gram–Schmidt; piv (in seed-like scratch ``qv`` index) kept in ``R``'s order.
+    piv = st[1]  # reuse the key array as the pivot list (it is rewritten by the query below)
+    for k in range(n):
+        best = -1.0
+        bj = -1
+        for jj in range(mz):
+            j = nzi[jj]
+            used = False
+            for i in range(k):
+                if piv[i] == j:
+                    used = True
+                    break
+            if used:
+                continue
+            s = 0.0
+            for d in range(n):
+                s += E[j, d] * E[j, d]
+            if s > best:
+                best = s
+                bj = j
+        if bj < 0 or not best > gram:
+            return 0, 0, 0  # rank W < n: not closed
+        piv[k] = bj
+        nb = math.sqrt(best)
+        for d in range(n):
+            Q[k, d] = E[bj, d] / nb
+        for jj in range(mz):
+            j = nzi[jj]
+            s = 0.0
+            for d in range(n):
+                s += Q[k, d] * E[j, d]
+            for d in range(n):
+                E[j, d] -= s * Q[k, d]
+    # R (upper triangular, A = Q R) and |R⁻¹|_F by back substitution, one column of R⁻¹ at a time.
+    for k in range(n):
+        for i in range(n):
+            R[i, k] = 0.0
+        for i in range(k + 1):
+            R[i, k] = _dot(U, piv[k], Q[i], n)
+    fro = 0.0
+    for col in range(n):
+        for i in range(n - 1, -1, -1):
+            s = 1.0 if i == col else 0.0
+            for ll in range(i + 1, n):
+                s -= R[i, ll] * qv[ll]
+            qv[i] = s / R[i, i]
+            fro += qv[i] * qv[i]
+    sigma = 1.0 / math.sqrt(fro)
+    if not sigma >= prm[_P_RHO]:
+        return -1, 0, 0
+    for d in range(n):
+        s = 0.0
+        for k in range(n):
+            s += U[piv[k], d]
+        qv[d] = -s
+    cut = 0.5 * sigma if use_cut else 0.0
+    out, dist, it, kk, _ = _query(U, nzi, mz, m, n, qv, st, seed, nseed, cut, prm)
+    if out == _INSIDE or out == _CUT or dist < 0.5 * sigma:
+        return 1, it, kk
+    return 0, it, kk
+
+
+# --------------------------------------------------------------------------------------------------
+# One pose, one chunk, the parallel drivers
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False)
+def _pose(U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow):
+    """Closure of one pose (generators = rows of ``U[nzi[:mz]]``): (closed, iterations).
+
+    ``warm[v, :nwarm[v]]`` is the final active set of target v at the previous pose (row ``k`` for
+    the one-query test); updated in place.
+    """
+    E, Q, R, qv, seed = aux
+    act = st[0]
+    k_t = T.shape[0]
+    rho = prm[_P_RHO]
+    total = 0
+    if flags[_ONE_QUERY] and not want_dist and rho > 0.0:
+        ns = 0
+        if flags[_WARM_POSES] and have_prev:
+            ns = nwarm[k_t]
+            for i in range(ns):
+                seed[i] = warm[k_t, i]
+        verdict, it, kk = _one_query(
+            U, nzi, mz, m, n, st, E, Q, R, qv, seed, ns, prm, flags[_MARGIN_CUT]
+        )
+        total += it
+        for i in range(kk):
+            warm[k_t, i] = act[i]
+        nwarm[k_t] = kk
+        if verdict >= 0:
+            return verdict == 1, total
+    closed = True
+    cut = 0.5 * rho if (flags[_MARGIN_CUT] and not want_dist and rho > 0.0) else 0.0
+    prev_k = -1
+    for tv in range(k_t):
+        ns = 0
+        if flags[_WARM_POSES] and have_prev:
+            ns = nwarm[tv]
+            for i in range(ns):
+                seed[i] = warm[tv, i]
+        elif flags[_WARM_TARGETS] and prev_k >= 0:
+            ns = prev_k
+            for i in range(ns):
+                seed[i] = act[i]
+        out, dist, it, kk, _ = _query(U, nzi, mz, m, n, T[tv], st, seed, ns, cut, prm)
+        total += it
+        prev_k = kk
+        for i in range(kk):
+            warm[tv, i] = act[i]
+        nwarm[tv] = kk
+        if want_dist:
+            drow[tv] = dist
+        ok = out == _INSIDE or out == _CUT or dist == 0.0 or dist < 0.5 * rho
+        if not ok:
+            closed = False
+            if flags[_EARLY_EXIT] and not want_dist:
+                break
+    return closed, total
+
+
+@njit(cache=True, fastmath=False)
+def _scratch(m, n, k_t):
+    st = (
+        np.zeros(n + 1, dtype=np.int64),  # act
+        np.zeros(n + 1, dtype=np.int64),  # key
+        np.zeros((n + 1, n + 1)),  # M
+        np.zeros(n + 1),  # Atb
+        np.zeros(n + 1),  # c
+        np.zeros(n + 1),  # x
+        np.zeros(n),  # r
+        np.zeros(n + 1),  # v
+        np.zeros(n + 1),  # w
+        np.zeros(n),  # ap
+        np.zeros(n + 1, dtype=np.int64),  # pool
+    )
+    aux = (
+        np.zeros((m, n)),  # E: Gram–Schmidt residuals
+        np.zeros((n, n)),  # Q
+        np.zeros((n, n)),  # R
+        np.zeros(n),  # qv: the query point / a column of R⁻¹
+        np.zeros(n + 1, dtype=np.int64),  # seed: a warm-start active set
+    )
+    warm = np.zeros((k_t + 1, n + 1), dtype=np.int64)
+    nwarm = np.zeros(k_t + 1, dtype=np.int64)
+    return st, aux, warm, nwarm
+
+
+@njit(cache=True, fastmath=False)
+def _invalid(T, want_dist, drow):
+    if want_dist:
+        for tv in range(T.shape[0]):
+            drow[tv] = _norm(T[tv], T.shape[1])
+
+
+@njit(cache=True, fastmath=False)
+def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
+    n = W.shape[1]
+    m = W.shape[2]
+    st, aux, warm, nwarm = _scratch(m, n, T.shape[0])
+    U = np.zeros((m, n))
+    nzi = np.zeros(m, dtype=np.int64)
+    have_prev = False
+    for p in range(lo, hi):
+        drow = dist[p]
+        ok = valid[p]
+        mz = 0
+        if ok:
+            for j in range(m):
+                s = 0.0
+                for d in range(n):
+                    s += W[p, d, j] * W[p, d, j]
+                nj = math.sqrt(s)
+                if not nj < np.inf:  # NaN or inf: an invalid pose, not a NaN in the results
+                    ok = False
+                    break
+                if nj > 0.0:
+                    for d in range(n):
+                        U[j, d] = W[p, d, j] / nj
+                    nzi[mz] = j
+                    mz += 1
+        if not ok:
+            closure[p] = False
+            iters[p] = 0
+            _invalid(T, want_dist, drow)
+            have_prev = False
+            continue
+        c, it = _pose(
+            U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow
+        )
+        closure[p] = c
+        iters[p] = it
+        have_prev = True
+
+
+@njit(cache=True, parallel=True, fastmath=False)
+def _kernel_matrices(W, valid, T, flags, prm, want_dist, chunk, closure, iters, dist):
+    N = W.shape[0]
+    nchunks = (N + chunk - 1) // chunk
+    for ci in prange(nchunks):
+        lo = ci * chunk
+        hi = min(N, lo + chunk)
+        _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist)
+
+
+@njit(cache=True, fastmath=False)
+def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
+    """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
+
+    ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u]`` (planar: ``[ux, uy, (Rb)×u|_z]``).
+    A cable is of zero length when ``|a − p − R b|`` is within the rounding floor of its terms.
+    """
+    m = A.shape[0]
+    dims = 2 if code <= 1 else 3
+    rb = np.empty(3)
+    ell = np.empty(3)
+    mz = 0
+    for j in range(m):
+        for d in range(3):
+            rb[d] = 0.0
+        if code == 1 or code == 3:
+            for d in range(3):
+                s = 0.0
+                for e in range(3):
+                    s += Rm[d, e] * B[j, e]
+                rb[d] = s
+        scale = 0.0
+        la = 0.0
+        lp = 0.0
+        lb = 0.0
+        ln2 = 0.0
+        for d in range(dims):
+            ell[d] = A[j, d] - p[d] - rb[d]
+            la += A[j, d] * A[j, d]
+            lp += p[d] * p[d]
+            lb += rb[d] * rb[d]
+            ln2 += ell[d] * ell[d]
+        scale = math.sqrt(la) + math.sqrt(lp) + math.sqrt(lb)
+        ln = math.sqrt(ln2)
+        floor = prm[_P_ROUNDING] * dims * prm[_P_UNIT] * scale
+        if not (ln > floor and ln < np.inf):
+            return False, 0
+        for d in range(dims):
+            ell[d] /= ln
+        if code == 0 or code == 2:
+            for d in range(dims):
+                U[j, d] = ell[d]
+        elif code == 1:
+            U[j, 0] = ell[0]
+            U[j, 1] = ell[1]
+            U[j, 2] = rb[0] * ell[1] - rb[1] * ell[0]
+        else:
+            U[j, 0] = ell[0]
+            U[j, 1] = ell[1]
+            U[j, 2] = ell[2]
+            U[j, 3] = rb[1] * ell[2] - rb[2] * ell[1]
+            U[j, 4] = rb[2] * ell[0] - rb[0] * ell[2]
+            U[j, 5] = rb[0] * ell[1] - rb[1] * ell[0]
+        s = 0.0
+        for d in range(n):
+            s += U[j, d] * U[j, d]
+        nw = math.sqrt(s)
+        for d in range(n):
+            U[j, d] /= nw
+        nzi[mz] = j
+        mz += 1
+    return True, mz
+
+
+@njit(cache=True, fastmath=False)
+def _chunk_poses(
+    lo, hi, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
+):
+    m = A.shape[0]
+    n = T.shape[1]
+    st, aux, warm, nwarm = _scratch(m, n, T.shape[0])
+    U = np.zeros((m, n))
+    nzi = np.zeros(m, dtype=np.int64)
+    Rm = np.eye(3)
+    have_prev = False
+    for p in range(lo, hi):
+        if code == 3:
+            ri = p if Rs.shape[0] > 1 else 0
+            for d in range(3):
+                for e in range(3):
+                    Rm[d, e] = Rs[ri, d, e]
+        elif code == 1:
+            ti = p if thetas.shape[0] > 1 else 0
+            ct = math.cos(thetas[ti])
+            sn = math.sin(thetas[ti])
+            Rm[0, 0] = ct
+            Rm[0, 1] = -sn
+            Rm[1, 0] = sn
+            Rm[1, 1] = ct
+        ok, mz = _wrenches(code, A, B, P[p], Rm, U, nzi, n, prm)
+        valid[p] = ok
+        drow = dist[p]
+        if not ok:
+            closure[p] = False
+            iters[p] = 0
+            _invalid(T, want_dist, drow)
+            have_prev = False
+            continue
+        c, it = _pose(
+            U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow
+        )
+        closure[p] = c
+        iters[p] = it
+        have_prev = True
+
+
+@njit(cache=True, parallel=True, fastmath=False)
+def _kernel_poses(
+    code, A, B, P, Rs, thetas, T, flags, prm, want_dist, chunk, closure, valid, iters, dist
+):
+    N = P.shape[0]
+    nchunks = (N + chunk - 1) // chunk
+    for ci in prange(nchunks):
+        lo = ci * chunk
+        hi = min(N, lo + chunk)
+        _chunk_poses(
+            lo,
+            hi,
+            code,
+            A,
+            B,
+            P,
+            Rs,
+            thetas,
+            T,
+            flags,
+            prm,
+            want_dist,
+            closure,
+            valid,
+            iters,
+            dist,
+        )
+
+
+# --------------------------------------------------------------------------------------------------
+# Python API
+# --------------------------------------------------------------------------------------------------
+def _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut) -> np.ndarray:
+    return np.array([early_exit, warm_targets, warm_poses, one_query, margin_cut], dtype=np.bool_)
+
+
+def _targets(targets, n: int) -> np.ndarray:
+    T = regular_simplex(n) if targets is None else np.asarray(targets, dtype=float)
+    if T.ndim != 2 or T.shape[1] != n or T.shape[0] < n + 1 or not np.all(np.isfinite(T)):
+        raise ValueError(
+            f"targets: expected a finite array of shape (k ≥ {n + 1}, {n}), got shape {T.shape}"
+        )
+    return np.ascontiguousarray(T)
+
+
+def closure_batch(
+    W: np.ndarray,
+    valid: np.ndarray | None = None,
+    targets: np.ndarray | None = None,
+    distances: bool = False,
+    *,
+    early_exit: bool = True,
+    margin_cut: bool = True,
+    warm_targets: bool = True,
+    warm_poses: bool = True,
+    one_query: bool = True,
+    chunk: int = 256,
+) -> BatchClosure:
+    """Wrench closure of each structure matrix in a batch: the compiled kernel.
+
+    Same arguments and labels as :func:`cablespan.batch.closure_batch_reference`.
+
+    Parameters
+    ----------
+    W : ndarray, shape (N, n, m)
+        Structure matrices, one unit cable wrench per column (any positive length works; zero
+        columns are skipped). A pose with a non-finite entry is treated as invalid (the reference
+        raises ``ValueError`` on it instead).
+    valid : ndarray of bool, shape (N,), optional
+        Invalid poses are not closed, with 0 iterations and distances ``|w_v|``.
+    targets : ndarray, shape (k, n), optional
+        Default ``regular_simplex(n)``.
+    distances : bool
+        Compute all k distances (``BatchClosure.distances``); the speed-ups that skip work
+        (early exit, margin cut, one query) are then off.
+    early_exit, margin_cut, warm_targets, warm_poses, one_query : bool
+        The speed-ups (all on by default). None of them changes a label:
+
+        * *early exit* skips targets after one has failed — the verdict is then known;
+        * *margin cut* stops a target once ``|r_k| < ρ/2``: the reference's final distance is at
+          most ``|r_k|`` (Theorem 2: the distance strictly decreases), so it passes there too;
+        * *warm starts* change where the iteration starts, not where it ends: the projection of
+          a target on ``co W`` is unique, and the iteration from any active set with a feasible
+          start (here the origin, through Lawson–Hanson on the carried set) reaches it;
+        * *one query*: see :func:`_one_query` (proof, margin, fallback to the simplex test).
+
+        Iteration counts do depend on them.
+    chunk : int
+        Consecutive poses per parallel task (warm starts run along a chunk).
+
+    Returns
+    -------
+    BatchClosure
+    """
+    W = np.asarray(W, dtype=np.float64)
+    if W.ndim != 3:
+        raise ValueError(f"W: expected an array of shape (N, n, m), got shape {W.shape}")
+    N, n, m = W.shape
+    if not 1 <= n <= 6 or m < 1:
+        raise ValueError(f"W: expected 1 ≤ n ≤ 6 and m ≥ 1, got shape {W.shape}")
+    W = np.ascontiguousarray(W)
+    if valid is None:
+        valid = np.ones(N, dtype=np.bool_)
+    else:
+        valid = np.ascontiguousarray(valid, dtype=np.bool_)
+        if valid.shape != (N,):
+            raise ValueError(f"valid: expected shape ({N},), got shape {valid.shape}")
+    T = _targets(targets, n)
+    prm = _params(simplex_inradius(T))
+    flags = _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut)
+    closure = np.zeros(N, dtype=np.bool_)
+    iters = np.zeros(N, dtype=np.int32)
+    dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
+    if N:
+        _kernel_matrices(W, valid, T, flags, prm, bool(distances), int(chunk), closure, iters, dist)
+    return BatchClosure(closure=closure, iterations=iters, distances=dist if distances else None)
+
+
+@dataclass(frozen=True)
+class PoseClosure(BatchClosure):
+    """:class:`BatchClosure` plus ``valid``.
+
+    Attributes
+    ----------
+    valid : ndarray of bool, shape (N,)
+        False where a cable has zero length or the geometry is not finite.
+    """
+
+    valid: np.ndarray
+
+
+def closure_poses(
+    motion: str,
+    anchors: np.ndarray,
+    attachments: np.ndarray | None,
+    positions: np.ndarray,
+    rotations: np.ndarray | None = None,
+    thetas: np.ndarray | None = None,
+    targets: np.ndarray | None = None,
+    distances: bool = False,
+    **speedups,
+) -> PoseClosure:
+    """Wrench closure of many poses, the structure matrices built inside the kernel (fused).
+
+    Parameters
+    ----------
+    motion : str
+        One of :data:`MOTIONS`: ``planar_point`` (n = 2: fx, fy), ``planar_rigid`` (n = 3: fx, fy,
+        mz), ``spatial_point`` (n = 3), ``spatial_rigid`` (n = 6: force, then moment about the
+        platform origin, world frame).
+    anchors : array_like, shape (m, 3) or (m, 2)
+        Cable anchors ``a_i`` in the world frame (planar motions use x, y).
+    attachments : array_like, shape (m, 3) or (m, 2), or None
+        Attachments ``b_i`` in the platform frame (ignored, and may be None, for point motions).
+    positions : array_like, shape (N, 3) or (N, 2)
+        Platform origin ``p`` per pose.
+    rotations : array_like, shape (N, 3, 3) or (3, 3), optional
+        ``R`` per pose, or one for all (spatial_rigid; default identity).
+    thetas : array_like, shape (N,) or scalar, optional
+        Rotation angle about z per pose, or one for all (planar_rigid; default 0).
+    targets, distances, **speedups
+        As :func:`closure_batch`.
+
+    Returns
+    -------
+    PoseClosure
+        ``closure``, ``iterations``, ``distances`` and ``valid``. A cable with
+        ``|a_i − p − R b_i|`` at or below the rounding floor of its terms
+        (:func:`cablespan.tolerances.rounding_floor`) makes the pose invalid: not closed, distances
+        ``|w_v|``, no NaN. Non-finite geometry makes the pose invalid too.
+    """
+    if motion not in MOTIONS:
+        raise ValueError(f"motion: expected one of {sorted(MOTIONS)}, got {motion!r}")
+    code, n = MOTIONS[motion]
+
+    def pad3(x, name, lead):
+        x = np.asarray(x, dtype=np.float64)
+        if x.ndim != 2 or x.shape[1] not in (2, 3) or (lead is not None and x.shape[0] != lead):
+            want = f"({lead if lead is not None else 'k'}, 3) or (…, 2)"
+            raise ValueError(f"{name}: expected an array of shape {want}, got shape {x.shape}")
+        if x.shape[1] == 2:
+            x = np.hstack([x, np.zeros((x.shape[0], 1))])
+        return np.ascontiguousarray(x)
+
+    A = pad3(anchors, "anchors", None)
+    m = A.shape[0]
+    if attachments is None:
+        if code in (1, 3):
+            raise ValueError(f"attachments: required for motion {motion!r}")
+        B = np.zeros((m, 3))
+    else:
+        B = pad3(attachments, "attachments", m)
+    P = pad3(positions, "positions", None)
+    N = P.shape[0]
+    Rs = np.eye(3)[None] if rotations is None else np.asarray(rotations, dtype=np.float64)
+    if Rs.ndim == 2:
+        Rs = Rs[None]
+    if Rs.ndim != 3 or Rs.shape[1:] != (3, 3) or Rs.shape[0] not in (1, N):
+        raise ValueError(f"rotations: expected shape ({N}, 3, 3) or (3, 3), got {Rs.shape}")
+    th = np.zeros(1) if thetas is None else np.atleast_1d(np.asarray(thetas, dtype=np.float64))
+    if th.ndim != 1 or th.shape[0] not in (1, N):
+        raise ValueError(f"thetas: expected shape ({N},) or a scalar, got {th.shape}")
+    T = _targets(targets, n)
+    prm = _params(simplex_inradius(T))
+    opts = dict(
+        early_exit=True, margin_cut=True, warm_targets=True, warm_poses=True, one_query=True
+    )
+    chunk = int(speedups.pop("chunk", 256))
+    unknown = set(speedups) - set(opts)
+    if unknown:
+        raise TypeError(f"closure_poses: unexpected keyword arguments {sorted(unknown)}")
+    opts.update(speedups)
+    flags = _flags(**opts)
+    closure = np.zeros(N, dtype=np.bool_)
+    valid = np.zeros(N, dtype=np.bool_)
+    iters = np.zeros(N, dtype=np.int32)
+    dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
+    if N:
+        _kernel_poses(
+            code,
+            A,
+            B,
+            P,
+            np.ascontiguousarray(Rs),
+            th,
+            T,
+            flags,
+            prm,
+            bool(distances),
+            chunk,
+            closure,
+            valid,
+            iters,
+            dist,
+        )
+    return PoseClosure(
+        closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
+    )
