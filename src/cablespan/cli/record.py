@@ -1,0 +1,159 @@
+"""``cablespan record FILE --poses POSES.csv [--out PATH.rrd]``: a trajectory as a rerun recording.
+
+The poses file is CSV with a header line naming the columns (any order; blank lines and lines
+starting with ``#`` are skipped):
+
+* ``x, y`` (planar) or ``x, y, z`` (spatial): the platform origin in W, metres — required;
+* ``theta`` (planar rigid robots) or ``roll, pitch, yaw`` (spatial rigid robots, all three,
+  ``R = Rz(yaw) Ry(pitch) Rx(roll)``): the orientation in **radians** — optional, default the
+  identity / θ = 0;
+* ``t``: time in seconds — optional; adds a ``time`` timeline beside ``step``.
+
+Each row is one step of the ``step`` timeline; the verdict of :func:`cablespan.wrench_closure`
+(with distances) is logged at each step (see :mod:`cablespan.record`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..orientation import from_rpy, rotation_about_z
+from ..record import write_trajectory_recording
+from ..workspace import wrench_closure
+from .info import load_quietly
+
+HELP = "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file."
+
+ORIENTATION_COLUMNS = {
+    "planar-point": (),
+    "planar": ("theta",),
+    "spatial-point": (),
+    "spatial": ("roll", "pitch", "yaw"),
+}
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/planar_basic.toml")
+    parser.add_argument(
+        "--poses",
+        required=True,
+        metavar="POSES.csv",
+        help="CSV with a header: x,y[,z] in m, optional theta | roll,pitch,yaw in rad, optional t "
+        "in s",
+    )
+    parser.add_argument(
+        "--out", metavar="PATH.rrd", help="output file (default: POSES with suffix .rrd)"
+    )
+
+
+def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
+    """Columns of a poses CSV, checked against the robot's motion; see the module docstring.
+
+    Returns a dict with ``positions`` (T, 2 or 3), ``rotations`` (T, 3, 3), ``orientations``
+    (what :func:`wrench_closure` takes: θ (T,) planar, R (T, 3, 3) spatial, or None) and
+    ``times`` (T,) or None.
+    """
+    path = Path(path)
+    planar = motion.startswith("planar")
+    pos_cols = ("x", "y") if planar else ("x", "y", "z")
+    allowed = set(pos_cols) | set(ORIENTATION_COLUMNS[motion]) | {"t"}
+    try:
+        with open(path, newline="") as f:
+            lines = [
+                (n, row)
+                for n, row in enumerate(csv.reader(f), start=1)
+                if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
+            ]
+    except OSError as exc:
+        raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
+    if not lines:
+        raise ConfigError(path, None, "empty: expected a header line and at least one pose")
+    header = [c.strip().lower() for c in lines[0][1]]
+    unknown = [c for c in header if c not in allowed]
+    if unknown:
+        raise ConfigError(
+            path,
+            "header",
+            f"unknown column(s) {unknown} for motion {motion!r}; expected "
+            f"{', '.join(pos_cols)}"
+            + (
+                f", optional {', '.join(ORIENTATION_COLUMNS[motion])}"
+                if ORIENTATION_COLUMNS[motion]
+                else ""
+            )
+            + ", optional t",
+        )
+    missing = [c for c in pos_cols if c not in header]
+    if missing:
+        raise ConfigError(path, "header", f"missing column(s) {missing}; got {header}")
+    orient = ORIENTATION_COLUMNS[motion]
+    given = [c for c in orient if c in header]
+    if given and len(given) != len(orient):
+        raise ConfigError(path, "header", f"expected all of {list(orient)} or none, got {given}")
+    rows = []
+    for n, row in lines[1:]:
+        if len(row) != len(header):
+            raise ConfigError(path, f"line {n}", f"expected {len(header)} values, got {len(row)}")
+        try:
+            values = [float(c) for c in row]
+        except ValueError:
+            raise ConfigError(path, f"line {n}", f"expected numbers, got {row}") from None
+        if not all(np.isfinite(values)):
+            raise ConfigError(path, f"line {n}", f"expected finite numbers, got {row}")
+        rows.append(values)
+    if not rows:
+        raise ConfigError(path, None, "no poses after the header line")
+    data = np.array(rows)
+    col = {name: data[:, header.index(name)] for name in header}
+    T = data.shape[0]
+    positions = np.column_stack([col[c] for c in pos_cols])
+    if motion == "planar":
+        theta = col.get("theta", np.zeros(T))
+        rotations, orientations = rotation_about_z(theta), theta
+    elif motion == "spatial":
+        if given:
+            rotations = np.array(
+                [
+                    from_rpy(r, p, y)
+                    for r, p, y in zip(col["roll"], col["pitch"], col["yaw"], strict=True)
+                ]
+            ).reshape(T, 3, 3)
+        else:
+            rotations = np.tile(np.eye(3), (T, 1, 1))
+        orientations = rotations
+    else:
+        rotations, orientations = np.tile(np.eye(3), (T, 1, 1)), None
+    return {
+        "positions": positions,
+        "rotations": rotations,
+        "orientations": orientations,
+        "times": col.get("t"),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    robot, notes = load_quietly(args.file)
+    poses = read_poses(args.poses, robot.motion)
+    result = wrench_closure(robot, poses["positions"], poses["orientations"], distances=True)
+    out = Path(args.out) if args.out else Path(args.poses).with_suffix(".rrd")
+    write_trajectory_recording(
+        robot,
+        poses["positions"],
+        poses["rotations"],
+        result.closure,
+        result.valid,
+        out,
+        distance=result.distances,
+        times=poses["times"],
+        source=str(args.poses),
+    )
+    for note in notes:
+        print(f"note: {note}")
+    T = len(result.closure)
+    print(f"{robot.name}: {int(result.closure.sum())} of {T} poses wrench-closure; wrote {out}")
+    return 0

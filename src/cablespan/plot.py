@@ -1,0 +1,632 @@
+"""Static figures of workspace sweeps (matplotlib, headless).
+
+Figures are made with :class:`matplotlib.figure.Figure` and the Agg canvas directly, never through
+``pyplot``'s global state, so they work with no display and no backend configuration. The file
+format follows the extension (``.png`` by default, ``.svg``, ``.pdf``).
+
+Every ``plot_*`` function that draws one panel takes ``ax=None`` (a new figure is made) and returns
+the axis; the multi-panel ones take ``fig=None`` and return the figure. The colours of the labels
+are those of the rerun recording (:data:`cablespan.record.LABEL_COLORS`).
+
+:func:`write_sweep_figures` writes the standard set for a sweep:
+
+* planar robots: ``NAME_workspace`` (the label map at the reference orientation, or the
+  reduction of an orientation set, with the anchors, the platform at the reference pose, the
+  cables and the workspace boundary); spatial robots: ``NAME_slices`` (three orthogonal slices
+  through a point and a 3-D view of the closed region's shell);
+* orientation sets: ``NAME_orientations``, small multiples, one per orientation (at most
+  :data:`MAX_PANELS`, evenly chosen);
+* with distances: ``NAME_distance``, a heat map of the distance to closure (the largest target
+  distance; over an orientation set the max for ``total``, the min for ``maximal``);
+* pose-list sweeps: ``NAME_poses``, the poses as points coloured by label.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Polygon
+
+from .errors import OutputError
+from .record import (
+    LABEL_CLOSED,
+    LABEL_COLORS,
+    LABEL_INVALID,
+    LABEL_NAMES,
+    LABEL_OPEN,
+    _outline_order,
+    distance_to_closure,
+    labels,
+    platform_points,
+    reduce_orientations,
+    reduction_kind,
+    reference_pose,
+    rotation_of,
+    sweep_title,
+    sweep_view,
+)
+
+__all__ = [
+    "FORMATS",
+    "MAX_PANELS",
+    "label_cmap",
+    "new_figure",
+    "plot_closed_region_3d",
+    "plot_distance",
+    "plot_orientations",
+    "plot_poses",
+    "plot_robot",
+    "plot_slices",
+    "plot_workspace",
+    "write_sweep_figures",
+]
+
+#: Largest number of small multiples in :func:`plot_orientations`.
+MAX_PANELS = 12
+FORMATS = ("png", "svg", "pdf")
+DPI = 120
+_RGB = LABEL_COLORS[:, :3] / 255.0
+_ANCHOR = "#1e1e1e"
+_CABLE = "#4670c8"
+_PLATFORM = "#e67814"
+_BOUNDARY = "#000000"
+
+
+def label_cmap() -> ListedColormap:
+    """Colormap of the label codes 0 (invalid), 1 (open), 2 (closed)."""
+    return ListedColormap(_RGB, name="cablespan_labels")
+
+
+def new_figure(figsize: tuple[float, float] = (7.0, 6.0), **kwargs: Any) -> Figure:
+    """A figure on the Agg canvas (no pyplot, no display)."""
+    fig = Figure(figsize=figsize, dpi=DPI, **kwargs)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _axis(ax: Any, projection: str | None = None, figsize=(7.0, 6.0)):
+    if ax is not None:
+        return ax
+    fig = new_figure(figsize, layout="constrained")
+    return fig.add_subplot(projection=projection)
+
+
+def _planar(ds: Any) -> bool:
+    return str(ds.attrs.get("motion", "planar")).startswith("planar") and "z" not in ds.dims
+
+
+def _sweep_params(ds: Any) -> str:
+    """A short line of the sweep parameters (step, orientation set) for titles."""
+    try:
+        sweep = json.loads(ds.attrs.get("sweep", "{}"))
+    except (TypeError, ValueError):
+        sweep = {}
+    parts = []
+    if isinstance(sweep, dict):
+        step = sweep.get("resolution", sweep.get("step"))
+        if isinstance(step, int | float):
+            parts.append(f"step {step:.3g} m")
+    n_or = ds.sizes.get("orientation", 1)
+    for name, unit in (("theta", "θ"), ("roll", "roll"), ("pitch", "pitch"), ("yaw", "yaw")):
+        if name in ds.coords and n_or > 1:
+            v = np.degrees(np.asarray(ds[name].values, dtype=float))
+            if np.ptp(v) > 0:
+                parts.append(f"{unit} {v.min():.0f}…{v.max():.0f}°")
+        elif name in ds.coords and n_or == 1 and float(ds[name].values.reshape(-1)[0]) != 0.0:
+            parts.append(f"{unit} = {np.degrees(float(ds[name].values.reshape(-1)[0])):.1f}°")
+    return ", ".join(parts)
+
+
+def _title(robot: Any, ds: Any, what: str | None = None) -> str:
+    head = sweep_title(robot, ds)
+    params = _sweep_params(ds)
+    line2 = "; ".join(p for p in (what, params) if p)
+    return head + (f"\n{line2}" if line2 else "")
+
+
+def _extent(values: np.ndarray) -> tuple[float, float, float]:
+    """(lo, hi, step) of a coordinate, cells centred on the nodes."""
+    v = np.asarray(values, dtype=float)
+    h = float(np.min(np.diff(v))) if v.size > 1 else 0.05
+    return float(v[0]) - h / 2, float(v[-1]) + h / 2, h
+
+
+def _uniform(values: np.ndarray) -> bool:
+    v = np.asarray(values, dtype=float)
+    if v.size < 3:
+        return True
+    d = np.diff(v)
+    return bool(np.all(d > 0) and np.ptp(d) <= 1e-6 * abs(d.mean()))
+
+
+def _field(ax: Any, xv, yv, img: np.ndarray, **kwargs: Any):
+    """Draw an (nx, ny[, 4]) cell field: exact cells (imshow) on a uniform grid."""
+    if _uniform(xv) and _uniform(yv):
+        x0, x1, _ = _extent(xv)
+        y0, y1, _ = _extent(yv)
+        data = np.swapaxes(img, 0, 1)
+        return ax.imshow(
+            data,
+            origin="lower",
+            extent=(x0, x1, y0, y1),
+            interpolation="nearest",
+            aspect="equal",
+            **kwargs,
+        )
+    data = np.swapaxes(img, 0, 1)
+    return ax.pcolormesh(xv, yv, data, shading="nearest", **kwargs)
+
+
+def _boundary(ax: Any, xv, yv, closed: np.ndarray, label: bool = True) -> bool:
+    """Contour of the closed region (level 1/2 of the closure indicator). True if drawn."""
+    c = np.asarray(closed, dtype=float)
+    if c.min() == c.max() or min(c.shape) < 2:
+        return False
+    ax.contour(xv, yv, c.T, levels=[0.5], colors=_BOUNDARY, linewidths=1.4)
+    return True
+
+
+def _label_image(codes: np.ndarray) -> np.ndarray:
+    return _RGB[np.asarray(codes, dtype=np.intp)]
+
+
+def _legend_handles(codes: np.ndarray, boundary: bool, robot_drawn: bool, point_mass: bool):
+    handles = [
+        Patch(facecolor=_RGB[c], edgecolor="0.4", label=f"{LABEL_NAMES[c]} pose")
+        for c in (LABEL_CLOSED, LABEL_OPEN, LABEL_INVALID)
+        if np.any(codes == c)
+    ]
+    if boundary:
+        handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
+    if robot_drawn:
+        handles.append(
+            Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$")
+        )
+        handles.append(Line2D([], [], color=_CABLE, lw=1.2, label="cables (reference pose)"))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=_PLATFORM,
+                marker="o",
+                ls="" if point_mass else "-",
+                ms=5,
+                label="platform" if not point_mass else "point mass",
+            )
+        )
+    return handles
+
+
+def plot_robot(
+    robot: Any,
+    position: np.ndarray,
+    rotation: np.ndarray,
+    *,
+    ax: Any = None,
+    dims: tuple[int, int] = (0, 1),
+) -> Any:
+    """The anchors, the platform at one pose and the cables, projected on axes ``dims``.
+
+    ``ax`` may be 2-D (projection on ``dims``) or 3-D (``ax.name == "3d"``).
+    """
+    ax = _axis(ax)
+    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    att = platform_points(robot, position, rotation)
+    three = getattr(ax, "name", "") == "3d"
+    if three:
+        for a, b in zip(anchors, att, strict=True):
+            ax.plot(*np.stack([a, b]).T, color=_CABLE, lw=1.0)
+        ax.scatter(*anchors.T, marker="^", s=50, color=_ANCHOR, depthshade=False)
+        ax.scatter(*att.T, s=14, color=_PLATFORM, depthshade=False)
+        return ax
+    i, j = dims
+    for a, b in zip(anchors, att, strict=True):
+        ax.plot([a[i], b[i]], [a[j], b[j]], color=_CABLE, lw=1.2, zorder=3)
+    spread = np.ptp(att[:, [i, j]], axis=0).max() if len(att) else 0.0
+    if spread > 1e-12 and len(att) > 2:
+        order = _outline_order(att[:, [i, j]])
+        ax.add_patch(
+            Polygon(
+                att[order][:, [i, j]],
+                closed=True,
+                facecolor=_PLATFORM,
+                alpha=0.35,
+                edgecolor=_PLATFORM,
+                lw=1.5,
+                zorder=4,
+            )
+        )
+    elif spread > 1e-12:
+        ax.plot(att[:, i], att[:, j], color=_PLATFORM, lw=2.5, zorder=4)
+    ax.plot(att[:, i], att[:, j], "o", color=_PLATFORM, ms=4, zorder=5)
+    ax.plot(anchors[:, i], anchors[:, j], "^", color=_ANCHOR, ms=9, zorder=6)
+    for name, a in zip(robot.cable_names, anchors, strict=True):
+        ax.annotate(
+            str(name),
+            (a[i], a[j]),
+            xytext=(4, 4),
+            textcoords="offset points",
+            fontsize=8,
+            color=_ANCHOR,
+            zorder=6,
+        )
+    return ax
+
+
+def _fit_limits(ax: Any, xv, yv, anchors2: np.ndarray | None) -> None:
+    x0, x1, _ = _extent(xv)
+    y0, y1, _ = _extent(yv)
+    lo = np.array([x0, y0])
+    hi = np.array([x1, y1])
+    if anchors2 is not None and len(anchors2):
+        lo = np.minimum(lo, anchors2.min(axis=0))
+        hi = np.maximum(hi, anchors2.max(axis=0))
+    pad = 0.05 * float(np.max(hi - lo))
+    ax.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax.set_ylim(lo[1] - pad, hi[1] + pad)
+
+
+def _select(ds: Any, orientation: int | None, reduction: str | None):
+    """(codes DataArray over the position dims, closed DataArray, what-string)."""
+    if "orientation" not in ds["closure"].dims:
+        ds = ds.expand_dims("orientation")
+    if orientation is None and reduction is None:
+        reduction = reduction_kind(ds)
+    if orientation is None and reduction is not None:
+        codes, _ = reduce_orientations(ds, reduction)
+        return codes, f"{reduction} over {ds.sizes['orientation']} orientations"
+    k = 0 if orientation is None else int(orientation)
+    codes = labels(ds).isel(orientation=k)
+    what = None
+    if ds.sizes["orientation"] > 1:
+        what = f"orientation {k}" + _orientation_text(ds, k)
+    return codes, what
+
+
+def _orientation_text(ds: Any, k: int) -> str:
+    if "theta" in ds.coords:
+        return f" (θ = {np.degrees(float(ds['theta'].isel(orientation=k))):.1f}°)"
+    if all(c in ds.coords for c in ("roll", "pitch", "yaw")):
+        v = [np.degrees(float(ds[c].isel(orientation=k))) for c in ("roll", "pitch", "yaw")]
+        return " (rpy = " + ", ".join(f"{a:.0f}" for a in v) + "°)"
+    return ""
+
+
+def plot_workspace(
+    robot: Any,
+    ds: Any,
+    *,
+    orientation: int | None = None,
+    reduction: str | None = None,
+    ax: Any = None,
+    show_robot: bool = True,
+    legend: bool = True,
+    title: bool = True,
+) -> Any:
+    """The workspace map of a planar grid sweep: cells coloured by label, the boundary contour,
+    the anchors, the platform at the reference pose and its cables.
+
+    Parameters
+    ----------
+    orientation : int, optional
+        Draw this orientation of the set; default the reduction (orientation sets) or the only one.
+    reduction : {"total", "maximal"}, optional
+        Draw this reduction over the orientations (default: the sweep's kind).
+    """
+    own = ax is None
+    ax = _axis(ax, figsize=(8.5, 6.0))
+    codes, what = _select(ds, orientation, reduction)
+    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
+    c = np.asarray(codes.transpose("x", "y").values)
+    _field(ax, xv, yv, _label_image(c), zorder=1)
+    drawn = _boundary(ax, xv, yv, c == LABEL_CLOSED)
+    anchors2 = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)[:, :2]
+    if show_robot:
+        p, R, _ = reference_pose(ds)
+        if orientation is not None:
+            R = rotation_of(ds, int(orientation))
+        plot_robot(robot, p, R, ax=ax)
+    _fit_limits(ax, xv, yv, anchors2 if show_robot else None)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    if legend:
+        point_mass = not np.any(np.asarray(robot.attachments))
+        handles = _legend_handles(c, drawn, show_robot, point_mass)
+        if own:
+            ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
+        else:
+            ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
+    if title:
+        ax.set_title(_title(robot, ds, what), fontsize=10)
+    return ax
+
+
+def _slice_point(ds: Any, codes: Any, point: Any) -> dict[str, float]:
+    dims = ["x", "y", "z"]
+    if point is not None:
+        p = np.asarray(point, dtype=float).reshape(3)
+        return dict(zip(dims, p, strict=True))
+    closed = np.asarray(codes.transpose(*dims).values) == LABEL_CLOSED
+    if closed.any():
+        idx = np.argwhere(closed).mean(axis=0)
+        return {d: float(ds[d].values[round(float(i))]) for d, i in zip(dims, idx, strict=True)}
+    return {d: float(0.5 * (ds[d].values[0] + ds[d].values[-1])) for d in dims}
+
+
+_SLICES = (("x", "y", "z"), ("x", "z", "y"), ("y", "z", "x"))
+
+
+def _slice_panel(ax, robot, ds, codes, at, a, b, c, show_robot: bool):
+    sl = codes.sel({c: at[c]}, method="nearest").transpose(a, b)
+    img = np.asarray(sl.values)
+    av, bv = np.asarray(ds[a].values), np.asarray(ds[b].values)
+    _field(ax, av, bv, _label_image(img), zorder=1)
+    _boundary(ax, av, bv, img == LABEL_CLOSED)
+    idx = {"x": 0, "y": 1, "z": 2}
+    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    ax.plot(anchors[:, idx[a]], anchors[:, idx[b]], "^", color=_ANCHOR, ms=7, zorder=6)
+    if show_robot:
+        p, R, _ = reference_pose(ds)
+        p = p.copy()
+        p[idx[c]] = float(sl[c])
+        plot_robot(robot, p, R, ax=ax, dims=(idx[a], idx[b]))
+    _fit_limits(ax, av, bv, anchors[:, [idx[a], idx[b]]])
+    ax.set_aspect("equal")
+    ax.set_xlabel(f"{a} [m]")
+    ax.set_ylabel(f"{b} [m]")
+    ax.set_title(f"{a}{b} slice at {c} = {float(sl[c]):.3g} m", fontsize=9)
+
+
+def _shell(closed: np.ndarray) -> np.ndarray:
+    """Closed cells with at least one non-closed 6-neighbour (or on the grid's border)."""
+    padded = np.pad(closed, 1, constant_values=False)
+    inner = closed.copy()
+    for axis in range(3):
+        for shift in (1, -1):
+            inner &= np.roll(padded, shift, axis=axis)[1:-1, 1:-1, 1:-1]
+    return closed & ~inner
+
+
+def plot_closed_region_3d(
+    robot: Any, ds: Any, *, codes: Any = None, ax: Any = None, max_points: int = 20000
+) -> Any:
+    """3-D view of the closed region of a spatial grid sweep: its shell as points, with the
+    anchors and the cables at the reference pose."""
+    ax = _axis(ax, projection="3d")
+    if codes is None:
+        codes, _ = _select(ds, None, None)
+    c = np.asarray(codes.transpose("x", "y", "z").values)
+    shell = _shell(c == LABEL_CLOSED)
+    idx = np.argwhere(shell)
+    if len(idx) > max_points:
+        idx = idx[np.random.default_rng(0).choice(len(idx), max_points, replace=False)]
+    xyz = np.column_stack([ds[d].values[idx[:, k]] for k, d in enumerate("xyz")])
+    if len(xyz):
+        ax.scatter(
+            *xyz.T,
+            c=xyz[:, 2],
+            cmap="Greens",
+            vmin=xyz[:, 2].min() - 0.5 * np.ptp(xyz[:, 2]) - 1e-9,
+            s=9,
+            alpha=0.75,
+            depthshade=True,
+            label="closed region (shell)",
+        )
+    p, R, _ = reference_pose(ds)
+    plot_robot(robot, p, R, ax=ax)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    pts = np.vstack([np.asarray(robot.anchors).reshape(-1, 3), xyz]) if len(xyz) else None
+    if pts is not None:
+        ax.set_box_aspect(np.maximum(np.ptp(pts, axis=0), 1e-3 * np.ptp(pts)))
+    ax.set_title("closed region (shell), anchors, cables", fontsize=9)
+    return ax
+
+
+def plot_slices(
+    robot: Any,
+    ds: Any,
+    *,
+    point: Any = None,
+    orientation: int | None = None,
+    fig: Any = None,
+) -> Figure:
+    """A spatial grid sweep: orthogonal xy, xz and yz slices through ``point`` (default: the
+    centre of the closed region, else the box centre) and a 3-D view of the closed region."""
+    fig = fig or new_figure((12.5, 10.0), layout="constrained")
+    codes, what = _select(ds, orientation, None)
+    at = _slice_point(ds, codes, point)
+    axes = [fig.add_subplot(2, 2, k + 1) for k in range(3)]
+    for ax, (a, b, c) in zip(axes, _SLICES, strict=True):
+        _slice_panel(ax, robot, ds, codes, at, a, b, c, show_robot=True)
+    ax3 = fig.add_subplot(2, 2, 4, projection="3d")
+    plot_closed_region_3d(robot, ds, codes=codes, ax=ax3)
+    c_all = np.asarray(codes.values)
+    point_mass = not np.any(np.asarray(robot.attachments))
+    fig.legend(
+        handles=_legend_handles(c_all, True, True, point_mass),
+        loc="outside lower center",
+        ncol=4,
+        fontsize=9,
+        frameon=False,
+    )
+    where = f"slices through ({at['x']:.3g}, {at['y']:.3g}, {at['z']:.3g}) m"
+    fig.suptitle(_title(robot, ds, "; ".join(w for w in (what, where) if w)), fontsize=11)
+    return fig
+
+
+def plot_orientations(
+    robot: Any, ds: Any, *, max_panels: int = MAX_PANELS, fig: Any = None
+) -> Figure:
+    """Small multiples: the workspace at each orientation of the set (planar maps; spatial
+    robots: the xy slice through the closed region's centre), at most ``max_panels``."""
+    n_or = ds.sizes.get("orientation", 1)
+    picks = np.unique(np.linspace(0, n_or - 1, min(n_or, max_panels)).round().astype(int))
+    cols = int(np.ceil(np.sqrt(len(picks))))
+    rows = int(np.ceil(len(picks) / cols))
+    fig = fig or new_figure((3.4 * cols + 0.6, 3.2 * rows + 1.0), layout="constrained")
+    planar = _planar(ds)
+    lab = labels(ds)
+    if not planar:
+        codes, _ = _select(ds, None, None)
+        at = _slice_point(ds, codes, None)
+    for n, k in enumerate(picks):
+        ax = fig.add_subplot(rows, cols, n + 1)
+        if planar:
+            plot_workspace(robot, ds, orientation=int(k), ax=ax, legend=False, title=False)
+        else:
+            _slice_panel(
+                ax, robot, ds, lab.isel(orientation=int(k)), at, "x", "y", "z", show_robot=False
+            )
+        share = float(np.mean(np.asarray(lab.isel(orientation=int(k)).values) == LABEL_CLOSED))
+        ax.set_title(f"#{k}{_orientation_text(ds, int(k))}: {share:.0%} closed", fontsize=9)
+        ax.tick_params(labelsize=7)
+        ax.xaxis.label.set_size(8)
+        ax.yaxis.label.set_size(8)
+    shown = f"showing {len(picks)} of {n_or} orientations" if len(picks) < n_or else None
+    point_mass = not np.any(np.asarray(robot.attachments))
+    fig.legend(
+        handles=_legend_handles(np.asarray(lab.values), True, planar, point_mass),
+        loc="outside lower center",
+        ncol=4,
+        fontsize=8,
+        frameon=False,
+    )
+    fig.suptitle(_title(robot, ds, shown), fontsize=10)
+    return fig
+
+
+def plot_distance(
+    robot: Any,
+    ds: Any,
+    *,
+    orientation: int | None = None,
+    ax: Any = None,
+    point: Any = None,
+) -> Any:
+    """Heat map of the distance to closure (largest target distance; reduced over an orientation
+    set: max for ``total``, min for ``maximal``), closed cells blank, with the boundary.
+    Spatial sweeps: the xy slice through ``point`` (default the closed region's centre)."""
+    d = distance_to_closure(ds)
+    if d is None:
+        raise ValueError("plot_distance: the sweep holds no distances (sweep with distances=True)")
+    ax = _axis(ax, figsize=(7.5, 6.0))
+    codes, what = _select(ds, orientation, None)
+    if "orientation" in d.dims:
+        kind = reduction_kind(ds)
+        if orientation is None and kind is not None:
+            _, d = reduce_orientations(ds, kind)
+        else:
+            d = d.isel(orientation=0 if orientation is None else int(orientation))
+    planar = _planar(ds)
+    if not planar:
+        at = _slice_point(ds, codes, point)
+        d = d.sel(z=at["z"], method="nearest")
+        codes = codes.sel(z=at["z"], method="nearest")
+        what = "; ".join(w for w in (what, f"xy slice at z = {float(d['z']):.3g} m") if w)
+    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
+    dv = np.asarray(d.transpose("x", "y").values, dtype=float)
+    cv = np.asarray(codes.transpose("x", "y").values)
+    masked = np.ma.masked_where(cv == LABEL_CLOSED, dv)
+    vmax = float(masked.max()) if masked.count() else 1.0
+    im = _field(ax, xv, yv, masked, cmap="viridis", vmin=0.0, vmax=vmax, zorder=1)
+    drawn = _boundary(ax, xv, yv, cv == LABEL_CLOSED)
+    cb = ax.figure.colorbar(im, ax=ax, shrink=0.85)
+    cb.set_label("distance to closure (largest target distance, unit wrenches)")
+    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    ax.plot(anchors[:, 0], anchors[:, 1], "^", color=_ANCHOR, ms=8, zorder=6)
+    _fit_limits(ax, xv, yv, anchors[:, :2])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    handles = [Patch(facecolor="white", edgecolor="0.4", label="closed (distance 0)")]
+    if drawn:
+        handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
+    handles.append(Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"))
+    ax.legend(handles=handles, loc="lower left", fontsize=8, framealpha=0.85)
+    ax.set_title(_title(robot, ds, "; ".join(w for w in ("distance to closure", what) if w)))
+    ax.title.set_fontsize(10)
+    return ax
+
+
+def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
+    """A pose-list sweep: the positions as points coloured by label (reduced over orientations)."""
+    view = sweep_view(ds)
+    codes = view.reduced_labels if view.reduced_labels is not None else view.labels[:, 0]
+    pts = view.positions
+    own = ax is None
+    if view.planar:
+        ax = _axis(ax, figsize=(8.5, 6.0))
+        ax.scatter(pts[:, 0], pts[:, 1], c=_RGB[codes], s=12, edgecolors="0.3", linewidths=0.3)
+        p, R, _ = reference_pose(ds, view)
+        plot_robot(robot, p, R, ax=ax)
+        ax.set_aspect("equal")
+    else:
+        ax = _axis(ax, projection="3d")
+        ax.scatter(*pts.T, c=_RGB[codes], s=10, depthshade=False)
+        p, R, _ = reference_pose(ds, view)
+        plot_robot(robot, p, R, ax=ax)
+        ax.set_zlabel("z [m]")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    point_mass = not np.any(np.asarray(robot.attachments))
+    handles = _legend_handles(codes, False, True, point_mass)
+    if own:
+        ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
+    else:
+        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
+    ax.set_title(_title(robot, ds), fontsize=10)
+    return ax
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=DPI)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write the figure: {exc}") from exc
+    return path
+
+
+def write_sweep_figures(
+    robot: Any, ds: Any, out_dir: str | Path, *, fmt: str = "png", prefix: str | None = None
+) -> list[Path]:
+    """Write the standard figures of a sweep into ``out_dir``; return their paths.
+
+    See the module docstring for the set. ``fmt`` is ``png``, ``svg`` or ``pdf``; ``prefix``
+    defaults to the robot's name.
+    """
+    fmt = fmt.lower().lstrip(".")
+    if fmt not in FORMATS:
+        raise ValueError(f"fmt: expected one of {', '.join(FORMATS)}, got {fmt!r}")
+    out = Path(out_dir)
+    name = prefix or getattr(robot, "name", None) or ds.attrs.get("robot_name", "robot")
+    written: list[Path] = []
+    pose_list = "pose" in ds["closure"].dims
+    n_or = ds.sizes.get("orientation", 1)
+    if pose_list:
+        ax = plot_poses(robot, ds)
+        written.append(_save(ax.figure, out / f"{name}_poses.{fmt}"))
+        return written
+    if _planar(ds):
+        ax = plot_workspace(robot, ds)
+        written.append(_save(ax.figure, out / f"{name}_workspace.{fmt}"))
+    else:
+        fig = plot_slices(robot, ds)
+        written.append(_save(fig, out / f"{name}_slices.{fmt}"))
+    if n_or > 1:
+        fig = plot_orientations(robot, ds)
+        written.append(_save(fig, out / f"{name}_orientations.{fmt}"))
+    if "distance" in ds:
+        ax = plot_distance(robot, ds)
+        written.append(_save(ax.figure, out / f"{name}_distance.{fmt}"))
+    return written
