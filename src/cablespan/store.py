@@ -1,0 +1,290 @@
+"""The results store: a Zarr v3 group holding one sweep, written chunk by chunk, resumable.
+
+Layout (a contract: plots and rerun recordings read it). ``xarray.open_zarr(path)`` gives the same
+:class:`xarray.Dataset` as an in-memory sweep (:func:`cablespan.sweep`):
+
+* dims: ``("x", "y", "orientation")`` planar / ``("x", "y", "z", "orientation")`` spatial grids,
+  ``("pose", "orientation")`` pose lists; ``distance`` adds a trailing ``"target"`` (n + 1).
+* coords: ``x``, ``y`` (``z``) in metres (1-D on grids, along ``pose`` for lists); ``orientation``
+  (int index); planar ``theta``; spatial ``roll``, ``pitch``, ``yaw`` (rad, pinocchio rpy) and
+  ``quaternion`` (dims ``("orientation", "quat")``, order x y z w).
+* variables: ``closure`` (bool), ``valid`` (bool), ``iterations`` (int32), ``distance``
+  (float64, only when distances were asked).
+* attrs: ``robot_name``, ``robot_file``, ``robot_hash``, ``motion``, ``n``, ``kind``, ``sweep``
+  (JSON of the sweep parameters), ``versions`` (JSON), ``complete`` (bool).
+
+Durability and resume
+---------------------
+The data variables are Zarr arrays whose chunks are exactly the sweep's chunks, so every sweep
+chunk writes whole Zarr chunks of its own (no two writers ever touch one file: a distributed
+backend may write chunks in parallel). After a chunk's data is written — Zarr's local store writes
+each file to a temporary name and renames it into place — an empty marker file
+``_chunks_done/<index>`` is created. A chunk counts as done iff its marker exists, so a process
+killed at any instant (Ctrl-C, SIGTERM, SIGKILL) leaves at worst one chunk whose data is partial
+and whose marker is absent; the next run recomputes it. The directory ``_chunks_done`` holds no
+``zarr.json`` and is invisible to Zarr and xarray. When every marker exists ``complete`` is set
+and the metadata is consolidated again.
+
+A new store is built in a temporary directory beside the target and renamed into place, so a
+failure before the store exists leaves nothing behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import shutil
+import uuid
+import warnings
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+import zarr
+
+from .errors import OutputError
+
+__all__ = ["DONE_DIR", "IDENTITY_ATTRS", "ResultsStore", "open_results"]
+
+#: Directory of per-chunk completion markers inside the store.
+DONE_DIR = "_chunks_done"
+
+#: Attributes that must match for a store to be reused (resumed) by a sweep.
+IDENTITY_ATTRS = ("robot_hash", "sweep")
+
+
+def _consolidate(path: Path) -> None:
+    with warnings.catch_warnings():
+        # zarr warns that consolidated metadata is not (yet) part of the v3 spec; xarray reads it
+        warnings.simplefilter("ignore", category=UserWarning)
+        zarr.consolidate_metadata(str(path))
+
+
+def open_results(path: str | Path) -> xr.Dataset:
+    """Open a results store lazily (``xarray.open_zarr``), checking it is one."""
+    path = Path(path)
+    if not (path / "zarr.json").is_file():
+        raise OutputError(f"{path}: not a results store (no zarr.json)")
+    return xr.open_zarr(path)
+
+
+class ResultsStore:
+    """An open results store: completion markers, chunk writes, finalisation.
+
+    Build one with :meth:`create_or_resume`. Writing goes through :meth:`write_chunk`, which is
+    safe to call from several processes at once for different chunks.
+    """
+
+    def __init__(self, path: Path, n_chunks: int):
+        self.path = Path(path)
+        self.n_chunks = int(n_chunks)
+
+    # ---- opening ----
+    @classmethod
+    def create_or_resume(
+        cls,
+        path: str | Path,
+        template: xr.Dataset,
+        chunk_shapes: dict[str, tuple[int, ...]],
+        n_chunks: int,
+        force: bool = False,
+    ) -> tuple[ResultsStore, bool]:
+        """Open ``path`` for this sweep: resume a matching store, or create a new one.
+
+        Parameters
+        ----------
+        path : path of the store directory
+        template : xarray.Dataset
+            Coordinates and attributes of the result; its data variables may be any arrays of the
+            right shape and dtype (their values are not written: only their metadata).
+        chunk_shapes : dict
+            Zarr chunk shape per data variable (the sweep's chunks).
+        n_chunks : int
+            Number of sweep chunks (markers expected when complete).
+        force : bool
+            Replace an existing store whose robot or parameters differ.
+
+        Returns
+        -------
+        (ResultsStore, resumed) : resumed is True when an existing store is reused.
+
+        Raises
+        ------
+        OutputError
+            The path cannot be written, holds something else, or holds a store of another sweep
+            (without ``force``).
+        """
+        path = Path(path)
+        if path.exists() or path.is_symlink():
+            if not path.is_dir():
+                raise OutputError(f"{path}: exists and is not a directory; choose another --out")
+            existing = _read_root_attrs(path)
+            if existing is None:
+                if any(path.iterdir()):
+                    raise OutputError(
+                        f"{path}: exists and is not a cablespan results store; "
+                        "choose another --out (it is never overwritten)"
+                    )
+            else:
+                mismatch = _mismatch(existing, template.attrs)
+                if not mismatch:
+                    store = cls(path, n_chunks)
+                    store._cleanup_partials()
+                    return store, True
+                if not force:
+                    raise OutputError(
+                        f"{path}: holds a sweep of {mismatch}; "
+                        "use --force to replace it, or choose another --out"
+                    )
+        cls._create(path, template, chunk_shapes)
+        return cls(path, n_chunks), False
+
+    @classmethod
+    def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict) -> None:
+        parent = path.absolute().parent
+        created: list[Path] = []
+        try:
+            missing = []
+            p = parent
+            while not p.exists():
+                missing.append(p)
+                p = p.parent
+            for d in reversed(missing):
+                d.mkdir()
+                created.append(d)
+            tmp = parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
+            tmp.mkdir()
+        except OSError as exc:
+            for d in reversed(created):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+            raise OutputError(f"{path}: cannot be written ({_reason(exc)})") from None
+        try:
+            _write_template(tmp, template, chunk_shapes)
+            if path.is_dir():  # an empty directory, or a store being replaced (--force)
+                old = parent / f".{path.name}.old-{uuid.uuid4().hex[:8]}"
+                path.rename(old)
+                tmp.rename(path)
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                tmp.rename(path)
+        except BaseException as exc:
+            shutil.rmtree(tmp, ignore_errors=True)
+            for d in reversed(created):
+                with contextlib.suppress(OSError):
+                    d.rmdir()
+            if isinstance(exc, OSError):
+                raise OutputError(f"{path}: cannot be written ({_reason(exc)})") from None
+            raise
+
+    def remove(self) -> None:
+        """Delete the store (used when a new store fails before its first chunk)."""
+        shutil.rmtree(self.path, ignore_errors=True)
+
+    # ---- chunks ----
+    def done(self) -> set[int]:
+        """Indices of the chunks whose data is durable."""
+        d = self.path / DONE_DIR
+        if not d.is_dir():
+            return set()
+        return {int(name) for name in os.listdir(d) if name.isdigit()}
+
+    def write_chunk(self, index: int, region: dict[str, tuple[slice, ...]], arrays: dict) -> None:
+        """Write one chunk's arrays, then its completion marker.
+
+        Parameters
+        ----------
+        index : int
+            Flat chunk index (the marker's name).
+        region : dict
+            Per variable, the slices of the chunk in that variable's array.
+        arrays : dict of ndarray
+            Per variable, the chunk's values (the shape of the region).
+        """
+        try:
+            group = zarr.open_group(str(self.path), mode="r+", use_consolidated=False)
+            for name, values in arrays.items():
+                group[name][region[name]] = np.asarray(values)
+            marks = self.path / DONE_DIR
+            marks.mkdir(exist_ok=True)
+            (marks / str(int(index))).touch()
+        except OSError as exc:
+            raise OutputError(f"{self.path}: cannot write chunk {index} ({_reason(exc)})") from None
+
+    def is_complete(self) -> bool:
+        return len(self.done()) >= self.n_chunks
+
+    def finalize(self) -> bool:
+        """Mark the store complete if every chunk is done; returns whether it is."""
+        complete = self.is_complete()
+        group = zarr.open_group(str(self.path), mode="r+", use_consolidated=False)
+        if bool(group.attrs.get("complete", False)) != complete:
+            group.attrs["complete"] = complete
+        _consolidate(self.path)
+        return complete
+
+    def open(self) -> xr.Dataset:
+        return xr.open_zarr(self.path)
+
+    def _cleanup_partials(self) -> None:
+        # a process killed inside a Zarr write leaves "<key>.<uuid>.partial" files: drop them
+        for root, _dirs, files in os.walk(self.path):
+            for f in files:
+                if f.endswith(".partial"):
+                    with contextlib.suppress(OSError):
+                        os.unlink(os.path.join(root, f))
+
+
+def _write_template(path: Path, template: xr.Dataset, chunk_shapes: dict) -> None:
+    """Coordinates via xarray, data variables as empty chunked Zarr arrays, then consolidate."""
+    coords = xr.Dataset(coords=template.coords, attrs=dict(template.attrs))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", category=UserWarning)
+        coords.to_zarr(path, mode="w", zarr_format=3, consolidated=False, compute=True)
+    group = zarr.open_group(str(path), mode="r+", use_consolidated=False)
+    for name, var in template.data_vars.items():
+        dtype = np.dtype(var.dtype)
+        fill: Any = np.nan if dtype.kind == "f" else dtype.type(0)
+        group.create_array(
+            name,
+            shape=var.shape,
+            chunks=chunk_shapes[name],
+            dtype=dtype,
+            fill_value=fill,
+            dimension_names=var.dims,
+            attributes=dict(var.attrs),
+        )
+    _consolidate(path)
+
+
+def _read_root_attrs(path: Path) -> dict | None:
+    meta = path / "zarr.json"
+    if not meta.is_file():
+        return None
+    try:
+        with open(meta) as f:
+            attrs = json.load(f).get("attributes", {})
+    except (OSError, ValueError):
+        return None
+    # a cablespan store is a Zarr group carrying the identity attributes
+    return attrs if all(k in attrs for k in IDENTITY_ATTRS) else None
+
+
+def _mismatch(existing: dict, wanted: dict) -> str | None:
+    if existing.get("robot_hash") != wanted.get("robot_hash"):
+        a, b = str(existing.get("robot_hash", ""))[:12], str(wanted.get("robot_hash", ""))[:12]
+        return f"another robot (file hash {a}… in the store, {b}… now)"
+    try:
+        old, new = json.loads(existing.get("sweep", "")), json.loads(wanted["sweep"])
+    except (TypeError, ValueError):
+        return "unreadable parameters"
+    if old != new:
+        keys = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+        return f"other parameters (differing: {', '.join(keys)})"
+    return None
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or exc.__class__.__name__
