@@ -1,0 +1,404 @@
+"""Seed §IV grasp force closure: primitive sets, grasp matrices, Fig. 1 verdicts, independent LP."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.optimize import linprog, nnls
+
+from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.grasp import (
+    Contact,
+    PointContactWithFriction,
+    SoftFingerElliptic,
+    SoftFingerLinear,
+    force_closure,
+    grasp_matrix,
+    load_grasp,
+    wrench_set,
+)
+
+ROBOTS = Path(__file__).resolve().parent.parent / "robots"
+TAN30 = math.tan(math.pi / 6)
+
+
+# --------------------------------------------------------------------------------------------------
+# Brute-force samplings of the primitive sets (23)–(26)
+# --------------------------------------------------------------------------------------------------
+def _circle(k):
+    th = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
+    return np.column_stack([np.cos(th), np.sin(th)])
+
+
+def sample_pcwf(mu, k=20000):
+    c = mu * _circle(k)
+    return np.column_stack([np.ones(k), c])
+
+
+def sample_sfcl(mu, ms, kt=201, kth=400):
+    t = np.linspace(0.0, 1.0, kt)
+    c = _circle(kth)
+    pts = []
+    for sign in (1.0, -1.0):
+        for tj in t:
+            pts.append(
+                np.column_stack([np.ones(kth), mu * (1 - tj) * c, np.full(kth, sign * ms * tj)])
+            )
+    return np.vstack(pts)
+
+
+def sample_sphere(klat, klon):
+    """Unit vectors on a latitude–longitude grid, poles included (for covering-angle bounds)."""
+    lat = np.linspace(-np.pi / 2, np.pi / 2, klat)
+    lon = np.linspace(0.0, 2 * np.pi, klon, endpoint=False)
+    L, M = np.meshgrid(lat, lon, indexing="ij")
+    return np.column_stack(
+        [(np.cos(L) * np.cos(M)).ravel(), (np.cos(L) * np.sin(M)).ravel(), np.sin(L).ravel()]
+    )
+
+
+def sample_sfce(mu, ms, klat=301, klon=600):
+    s = sample_sphere(klat, klon)
+    return np.column_stack([np.ones(len(s)), mu * s[:, 0], mu * s[:, 1], ms * s[:, 2]])
+
+
+def _check_support(U, samples, u, slack):
+    h, s, _ = U.support(u)
+    assert h == pytest.approx(float(u @ s), rel=1e-12, abs=1e-12)  # h(r) = r·s(r)
+    brute = float(np.max(samples @ u))
+    assert h >= brute - 1e-12 * (1 + abs(brute))  # nothing in U beats the support point
+    assert h <= brute + slack  # and the sampling comes within its resolution
+    return s
+
+
+vec = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
+coef = st.floats(0.05, 2.0)
+
+
+@settings(max_examples=60, deadline=None)
+@given(mu=coef, u=st.tuples(vec, vec, vec))
+def test_pcwf_support_matches_brute_force(mu, u):
+    u = np.array(u)
+    U = PointContactWithFriction(mu)
+    s = _check_support(U, sample_pcwf(mu), u, slack=mu * np.linalg.norm(u[1:]) * 1e-7 + 1e-12)
+    assert s[0] == 1.0 and math.hypot(s[1], s[2]) == pytest.approx(mu, rel=1e-12)  # s ∈ U (24)
+    assert np.linalg.norm(s) <= U.radius * (1 + 1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(mu=coef, ms=coef, u=st.tuples(vec, vec, vec, vec))
+def test_sfcl_support_matches_brute_force(mu, ms, u):
+    u = np.array(u)
+    U = SoftFingerLinear(mu, ms)
+    tn = np.linalg.norm(u[1:3])
+    s = _check_support(U, sample_sfcl(mu, ms), u, slack=(mu * tn + ms * abs(u[3])) * 1e-4 + 1e-12)
+    assert s[0] == 1.0
+    assert math.hypot(s[1], s[2]) / mu + abs(s[3]) / ms == pytest.approx(1.0, rel=1e-12)  # (25)
+    assert np.linalg.norm(s) <= U.radius * (1 + 1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(mu=coef, ms=coef, u=st.tuples(vec, vec, vec, vec))
+def test_sfce_support_matches_brute_force(mu, ms, u):
+    u = np.array(u)
+    U = SoftFingerElliptic(mu, ms)
+    tau = np.array([mu * u[1], mu * u[2], ms * u[3]])
+    s = _check_support(U, sample_sfce(mu, ms), u, slack=np.linalg.norm(tau) * 1e-4 + 1e-12)
+    assert s[0] == 1.0
+    assert (s[1] ** 2 + s[2] ** 2) / mu**2 + s[3] ** 2 / ms**2 == pytest.approx(1.0, rel=1e-12)
+    assert np.linalg.norm(s) <= U.radius * (1 + 1e-12)
+
+
+@pytest.mark.parametrize(
+    "U", [PointContactWithFriction(0.4), SoftFingerLinear(0.4, 0.1), SoftFingerElliptic(0.4, 0.1)]
+)
+def test_zero_tangential_support_is_a_point_of_U(U):
+    """h_T = 0 (seed, after (36)): any point of U is a support point; it must lie in U."""
+    u = np.zeros(U.dim)
+    u[0] = 2.0
+    h, s, _ = U.support(u)
+    assert h == 2.0 and s[0] == 1.0 and s[1] == pytest.approx(0.4)
+
+
+def test_sfcl_vertex_branch():
+    """(35): the spin vertex wins when μ_s |u4| > μ |u23|."""
+    h, s, _ = SoftFingerLinear(0.5, 0.2).support(np.array([1.0, 0.1, 0.0, -1.0]))
+    assert h == pytest.approx(1.2) and s.tolist() == [1.0, 0.0, 0.0, -0.2]
+
+
+# --------------------------------------------------------------------------------------------------
+# Frames and grasp matrices
+# --------------------------------------------------------------------------------------------------
+@settings(max_examples=50, deadline=None)
+@given(n=st.tuples(vec, vec, vec).filter(lambda v: np.linalg.norm(v) > 1e-3))
+def test_contact_frame_is_right_handed(n):
+    n = np.array(n) / np.linalg.norm(n)
+    F = Contact("FPC", [0, 0, 0], n).frame
+    assert np.allclose(F.T @ F, np.eye(3), atol=1e-12)
+    assert np.allclose(F[:, 0], n, atol=1e-12)
+    assert np.allclose(np.cross(F[:, 1], F[:, 2]), F[:, 0], atol=1e-12)  # n = o × t
+
+
+def test_grasp_matrix_columns():
+    q = np.array([0.3, -1.0, 2.0])
+    c = Contact("SFCe", q, [0.0, 0.6, 0.8], mu=0.5, mu_spin=0.1)
+    F = c.frame
+    G = c.grasp_matrix
+    assert G.shape == (6, 4)
+    f = np.array([1.0, 0.2, -0.3])
+    w = G @ np.append(f, 0.7)
+    force = F @ f
+    assert np.allclose(w[:3], force)  # force first
+    assert np.allclose(w[3:], np.cross(q, force) + 0.7 * F[:, 0])  # then q × f plus the spin
+    assert grasp_matrix("FPC", q, F).shape == (6, 1)
+    assert grasp_matrix("PCwF", q, F).shape == (6, 3)
+
+
+def test_fpc_wrench_set_is_one_point():
+    c = Contact("FPC", [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+    _, s, _ = c.wrench_set.support(np.ones(6))
+    assert np.allclose(s, [0, 0, 1, 0, -1, 0])  # [n ; q × n]
+
+
+# --------------------------------------------------------------------------------------------------
+# Independent truth: polyhedral inner / outer approximations and HiGHS
+# --------------------------------------------------------------------------------------------------
+def polyhedral_generators(contacts, k=64, outer=False):
+    """Columns generating a polyhedral cone inside (``outer=False``) or containing each F_i.
+
+    Inner: points of U_i (a k-gon on the friction circle; for SFCl also the two spin vertices; for
+    SFCe a latitude–longitude grid on the ellipsoid). Outer: the same points pushed out so that the
+    hull contains U_i: the k-gon by 1/cos(π/k); the SFCe grid by 1/cos α with α = Δlat/2 + Δlon/2,
+    a bound on the grid's covering angle (so that every support value is at least cos α).
+    """
+    cols = []
+    for c in contacts:
+        G = c.grasp_matrix
+        if c.kind == "FPC":
+            cols.append(G[:, 0])
+            continue
+        if c.kind in ("PCwF", "SFCl"):
+            scale = 1.0 / math.cos(math.pi / k) if outer else 1.0
+            ring = scale * c.mu * _circle(k)
+            U = np.column_stack([np.ones(k), ring])
+            if c.kind == "SFCl":
+                U = np.column_stack([U, np.zeros(k)])
+                U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
+        else:
+            klat, klon = k // 2 + 1, k
+            alpha = (np.pi / (klat - 1)) / 2 + (2 * np.pi / klon) / 2
+            scale = 1.0 / math.cos(alpha) if outer else 1.0
+            s = scale * sample_sphere(klat, klon)
+            U = np.column_stack(
+                [np.ones(len(s)), c.mu * s[:, 0], c.mu * s[:, 1], c.mu_spin * s[:, 2]]
+            )
+        cols.extend((G @ U.T).T)
+    return np.array(cols).T
+
+
+def lp_closed(A):
+    """Finite force closure: rank n and A t = 0 for some t ≥ 1 (HiGHS)."""
+    n, m = A.shape
+    if np.linalg.matrix_rank(A) < n:
+        return False
+    res = linprog(np.zeros(m), A_eq=A, b_eq=np.zeros(n), bounds=[(1, None)] * m, method="highs")
+    assert res.status in (0, 2), res.message
+    return res.status == 0
+
+
+def with_mu(contacts, mu):
+    return [Contact(c.kind, c.position, c.normal, mu=mu, mu_spin=c.mu_spin) for c in contacts]
+
+
+@pytest.fixture(scope="module")
+def grasp_a():
+    return load_grasp(ROBOTS / "gold_ingot_a.toml")
+
+
+@pytest.fixture(scope="module")
+def grasp_b():
+    return load_grasp(ROBOTS / "gold_ingot_b.toml")
+
+
+# --------------------------------------------------------------------------------------------------
+# Fig. 1 / Fig. 2
+# --------------------------------------------------------------------------------------------------
+def test_grasp_a_is_not_force_closure(grasp_a):
+    assert [c.kind for c in grasp_a.contacts] == ["PCwF"] * 4
+    assert all(c.mu == 0.5 for c in grasp_a.contacts)
+    res = force_closure(grasp_a, seed_simplex())
+    assert not res.closed and res.converged
+    assert np.all(res.distances > 0.0)  # Fig. 2(a): all seven nonzero with the seed's simplex
+    assert not force_closure(grasp_a).closed  # the verdict does not depend on the simplex
+    # Independent: the circumscribed polyhedral cones are not closed either ⇒ exactly open.
+    assert not lp_closed(polyhedral_generators(grasp_a.contacts, outer=True))
+
+
+def test_grasp_a_distances_bracket_nnls(grasp_a):
+    """The reported distances are upper bounds: outer-polygon NNLS ≤ d (≤ inner NNLS + accuracy)."""
+    T = seed_simplex()
+    res = force_closure(grasp_a, T)
+    inner = polyhedral_generators(grasp_a.contacts, k=1024)
+    outer = polyhedral_generators(grasp_a.contacts, k=1024, outer=True)
+    for v, w in enumerate(T):
+        d_in, d_out = nnls(inner, w)[1], nnls(outer, w)[1]
+        assert d_out - 1e-9 <= res.distances[v] <= d_in + 3e-3
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="cone.py: 'stalled' exits on the ill-conditioned Gram matrices of a curved cone lose "
+    "up to 2e-3 of the distance (target w7 of Fig. 2(a): 0.45080 against 0.44909)",
+)
+def test_grasp_a_distances_are_accurate(grasp_a):
+    T = seed_simplex()
+    res = force_closure(grasp_a, T)
+    inner = polyhedral_generators(grasp_a.contacts, k=1024)
+    for v, w in enumerate(T):
+        assert res.distances[v] <= nnls(inner, w)[1] + 1e-5
+
+
+def bisect(pred, lo, hi, tol=1e-6):
+    assert not pred(lo) and pred(hi)
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if pred(mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo, hi
+
+
+def test_grasp_a_friction_threshold(grasp_a):
+    """Grasp (a) becomes force-closure once μ exceeds a threshold, found by bisection.
+
+    Every normal makes 60° with +z, so no contact can push down until the cone's half-angle passes
+    30°: the exact threshold is tan 30° = 1/√3, bracketed independently by the polyhedral LPs. The
+    cone-distance test resolves it from above only (a 'closed' verdict is a proof): it reports
+    open up to about 6e-5 above 1/√3, where stalls on ill-conditioned active sets inflate the
+    distances (see cone.py notes in the report).
+    """
+    contacts = grasp_a.contacts
+
+    def closed(mu):
+        return force_closure(with_mu(contacts, mu)).closed
+
+    lo, hi = bisect(closed, 0.5, 1.0)
+    mu_star = 0.5 * (lo + hi)
+    assert closed(mu_star + 1e-6) and not closed(mu_star - 1e-6)
+    assert TAN30 <= mu_star <= TAN30 + 1e-4
+    # the exact threshold, independently
+    assert not lp_closed(polyhedral_generators(with_mu(contacts, TAN30 - 1e-6), 4096, outer=True))
+    assert lp_closed(polyhedral_generators(with_mu(contacts, TAN30 + 1e-6), 4096))
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="cone.py: near the threshold the active set grows ill-conditioned and stalls with a "
+    "large distance: a false 'open' at μ = 1/√3 + 1e-5 (the inner LP proves it closed)",
+)
+def test_grasp_a_just_above_threshold_is_closed(grasp_a):
+    contacts = with_mu(grasp_a.contacts, TAN30 + 1e-5)
+    assert lp_closed(polyhedral_generators(contacts, 4096))
+    assert force_closure(contacts).closed
+
+
+@pytest.mark.parametrize("model", ["linear", "elliptic"])
+def test_grasp_b_is_force_closure(model):
+    g = load_grasp(ROBOTS / "gold_ingot_b.toml", soft_finger_model=model)
+    kind = {"linear": "SFCl", "elliptic": "SFCe"}[model]
+    assert [c.kind for c in g.contacts] == [kind, kind, "FPC", "FPC"]
+    for T in (seed_simplex(), regular_simplex(6)):
+        res = force_closure(g, T)
+        assert res.closed and res.converged
+        assert np.all(res.distances == 0.0)  # Fig. 2(b)
+    assert lp_closed(polyhedral_generators(g.contacts, k=32))  # inner closed ⇒ exactly closed
+
+
+def test_grasp_b_file_default_is_linear(grasp_b):
+    assert grasp_b.soft_finger_model == "linear"
+    assert [c.kind for c in grasp_b.contacts] == ["SFCl", "SFCl", "FPC", "FPC"]
+    assert grasp_b.contact_names == ("C1", "C2", "C3", "C4")
+    assert all(c.mu_spin == 0.03 for c in grasp_b.contacts[:2])
+
+
+def test_grasp_b_without_friction_is_open(grasp_b):
+    """Four FPC cannot be force-closure in R^6 (fewer than 7 wrenches)."""
+    fpc = [Contact("FPC", c.position, c.normal) for c in grasp_b.contacts]
+    res = force_closure(fpc)
+    assert not res.closed and np.all(res.distances > 0)
+
+
+def test_wrench_set_labels_name_the_contact(grasp_b):
+    res = force_closure(grasp_b)
+    labels = [lab for d in res.details for lab in d.active]
+    assert {lab[0] for lab in labels} <= {0, 1, 2, 3}
+
+
+# --------------------------------------------------------------------------------------------------
+# Random grasps against the polyhedral LP brackets
+# --------------------------------------------------------------------------------------------------
+def random_grasp(rng):
+    m = int(rng.integers(2, 6))
+    contacts = []
+    for _ in range(m):
+        q = rng.normal(size=3)
+        q /= np.linalg.norm(q)
+        n = -q + 0.6 * rng.normal(size=3)  # roughly inward
+        n /= np.linalg.norm(n)
+        kind = str(rng.choice(["FPC", "PCwF", "SFCl", "SFCe"]))
+        mu = float(rng.uniform(0.1, 1.0)) if kind != "FPC" else None
+        ms = float(rng.uniform(0.01, 0.3)) if kind in ("SFCl", "SFCe") else None
+        contacts.append(Contact(kind, q, n, mu=mu, mu_spin=ms))
+    return contacts
+
+
+def test_random_grasps_agree_with_polyhedral_brackets():
+    rng = np.random.default_rng(20260101)
+    decided = {True: 0, False: 0}
+    for _ in range(60):
+        contacts = random_grasp(rng)
+        res = force_closure(contacts)
+        inner = lp_closed(polyhedral_generators(contacts, k=48))
+        outer = lp_closed(polyhedral_generators(contacts, k=48, outer=True))
+        assert inner <= outer  # the brackets themselves are consistent
+        if inner:
+            assert res.closed, contacts
+            decided[True] += 1
+        if not outer:
+            assert not res.closed, contacts
+            decided[False] += 1
+    assert decided[True] >= 5 and decided[False] >= 5  # the check is not vacuous
+
+
+def test_wrench_set_radius_bounds_support_points(grasp_b):
+    W = wrench_set(grasp_b.contacts)
+    rng = np.random.default_rng(1)
+    for _ in range(200):
+        _, s, _ = W.support(rng.normal(size=6))
+        assert np.linalg.norm(s) <= W.radius * (1 + 1e-12)
+
+
+def test_just_below_threshold_is_open(grasp_a):
+    """μ = 0.577 < 1/√3: exactly open (outer LP); force_closure must not call it closed."""
+    contacts = with_mu(grasp_a.contacts, 0.577)
+    assert not lp_closed(polyhedral_generators(contacts, 4096, outer=True))
+    assert not force_closure(contacts).closed
+    assert not force_closure(contacts, seed_simplex()).closed
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="cone.py: the 'interior' exit reports d = 0 from its drifted recursive residual while "
+    "|w − p| ≈ 0.96: closure_test on the raw set calls μ = 0.577 < 1/√3 closed (force_closure "
+    "re-derives the distances from the certificates and is not fooled)",
+)
+def test_raw_closure_test_just_below_threshold_is_open(grasp_a):
+    from cablespan.closure import closure_test
+
+    assert not closure_test(wrench_set(with_mu(grasp_a.contacts, 0.577))).closed
