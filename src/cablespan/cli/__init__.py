@@ -14,6 +14,7 @@ SUBCOMMANDS = {
     "grasp": "grasp",
     "info": "info",
     "check": "check",
+    "sweep": "sweep",
 }
 
 

@@ -1,0 +1,271 @@
+"""``cablespan sweep FILE [--out DIR]``: a workspace sweep, resumable, with progress and a summary.
+
+Options override the robot file's ``[sweep]`` table. Examples::
+
+    cablespan sweep robots/ipanema_1.toml --out out/ipanema_1.zarr
+    cablespan sweep robots/ipanema_1.toml --resolution 0.25 --so3 24 --kind maximal --out out/m.zarr
+    cablespan sweep robots/planar_basic.toml --theta-range-deg -30 30 7 --kind total
+    cablespan sweep robots/ipanema_1.toml --kind orientation --at 0 0 1.5 --tilt-deg 30 \\
+        --tilt-count 50
+
+Interrupted (Ctrl-C, SIGTERM, or killed), the same command resumes: only unfinished chunks are
+computed. Exit status 0 done, 1 an error (one line on stderr), 130 / 143 interrupted by SIGINT /
+SIGTERM.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import signal
+import sys
+
+from ..errors import CablespanError, ConfigError
+from ..poses import Orientations, PositionGrid, PositionList
+from ..sweep import DEFAULT_CHUNK_SIZE, KINDS, SweepInterrupted, make_spec
+from ..sweep import run as run_in_process
+from .info import load_quietly
+
+HELP = "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store."
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/ipanema_1.toml")
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        help="results store (Zarr v3 directory), created or resumed; without it the sweep runs "
+        "in memory and only the summary is printed",
+    )
+    g = parser.add_argument_group("positions (default: the file's [sweep] table)")
+    for axis in ("x", "y", "z"):
+        g.add_argument(
+            f"--{axis}", nargs=2, type=float, metavar=("MIN", "MAX"), help=f"{axis} bounds, m"
+        )
+    g.add_argument("--resolution", type=float, metavar="STEP", help="grid step, m (every axis)")
+    g.add_argument(
+        "--count",
+        nargs="+",
+        type=int,
+        metavar="N",
+        help="points per axis instead of a step (one N for every axis, or one per axis)",
+    )
+    g.add_argument(
+        "--poses",
+        metavar="FILE",
+        help="explicit positions instead of a grid: .csv (columns x,y[,z]) or .npy (N, 2|3)",
+    )
+    g.add_argument(
+        "--at", nargs="+", type=float, metavar="X", help="one position (for --kind orientation)"
+    )
+    o = parser.add_argument_group("orientations (default: the file's [sweep] table)")
+    o.add_argument("--rpy-deg", nargs=3, type=float, metavar=("R", "P", "Y"), help="one rpy, deg")
+    o.add_argument("--theta-deg", type=float, metavar="T", help="one planar angle, deg")
+    o.add_argument(
+        "--theta-range-deg",
+        nargs=3,
+        type=float,
+        metavar=("MIN", "MAX", "N"),
+        help="planar: N angles over [MIN, MAX] deg",
+    )
+    for name in ("roll", "pitch", "yaw"):
+        o.add_argument(
+            f"--{name}-deg-range",
+            nargs=3,
+            type=float,
+            metavar=("MIN", "MAX", "N"),
+            help=f"rpy grid: N {name} angles over [MIN, MAX] deg (other angles from --rpy-deg)",
+        )
+    o.add_argument("--so3", type=int, metavar="N", help="N orientations uniform over SO(3)")
+    o.add_argument("--tilt-deg", type=float, metavar="MAX", help="tilt cone half-angle, deg")
+    o.add_argument(
+        "--tilt-count", type=int, metavar="N", help="orientations in the tilt cone (default 50)"
+    )
+    parser.add_argument(
+        "--kind",
+        choices=KINDS,
+        help="workspace kind (default: constant for one orientation, total for a set)",
+    )
+    parser.add_argument("--distances", action="store_true", help="keep the n+1 distances per pose")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help=f"threads of the compiled kernel (default: all {os.cpu_count()} cores)",
+    )
+    parser.add_argument(
+        "--chunk-size",
+        type=int,
+        default=DEFAULT_CHUNK_SIZE,
+        metavar="POSES",
+        help=f"poses per chunk, the unit of writing and resuming (default {DEFAULT_CHUNK_SIZE})",
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="replace a store of a different robot or sweep"
+    )
+    parser.add_argument(
+        "--progress",
+        choices=("auto", "bar", "log", "none"),
+        default="auto",
+        help="a tqdm bar on a terminal, log lines otherwise (auto)",
+    )
+
+
+def _positions(args, robot):
+    d = 2 if robot.motion.startswith("planar") else 3
+    given = [k for k in ("poses", "at") if getattr(args, k) is not None]
+    grid_opts = [k for k in ("x", "y", "z", "resolution", "count") if getattr(args, k) is not None]
+    if len(given) > 1 or (given and grid_opts):
+        raise CablespanError(
+            f"--{given[0]}: cannot be combined with "
+            + ", ".join(f"--{k}" for k in given[1:] + grid_opts)
+        )
+    if args.poses is not None:
+        return PositionList.load(args.poses)
+    if args.at is not None:
+        if len(args.at) != d:
+            raise CablespanError(f"--at: expected {d} numbers for motion {robot.motion!r}")
+        return PositionList([args.at])
+    if d == 2 and args.z is not None:
+        raise CablespanError(f"--z: a planar robot (motion {robot.motion!r}) has no z axis")
+    default = robot.default_sweep
+    if not grid_opts:
+        return None
+    axes = ("x", "y", "z")[:d]
+    bounds = []
+    for a in axes:
+        b = getattr(args, a)
+        if b is None:
+            if default is None:
+                raise CablespanError(f"{args.file}: no [sweep] table: give --{a} MIN MAX")
+            b = default.bounds[axes.index(a)]
+        bounds.append(tuple(b))
+    if args.count is not None:
+        if args.resolution is not None:
+            raise CablespanError("--count: cannot be combined with --resolution")
+        return PositionGrid.from_count(bounds, args.count if len(args.count) > 1 else args.count[0])
+    step = args.resolution
+    if step is None:
+        if default is None:
+            raise CablespanError(f"{args.file}: no [sweep] table: give --resolution STEP")
+        step = default.resolution
+    return PositionGrid.from_step(bounds, step)
+
+
+def _orientations(args, robot):
+    rad = math.radians
+    rpy_ranges = [getattr(args, f"{k}_deg_range") for k in ("roll", "pitch", "yaw")]
+    flags = (
+        ("--theta-deg", args.theta_deg is not None),
+        ("--theta-range-deg", args.theta_range_deg is not None),
+        ("--roll/pitch/yaw-deg-range", any(r is not None for r in rpy_ranges)),
+        ("--so3", args.so3 is not None),
+        ("--tilt-deg", args.tilt_deg is not None),
+    )
+    chosen = [name for name, given in flags if given]
+    if args.rpy_deg is not None and chosen and chosen[0] in ("--theta-deg", "--theta-range-deg"):
+        chosen.append("--rpy-deg")  # --rpy-deg is the nominal of a tilt cone or an rpy grid only
+    if args.rpy_deg is not None and chosen and chosen[0] == "--so3":
+        chosen.append("--rpy-deg")
+    if len(chosen) > 1:
+        raise CablespanError(f"{chosen[0]}: cannot be combined with {', '.join(chosen[1:])}")
+    if args.tilt_count is not None and args.tilt_deg is None:
+        raise CablespanError("--tilt-count: needs --tilt-deg MAX")
+    if not chosen and args.rpy_deg is not None:
+        chosen = ["--rpy-deg"]
+    if not chosen:
+        return None
+    opt = chosen[0]
+    planar = robot.motion == "planar"
+    spatial = robot.motion == "spatial"
+    if opt.startswith("--theta") and not planar:
+        raise CablespanError(f"{opt}: only for planar robots, not motion {robot.motion!r}")
+    if not opt.startswith("--theta") and not spatial:
+        raise CablespanError(f"{opt}: only for spatial robots, not motion {robot.motion!r}")
+    nominal = [rad(v) for v in (args.rpy_deg or (0.0, 0.0, 0.0))]
+    if opt == "--theta-deg":
+        return Orientations.theta(rad(args.theta_deg))
+    if opt == "--theta-range-deg":
+        lo, hi, k = args.theta_range_deg
+        return Orientations.theta_grid(rad(lo), rad(hi), _count(k, opt))
+    if opt == "--rpy-deg":
+        return Orientations.rpy(*nominal)
+    if opt == "--so3":
+        return Orientations.so3(args.so3)
+    if opt == "--tilt-deg":
+        count = 50 if args.tilt_count is None else args.tilt_count
+        return Orientations.tilt_cone(rad(args.tilt_deg), count, nominal)
+    ranges = []
+    for name, r, nom in zip(("roll", "pitch", "yaw"), rpy_ranges, nominal, strict=True):
+        if r is None:
+            ranges.append((nom, nom, 1))
+        else:
+            ranges.append((rad(r[0]), rad(r[1]), _count(r[2], f"--{name}-deg-range")))
+    return Orientations.rpy_grid(*ranges)
+
+
+def _count(value: float, opt: str) -> int:
+    if value != int(value) or value < 1:
+        raise CablespanError(f"{opt}: expected a whole count N ≥ 1, got {value:g}")
+    return int(value)
+
+
+def run(args: argparse.Namespace) -> int:
+    robot, notes = load_quietly(args.file)
+    for note in notes:
+        print(f"cablespan sweep: note: {note}", file=sys.stderr)
+    if args.workers is not None and args.workers < 1:
+        raise CablespanError(f"--workers: expected N ≥ 1, got {args.workers}")
+    try:
+        spec = make_spec(
+            robot,
+            _positions(args, robot),
+            _orientations(args, robot),
+            kind=args.kind,
+            distances=args.distances,
+            chunk_size=args.chunk_size,
+        )
+    except ConfigError as exc:
+        if exc.path is None:  # a value given on the command line
+            raise CablespanError(f"{exc.location}: {exc.message}") from None
+        raise
+    print(
+        f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "
+        f"({', '.join(spec.dims)}), kind {spec.kind}, {spec.n_chunks} chunks of ≤ "
+        f"{math.prod(spec.chunk_shape)} poses" + (f" -> {args.out}" if args.out else ""),
+        file=sys.stderr,
+        flush=True,
+    )
+    try:
+        outcome = run_sweep(robot, spec, args)
+    except SweepInterrupted as exc:
+        name = "SIGTERM" if exc.signum == signal.SIGTERM else "SIGINT"
+        where = (
+            f"; {exc.done} of {exc.total} chunks are in {args.out}: run the same command to resume"
+            if args.out and exc.done
+            else ""
+        )
+        print(f"cablespan sweep: interrupted by {name}{where}", file=sys.stderr)
+        return 128 + int(exc.signum)
+    if outcome.reused_chunks:
+        print(
+            f"resumed: {outcome.reused_chunks} chunks were already in the store, "
+            f"{outcome.computed_chunks} computed now",
+            file=sys.stderr,
+        )
+    print(outcome.summary)
+    if args.out:
+        print(f"store      {args.out}  (xarray.open_zarr)")
+    return 0
+
+
+def run_sweep(robot, spec, args):
+    return run_in_process(
+        robot,
+        spec,
+        out=args.out,
+        force=args.force,
+        workers=args.workers,
+        progress=args.progress,
+    )
