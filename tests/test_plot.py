@@ -1,0 +1,157 @@
+"""Figures: written, valid, not blank; the planar map of a point mass is the anchors' hull."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.image import imread
+from matplotlib.path import Path as MplPath
+
+from cablespan.cli import main
+from cablespan.plot import (
+    DPI,
+    new_figure,
+    plot_distance,
+    plot_workspace,
+    write_sweep_figures,
+)
+from cablespan.record import LABEL_CLOSED, LABEL_COLORS, LABEL_OPEN
+from cablespan.robot import CableRobot, load_robot
+from test_record import make_sweep
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+def assert_image(path, size=None):
+    img = imread(path)
+    assert img.ndim == 3 and img.shape[2] in (3, 4)
+    if size is not None:
+        assert img.shape[:2] == size
+    assert float(img[..., :3].var()) > 1e-3, f"{path} looks blank"
+    return img
+
+
+@pytest.fixture(scope="module")
+def planar_set():
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    ds = make_sweep(
+        robot, [np.linspace(0, 1, 21), np.linspace(0, 1, 21)], np.radians([-20.0, 0.0, 20.0])
+    )
+    return robot, ds
+
+
+def test_planar_figures(planar_set, tmp_path):
+    robot, ds = planar_set
+    paths = write_sweep_figures(robot, ds, tmp_path)
+    names = sorted(p.name for p in paths)
+    assert names == [
+        "planar_basic_distance.png",
+        "planar_basic_orientations.png",
+        "planar_basic_workspace.png",
+    ]
+    assert_image(tmp_path / "planar_basic_workspace.png", (int(6.0 * DPI), int(8.5 * DPI)))
+    for p in paths:
+        assert_image(p)
+
+
+@pytest.mark.parametrize(("fmt", "magic"), [("svg", b"<?xml"), ("pdf", b"%PDF")])
+def test_vector_formats(planar_set, tmp_path, fmt, magic):
+    robot, ds = planar_set
+    paths = write_sweep_figures(robot, ds.drop_vars("distance"), tmp_path, fmt=fmt)
+    assert len(paths) == 2
+    assert all(p.suffix == f".{fmt}" and p.read_bytes().startswith(magic) for p in paths)
+
+
+def test_bad_format(planar_set, tmp_path):
+    robot, ds = planar_set
+    with pytest.raises(ValueError, match="fmt"):
+        write_sweep_figures(robot, ds, tmp_path, fmt="gif")
+
+
+def test_point_mass_map_is_the_anchor_hull():
+    """Pixels well inside the anchors' convex hull are drawn 'closed', well outside 'open'."""
+    anchors = np.array([[0.05, 0.1], [1.9, 0.35], [1.45, 1.85], [0.3, 1.4]])  # convex, irregular
+    robot = CableRobot.from_arrays("planar-point", anchors, name="quad")
+    xv, yv = np.linspace(-0.2, 2.2, 49), np.linspace(-0.2, 2.1, 47)
+    ds = make_sweep(robot, [xv, yv], distances=False)
+    fig = new_figure((6.0, 6.0))
+    ax = fig.add_axes((0, 0, 1, 1))
+    plot_workspace(robot, ds, ax=ax, show_robot=False, legend=False, title=False)
+    ax.set_axis_off()
+    fig.canvas.draw()
+    rgba = np.asarray(fig.canvas.buffer_rgba())
+    H, W = rgba.shape[:2]
+    cols, rows = np.meshgrid(np.arange(W) + 0.5, np.arange(H) + 0.5)
+    display = np.column_stack([cols.ravel(), H - rows.ravel()])  # rows grow downwards
+    data = ax.transData.inverted().transform(display)
+    hull = MplPath(np.vstack([anchors, anchors[:1]]))
+    step = max(np.diff(xv)[0], np.diff(yv)[0])
+    in_box = (
+        (data[:, 0] > xv[0] + step)
+        & (data[:, 0] < xv[-1] - step)
+        & (data[:, 1] > yv[0] + step)
+        & (data[:, 1] < yv[-1] - step)
+    )
+    away = ~_near_boundary(data, anchors, 2 * step)
+    far_inside = hull.contains_points(data) & away
+    far_outside = ~hull.contains_points(data) & away & in_box
+    px = rgba.reshape(-1, 4)[:, :3].astype(int)
+    is_closed = np.all(np.abs(px - LABEL_COLORS[LABEL_CLOSED, :3]) <= 2, axis=1)
+    is_open = np.all(np.abs(px - LABEL_COLORS[LABEL_OPEN, :3]) <= 2, axis=1)
+    assert far_inside.sum() > 0.2 * H * W and far_outside.sum() > 0.1 * H * W
+    assert is_closed[far_inside].mean() == 1.0
+    assert is_open[far_outside].mean() == 1.0
+
+
+def _near_boundary(points, vertices, dist):
+    """True where a point is within ``dist`` of an edge of the closed polygon ``vertices``."""
+    near = np.zeros(len(points), bool)
+    for a, b in zip(vertices, np.roll(vertices, -1, axis=0), strict=True):
+        ab = b - a
+        t = np.clip(((points - a) @ ab) / (ab @ ab), 0.0, 1.0)
+        near |= np.linalg.norm(points - (a + t[:, None] * ab), axis=1) < dist
+    return near
+
+
+def test_plot_functions_take_and_return_axes(planar_set):
+    robot, ds = planar_set
+    fig = new_figure((10, 4))
+    a1, a2 = fig.subplots(1, 2)
+    assert plot_workspace(robot, ds, orientation=1, ax=a1) is a1
+    assert plot_distance(robot, ds, ax=a2) is a2
+    assert a1.get_xlabel() == "x [m]" and "planar_basic" in a1.get_title()
+    with pytest.raises(ValueError, match="no distances"):
+        plot_distance(robot, ds.drop_vars("distance"))
+
+
+def test_spatial_figures(tmp_path):
+    robot = load_robot(ROBOTS / "spatial_point_4cables.toml")
+    axes = [np.linspace(0, 2, 11), np.linspace(0, 1.8, 10), np.linspace(0, 2, 11)]
+    ds = make_sweep(robot, axes, distances=True)
+    paths = write_sweep_figures(robot, ds, tmp_path)
+    assert sorted(p.name for p in paths) == [
+        "spatial_point_4cables_distance.png",
+        "spatial_point_4cables_slices.png",
+    ]
+    for p in paths:
+        assert_image(p)
+
+
+def test_plot_cli_redraws_from_store(planar_set, tmp_path, capsys):
+    ds = planar_set[1].copy()
+    store = tmp_path / "planar_basic.zarr"
+    ds.attrs["robot_file"] = str(ROBOTS / "planar_basic.toml")
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        ds.to_zarr(store, mode="w")
+    out = tmp_path / "figs"
+    assert main(["plot", str(store), "--out", str(out), "--format", "svg"]) == 0
+    printed = capsys.readouterr().out
+    assert "planar_basic_workspace.svg" in printed
+    assert (out / "planar_basic_workspace.svg").is_file()
+    assert main(["plot", str(tmp_path / "missing.zarr")]) == 1
+    assert "missing.zarr" in capsys.readouterr().err

@@ -1,0 +1,312 @@
+"""Rerun recordings: read back with rerun's own RRD reader and checked against the sweep."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from cablespan.cli import main
+from cablespan.record import (
+    LABEL_CLOSED,
+    LABEL_COLORS,
+    LABEL_INVALID,
+    LABEL_OPEN,
+    label_colors,
+    write_sweep_recording,
+)
+from cablespan.robot import CableRobot, load_robot
+from cablespan.workspace import wrench_closure
+
+rc = pytest.importorskip("rerun.chunk")
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+def make_sweep(robot, axes, orientations=None, *, distances=True, kind=None):
+    """A sweep Dataset in the layout of the sweep CONTRACT, computed with ``wrench_closure``.
+
+    ``orientations``: θ values (planar) or rotation matrices (k, 3, 3) (spatial); None = identity.
+    """
+    planar = robot.motion.startswith("planar")
+    dims = ["x", "y"] if planar else ["x", "y", "z"]
+    grids = np.meshgrid(*axes, indexing="ij")
+    pos = np.column_stack([g.ravel() for g in grids])
+    if orientations is None:
+        orientations = np.zeros(1) if planar else np.eye(3)[None]
+    shape = [len(a) for a in axes]
+    results = []
+    for o in orientations:
+        if not robot.rigid:
+            arg = None
+        elif planar:
+            arg = np.full(len(pos), float(o))
+        else:
+            arg = np.broadcast_to(o, (len(pos), 3, 3))
+        results.append(wrench_closure(robot, pos, arg, distances=distances))
+    k = len(results)
+
+    def stack(name, extra=()):
+        return np.stack([getattr(r, name).reshape(*shape, *extra) for r in results], axis=len(dims))
+
+    data = {
+        "closure": ([*dims, "orientation"], stack("closure")),
+        "valid": ([*dims, "orientation"], stack("valid")),
+        "iterations": ([*dims, "orientation"], stack("iterations").astype(np.int32)),
+    }
+    if distances:
+        data["distance"] = ([*dims, "orientation", "target"], stack("distances", (robot.n + 1,)))
+    coords = {d: np.asarray(a, float) for d, a in zip(dims, axes, strict=True)}
+    coords["orientation"] = np.arange(k)
+    if planar:
+        coords["theta"] = ("orientation", np.asarray(orientations, float))
+    attrs = {
+        "robot_name": robot.name,
+        "robot_file": str(robot.path or ""),
+        "robot_hash": robot.source_hash,
+        "motion": robot.motion,
+        "n": robot.n,
+        "kind": kind or ("constant" if k == 1 else "total"),
+        "sweep": json.dumps({"resolution": float(np.diff(axes[0])[0]), "orientations": k}),
+        "versions": json.dumps({"cablespan": "test"}),
+        "complete": True,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def read_rrd(path):
+    """entity path -> list of (is_static, record batch) from rerun's RRD reader."""
+    out: dict[str, list] = {}
+    for chunk in rc.RrdReader(path).stream():
+        out.setdefault(chunk.entity_path, []).append((chunk.is_static, chunk.to_record_batch()))
+    return out
+
+
+def column(entries, name, static):
+    """All rows of component column ``name`` of an entity's static or temporal chunks."""
+    rows = []
+    for is_static, rb in entries:
+        if is_static == static and name in rb.schema.names:
+            rows.extend(rb.column(name).to_pylist())
+    return rows
+
+
+def unpack_rgba(values):
+    v = np.asarray(values, dtype=np.uint32)
+    return np.stack([(v >> 24) & 255, (v >> 16) & 255, (v >> 8) & 255, v & 255], axis=-1)
+
+
+def expected_labels(ds, k=None):
+    c = ds["closure"].transpose("x", "y", *(["z"] if "z" in ds.dims else []), "orientation")
+    v = ds["valid"].transpose(*c.dims)
+    c, v = (
+        c.values.reshape(-1, ds.sizes["orientation"]),
+        v.values.reshape(-1, ds.sizes["orientation"]),
+    )
+    lab = np.where(c, LABEL_CLOSED, np.where(v, LABEL_OPEN, LABEL_INVALID))
+    return lab if k is None else lab[:, k]
+
+
+@pytest.fixture(scope="module")
+def planar_set():
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    ds = make_sweep(
+        robot, [np.linspace(0, 1, 21), np.linspace(0, 1, 17)], np.radians([-20.0, 0.0, 20.0])
+    )
+    return robot, ds
+
+
+def test_planar_orientation_set_recording(planar_set, tmp_path):
+    robot, ds = planar_set
+    path = write_sweep_recording(robot, ds, tmp_path / "planar.rrd")
+    ents = read_rrd(path)
+    for e in (
+        "/world/frame/anchors",
+        "/world/platform/attachments",
+        "/world/platform/body",
+        "/world/cables",
+        "/workspace/box",
+        "/workspace/closure",
+        "/workspace/distance",
+        "/workspace/total/closure",
+        "/workspace/total/distance",
+        "/stats/closed_fraction",
+        "/summary",
+        "/__properties/cablespan",
+    ):
+        assert e in ents, f"{e} missing; have {sorted(ents)}"
+    N, n_or = 21 * 17, 3
+    # static geometry: anchors and cables of the robot, 2-D
+    (anchors,) = column(ents["/world/frame/anchors"], "Points2D:positions", True)
+    np.testing.assert_allclose(anchors, robot.anchors[:, :2])
+    (strips,) = column(ents["/world/cables"], "LineStrips2D:strips", True)
+    assert len(strips) == robot.m
+    np.testing.assert_allclose([s[0] for s in strips], robot.anchors[:, :2])
+    # the workspace: positions once (static), one colour row per orientation step
+    (positions,) = column(ents["/workspace/closure"], "Points2D:positions", True)
+    assert len(positions) == N
+    colors = column(ents["/workspace/closure"], "Points2D:colors", False)
+    assert len(colors) == n_or
+    for k in range(n_or):
+        np.testing.assert_array_equal(unpack_rgba(colors[k]), label_colors(expected_labels(ds, k)))
+    times = [
+        t
+        for s, rb in ents["/workspace/closure"]
+        if not s
+        for t in rb.column("orientation").to_pylist()
+    ]
+    assert times == list(range(n_or))
+    # the open layer: exactly the valid, not closed poses, coloured by distance
+    open_pos = column(ents["/workspace/distance"], "Points2D:positions", False)
+    assert [len(p) for p in open_pos] == [
+        int((expected_labels(ds, k) == LABEL_OPEN).sum()) for k in range(n_or)
+    ]
+    # the reduction: total = closed at every orientation
+    (red,) = column(ents["/workspace/total/closure"], "Points2D:colors", True)
+    total = ds["closure"].all("orientation").transpose("x", "y").values.reshape(-1)
+    got = unpack_rgba(red)
+    assert np.all((got == LABEL_COLORS[LABEL_CLOSED]).all(axis=1) == total)
+    # scalars: the closed fraction per step
+    frac = column(ents["/stats/closed_fraction"], "Scalars:scalars", False)
+    want = [float(np.mean(expected_labels(ds, k) == LABEL_CLOSED)) for k in range(n_or)]
+    np.testing.assert_allclose(np.ravel(frac), want)
+    # recording properties name the robot, the sweep and the version
+    (name,) = column(ents["/__properties/cablespan"], "robot_name", True)
+    assert np.ravel(name)[0] == "planar_basic"
+    assert "/__properties/sweep" in ents
+    reader = rc.RrdReader(path)
+    assert len(reader.blueprints()) == 1
+
+
+def test_spatial_recording_is_3d(tmp_path):
+    robot = load_robot(ROBOTS / "spatial_point_4cables.toml")
+    axes = [np.linspace(0, 2, 7), np.linspace(0, 1.8, 6), np.linspace(0, 2, 5)]
+    ds = make_sweep(robot, axes, distances=False)
+    ents = read_rrd(write_sweep_recording(robot, ds, tmp_path / "sp.rrd"))
+    (positions,) = column(ents["/workspace/closure"], "Points3D:positions", True)
+    assert len(positions) == 7 * 6 * 5
+    (colors,) = column(ents["/workspace/closure"], "Points3D:colors", True)
+    np.testing.assert_array_equal(unpack_rgba(colors), label_colors(expected_labels(ds, 0)))
+    assert "/workspace/distance" not in ents  # no distances asked
+    assert not any(e.startswith("/workspace/total") for e in ents)  # a single orientation
+
+
+def synthetic_disc_sweep(n_side, n_or):
+    """A large planar sweep without computing closure: closed inside a disc shrinking with k."""
+    x = np.linspace(-1, 1, n_side)
+    X, Y = np.meshgrid(x, x, indexing="ij")
+    r = np.hypot(X, Y)[..., None]
+    radius = np.linspace(0.8, 0.4, n_or)
+    closure = r < radius
+    return xr.Dataset(
+        {
+            "closure": (["x", "y", "orientation"], closure),
+            "valid": (["x", "y", "orientation"], np.ones_like(closure)),
+            "iterations": (["x", "y", "orientation"], np.ones(closure.shape, np.int32)),
+        },
+        coords={
+            "x": x,
+            "y": x,
+            "orientation": np.arange(n_or),
+            "theta": ("orientation", np.zeros(n_or)),
+        },
+        attrs={"motion": "planar-point", "kind": "maximal", "robot_name": "disc", "n": 2},
+    )
+
+
+def test_large_sweep_batched(tmp_path, monkeypatch):
+    import cablespan.record as record
+
+    robot = CableRobot.from_arrays(
+        "planar-point", [[-1.2, -1.2], [1.2, -1.2], [0.0, 1.3]], name="tri"
+    )
+    ds = synthetic_disc_sweep(1001, 3)  # 1.0e6 positions x 3 orientations
+    monkeypatch.setattr(record, "BATCH_POINTS", 2_100_000)  # two batches: steps (0, 1), (2)
+    ents = read_rrd(write_sweep_recording(robot, ds, tmp_path / "big.rrd"))
+    (positions,) = column(ents["/workspace/closure"], "Points2D:positions", True)
+    assert len(positions) == 1001 * 1001
+    colors = column(ents["/workspace/closure"], "Points2D:colors", False)
+    assert [len(c) for c in colors] == [1001 * 1001] * 3
+    k = 2
+    closed = (unpack_rgba(colors[k]) == LABEL_COLORS[LABEL_CLOSED]).all(axis=1)
+    assert closed.sum() == int(ds["closure"].isel(orientation=k).sum())
+    (maximal,) = column(ents["/workspace/maximal/closure"], "Points2D:colors", True)
+    assert (unpack_rgba(maximal) == LABEL_COLORS[LABEL_CLOSED]).all(axis=1).sum() == int(
+        ds["closure"].any("orientation").sum()
+    )
+
+
+def test_rerun_cli_verifies_the_file(planar_set, tmp_path):
+    robot, ds = planar_set
+    path = write_sweep_recording(robot, ds, tmp_path / "v.rrd")
+    exe = Path(sys.executable).with_name("rerun")
+    if not exe.exists():
+        pytest.skip("rerun CLI not installed beside the interpreter")
+    env = dict(os.environ, RERUN_ANALYTICS="false")
+    done = subprocess.run(
+        [str(exe), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=120, env=env
+    )
+    assert done.returncode == 0, done.stderr
+    assert "verified without error" in done.stdout + done.stderr
+
+
+def test_record_cli_trajectory(tmp_path, capsys):
+    robot_file = ROBOTS / "planar_basic.toml"
+    robot = load_robot(robot_file)
+    T = 12
+    x = np.linspace(0.1, 0.9, T)
+    y = np.full(T, 0.5)
+    theta = np.linspace(-0.3, 0.3, T)
+    csv = tmp_path / "poses.csv"
+    csv.write_text(
+        "# a line across\nx,y,theta,t\n"
+        + "".join(
+            f"{a},{b},{c},{0.1 * i}\n" for i, (a, b, c) in enumerate(zip(x, y, theta, strict=True))
+        )
+    )
+    out = tmp_path / "traj.rrd"
+    assert main(["record", str(robot_file), "--poses", str(csv), "--out", str(out)]) == 0
+    assert str(out) in capsys.readouterr().out
+    ents = read_rrd(out)
+    for e in (
+        "/world/frame/anchors",
+        "/world/cables",
+        "/world/platform/attachments",
+        "/trajectory/path",
+        "/trajectory/closure",
+        "/trajectory/distance",
+        "/trajectory/verdict",
+    ):
+        assert e in ents
+    strips = column(ents["/world/cables"], "LineStrips2D:strips", False)
+    assert len(strips) == T and all(len(s) == robot.m for s in strips)
+    truth = wrench_closure(robot, np.column_stack([x, y]), theta).closure
+    verdict = np.ravel(column(ents["/trajectory/closure"], "Scalars:scalars", False))
+    np.testing.assert_array_equal(verdict.astype(bool), truth)
+    cable_colors = column(ents["/world/cables"], "LineStrips2D:colors", False)
+    for t in range(T):
+        want = LABEL_COLORS[LABEL_CLOSED if truth[t] else LABEL_OPEN]
+        assert (unpack_rgba(cable_colors[t]) == want).all()
+
+
+@pytest.mark.parametrize(
+    ("header", "message"),
+    [
+        ("x,theta", "missing column"),
+        ("x,y,z", "unknown column"),
+        ("x,y,theta", "expected 3 values"),
+    ],
+)
+def test_record_cli_bad_poses(tmp_path, capsys, header, message):
+    csv = tmp_path / "bad.csv"
+    csv.write_text(f"{header}\n0.5,0.5\n")
+    code = main(["record", str(ROBOTS / "planar_basic.toml"), "--poses", str(csv)])
+    assert code == 1
+    err = capsys.readouterr().err
+    assert message in err and "bad.csv" in err
