@@ -15,6 +15,8 @@ SUBCOMMANDS = {
     "info": "info",
     "check": "check",
     "sweep": "sweep",
+    "record": "record",
+    "plot": "plot",
 }
 
 
