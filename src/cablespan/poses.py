@@ -301,16 +301,26 @@ class Orientations:
     matrices : ndarray, shape (K, 3, 3)
     spec : dict
         The parameters that built the set (JSON-ready).
+    angles : ndarray, shape (K,), or None
+        Planar sets: the exact θ values (rad) the matrices were built from; passed to the closure
+        test as they are, so a sweep sees the very angles it was given.
     """
 
     motion: str
     matrices: np.ndarray
     spec: dict[str, Any] = field(default_factory=dict)
+    angles: np.ndarray | None = None
 
     def __post_init__(self):
         R = np.ascontiguousarray(np.asarray(self.matrices, dtype=float).reshape(-1, 3, 3))
         R.setflags(write=False)
         object.__setattr__(self, "matrices", R)
+        if self.angles is not None:
+            t = np.array(self.angles, dtype=float).reshape(-1)
+            if t.shape != (len(R),):
+                raise ValueError(f"angles: expected shape ({len(R)},), got {t.shape}")
+            t.setflags(write=False)
+            object.__setattr__(self, "angles", t)
 
     def __len__(self) -> int:
         return int(self.matrices.shape[0])
@@ -337,7 +347,16 @@ class Orientations:
         spec = {"type": "theta", "range": [float(lo), float(hi)], "count": count}
         if count == 1:
             spec = {"type": "theta", "theta": float(lo)}
-        return cls("planar", np.array([pin.rpy.rpyToMatrix(0.0, 0.0, float(v)) for v in t]), spec)
+        return cls.from_angles(t, spec)
+
+    @classmethod
+    def from_angles(cls, thetas, spec: dict | None = None) -> Orientations:
+        """Planar orientations from θ values (rad), shape (K,)."""
+        t = np.asarray(thetas, dtype=float).reshape(-1)
+        mats = np.array([pin.rpy.rpyToMatrix(0.0, 0.0, float(v)) for v in t]).reshape(-1, 3, 3)
+        if spec is None:
+            spec = {"type": "thetas", "thetas": [float(v) for v in t]}
+        return cls("planar", mats, spec, angles=t)
 
     @classmethod
     def rpy(cls, roll: float, pitch: float, yaw: float) -> Orientations:
@@ -442,11 +461,15 @@ class Orientations:
 
     # ---- views ----
     def subset(self, s: slice) -> Orientations:
-        return Orientations(self.motion, self.matrices[s], {"type": "subset", "of": self.spec})
+        angles = None if self.angles is None else self.angles[s]
+        spec = {"type": "subset", "of": self.spec}
+        return Orientations(self.motion, self.matrices[s], spec, angles=angles)
 
     @property
     def thetas(self) -> np.ndarray:
-        """Planar angles θ (rad), shape (K,): ``atan2(R[1, 0], R[0, 0])``."""
+        """Planar angles θ (rad), shape (K,): as given, else ``atan2(R[1, 0], R[0, 0])``."""
+        if self.angles is not None:
+            return self.angles
         return np.arctan2(self.matrices[:, 1, 0], self.matrices[:, 0, 0])
 
     @property

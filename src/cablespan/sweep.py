@@ -180,13 +180,8 @@ def orientations_from_set(motion: str, oset) -> Orientations:
         if value is not None:
             spec[key] = json.loads(json.dumps(value))
     if motion == "planar":
-        thetas = np.asarray(oset.thetas(), dtype=float).reshape(-1)
-        return Orientations.from_matrices("planar", [_rz(t) for t in thetas], spec)
+        return Orientations.from_angles(oset.thetas(), spec)
     return Orientations.from_matrices("spatial", np.asarray(oset.matrices()), spec)
-
-
-def _rz(t: float) -> np.ndarray:
-    return Orientations.theta(float(t)).matrices[0]
 
 
 def make_spec(
