@@ -155,3 +155,33 @@ def test_plot_cli_redraws_from_store(planar_set, tmp_path, capsys):
     assert (out / "planar_basic_workspace.svg").is_file()
     assert main(["plot", str(tmp_path / "missing.zarr")]) == 1
     assert "missing.zarr" in capsys.readouterr().err
+
+
+def test_real_sweep_store_roundtrip(tmp_path):
+    """A store written by ``cablespan.sweep`` redraws and records without recomputation."""
+    sweep_mod = pytest.importorskip("cablespan.sweep")
+    from cablespan.poses import Orientations, PositionGrid
+    from cablespan.record import write_sweep_recording
+
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    store = tmp_path / "pb.zarr"
+    sweep_mod.sweep(
+        robot,
+        PositionGrid.from_count([(0, 1), (0, 1)], 15),
+        Orientations.theta_grid(-0.4, 0.4, 3),
+        distances=True,
+        out=store,
+        progress=False,
+    )
+    assert main(["plot", str(store), "--out", str(tmp_path / "figs")]) == 0
+    assert len(list((tmp_path / "figs").glob("*.png"))) == 3
+    import xarray as xr
+
+    rrd = write_sweep_recording(robot, xr.open_zarr(store), tmp_path / "pb.rrd")
+    assert rrd.stat().st_size > 0
+    ds = make_sweep(robot, [np.linspace(0, 1, 7)] * 2, np.array([0.0]), distances=False)
+    ds.attrs["kind"] = "orientation"
+    ds = ds.isel(x=[3], y=[3])
+    assert write_sweep_figures(robot, ds, tmp_path / "o")[0].name.endswith(
+        "orientation_workspace.png"
+    )

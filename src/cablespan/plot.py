@@ -18,7 +18,9 @@ are those of the rerun recording (:data:`cablespan.record.LABEL_COLORS`).
   :data:`MAX_PANELS`, evenly chosen);
 * with distances: ``NAME_distance``, a heat map of the distance to closure (the largest target
   distance; over an orientation set the max for ``total``, the min for ``maximal``);
-* pose-list sweeps: ``NAME_poses``, the poses as points coloured by label.
+* pose-list sweeps: ``NAME_poses``, the poses as points coloured by label;
+* orientation-workspace sweeps (kind ``orientation``, one position): ``NAME_orientation_workspace``,
+  the label of each orientation (over θ, or in roll-pitch).
 """
 
 from __future__ import annotations
@@ -60,6 +62,7 @@ __all__ = [
     "new_figure",
     "plot_closed_region_3d",
     "plot_distance",
+    "plot_orientation_workspace",
     "plot_orientations",
     "plot_poses",
     "plot_robot",
@@ -588,6 +591,49 @@ def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
     return ax
 
 
+def plot_orientation_workspace(robot: Any, ds: Any, *, ax: Any = None) -> Any:
+    """An orientation-workspace sweep (one position, an orientation set): the label of each
+    orientation. Planar: a strip over θ with the distance to closure (when present) on top;
+    spatial: the orientations as points in (roll, pitch), coloured by label."""
+    view = sweep_view(ds)
+    codes = view.labels[0]
+    where = ", ".join(f"{v:.3g}" for v in view.positions[0])
+    if "theta" in ds.coords:
+        ax = _axis(ax, figsize=(8.5, 4.0))
+        th = np.degrees(np.asarray(ds["theta"].values, dtype=float))
+        order = np.argsort(th)
+        th, codes_s = th[order], codes[order]
+        edges = np.concatenate(
+            [
+                [th[0] - 0.5 * (th[1] - th[0]) if len(th) > 1 else th[0] - 0.5],
+                0.5 * (th[1:] + th[:-1]),
+                [th[-1] + 0.5 * (th[-1] - th[-2]) if len(th) > 1 else th[-1] + 0.5],
+            ]
+        )
+        for lo, hi, c in zip(edges[:-1], edges[1:], codes_s, strict=True):
+            ax.axvspan(lo, hi, color=_RGB[c], lw=0)
+        if view.distance is not None:
+            ax.plot(th, view.distance[0][order], color="k", lw=1.5, label="distance to closure")
+            ax.set_ylabel("distance to closure (unit wrenches)")
+        else:
+            ax.set_yticks([])
+        ax.set_xlim(edges[0], edges[-1])
+        ax.set_xlabel("θ [deg]")
+    else:
+        ax = _axis(ax, figsize=(7.5, 6.0))
+        rp = np.degrees(np.column_stack([ds["roll"].values, ds["pitch"].values]))
+        ax.scatter(rp[:, 0], rp[:, 1], c=_RGB[codes], s=30, edgecolors="0.3", linewidths=0.4)
+        ax.set_xlabel("roll [deg]")
+        ax.set_ylabel("pitch [deg]")
+        ax.set_aspect("equal", adjustable="datalim")
+    handles = _legend_handles(codes, False, False, True)
+    ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.85)
+    share = float(np.mean(codes == LABEL_CLOSED))
+    ax.set_title(_title(robot, ds, f"at p = ({where}) m: {share:.0%} of the orientations closed"))
+    ax.title.set_fontsize(10)
+    return ax
+
+
 def _save(fig: Figure, path: Path) -> Path:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
@@ -613,6 +659,10 @@ def write_sweep_figures(
     written: list[Path] = []
     pose_list = "pose" in ds["closure"].dims
     n_or = ds.sizes.get("orientation", 1)
+    if ds.attrs.get("kind") == "orientation":
+        ax = plot_orientation_workspace(robot, ds)
+        written.append(_save(ax.figure, out / f"{name}_orientation_workspace.{fmt}"))
+        return written
     if pose_list:
         ax = plot_poses(robot, ds)
         written.append(_save(ax.figure, out / f"{name}_poses.{fmt}"))

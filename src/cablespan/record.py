@@ -546,14 +546,17 @@ def _properties(rec: rr.RecordingStream, robot: Any, ds: Any | None, extra: dict
     rec.send_property("cablespan", rr.AnyValues(**info))
     sweep = _json_attr(attrs.get("sweep"))
     if sweep:
+        # a component name keeps its first type for the whole process: prefix the names and
+        # log every sweep parameter as a string (JSON for non-strings)
         flat = {
-            k: (v if isinstance(v, bool | int | float | str) else json.dumps(v))
-            for k, v in sweep.items()
+            f"sweep_{k}": (v if isinstance(v, str) else json.dumps(v)) for k, v in sweep.items()
         }
         rec.send_property("sweep", rr.AnyValues(**flat))
     versions = _json_attr(attrs.get("versions"))
     if versions:
-        rec.send_property("versions", rr.AnyValues(**{k: str(v) for k, v in versions.items()}))
+        rec.send_property(
+            "versions", rr.AnyValues(**{f"version_{k}": str(v) for k, v in versions.items()})
+        )
 
 
 def _json_attr(value: Any) -> dict:
@@ -704,7 +707,7 @@ def write_sweep_recording(robot: Any, ds: Any, path: str | Path) -> Path:
     has_distance = view.distance is not None
     rec = _new_stream(path, _sweep_blueprint(view, has_distance))
     rec.send_recording_name(sweep_title(robot, ds))
-    _properties(rec, robot, ds, {"positions": len(pts), "orientations": view.n_orientations})
+    _properties(rec, robot, ds, {"n_positions": len(pts), "n_orientations": view.n_orientations})
     if not planar:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
@@ -885,7 +888,7 @@ def write_trajectory_recording(
     rec = _new_stream(path, blueprint)
     name = getattr(robot, "name", "robot")
     rec.send_recording_name(f"{name}: trajectory of {T} poses")
-    extra: dict[str, Any] = {"steps": T, "closed_steps": int(closure.sum())}
+    extra: dict[str, Any] = {"n_steps": T, "n_closed_steps": int(closure.sum())}
     if source:
         extra["poses_file"] = str(source)
     _properties(rec, robot, None, extra)
