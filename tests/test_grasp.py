@@ -250,11 +250,6 @@ def test_grasp_a_distances_bracket_nnls(grasp_a):
         assert d_out - 1e-9 <= res.distances[v] <= d_in + 3e-3
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="cone.py: 'stalled' exits on the ill-conditioned Gram matrices of a curved cone lose "
-    "up to 2e-3 of the distance (target w7 of Fig. 2(a): 0.45080 against 0.44909)",
-)
 def test_grasp_a_distances_are_accurate(grasp_a):
     T = seed_simplex()
     res = force_closure(grasp_a, T)
@@ -278,10 +273,9 @@ def test_grasp_a_friction_threshold(grasp_a):
     """Grasp (a) becomes force-closure once μ exceeds a threshold, found by bisection.
 
     Every normal makes 60° with +z, so no contact can push down until the cone's half-angle passes
-    30°: the exact threshold is tan 30° = 1/√3, bracketed independently by the polyhedral LPs. The
-    cone-distance test resolves it from above only (a 'closed' verdict is a proof): it reports
-    open up to about 6e-5 above 1/√3, where stalls on ill-conditioned active sets inflate the
-    distances (see cone.py notes in the report).
+    30°: the exact threshold is tan 30° = 1/√3, bracketed independently by the polyhedral LPs.
+    The bisection's bracket [lo, hi] (hi closed, lo open, 1e-6 wide) must contain it: a 'closed'
+    verdict is a proof (distances are upper bounds), so hi ≥ 1/√3; and lo is open.
     """
     contacts = grasp_a.contacts
 
@@ -291,17 +285,13 @@ def test_grasp_a_friction_threshold(grasp_a):
     lo, hi = bisect(closed, 0.5, 1.0)
     mu_star = 0.5 * (lo + hi)
     assert closed(mu_star + 1e-6) and not closed(mu_star - 1e-6)
-    assert TAN30 <= mu_star <= TAN30 + 1e-4
+    assert hi >= TAN30 and lo <= TAN30 + 1e-6
+    assert abs(mu_star - TAN30) <= 1e-6
     # the exact threshold, independently
     assert not lp_closed(polyhedral_generators(with_mu(contacts, TAN30 - 1e-6), 4096, outer=True))
     assert lp_closed(polyhedral_generators(with_mu(contacts, TAN30 + 1e-6), 4096))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="cone.py: near the threshold the active set grows ill-conditioned and stalls with a "
-    "large distance: a false 'open' at μ = 1/√3 + 1e-5 (the inner LP proves it closed)",
-)
 def test_grasp_a_just_above_threshold_is_closed(grasp_a):
     contacts = with_mu(grasp_a.contacts, TAN30 + 1e-5)
     assert lp_closed(polyhedral_generators(contacts, 4096))
@@ -392,12 +382,6 @@ def test_just_below_threshold_is_open(grasp_a):
     assert not force_closure(contacts, seed_simplex()).closed
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="cone.py: the 'interior' exit reports d = 0 from its drifted recursive residual while "
-    "|w − p| ≈ 0.96: closure_test on the raw set calls μ = 0.577 < 1/√3 closed (force_closure "
-    "re-derives the distances from the certificates and is not fooled)",
-)
 def test_raw_closure_test_just_below_threshold_is_open(grasp_a):
     from cablespan.closure import closure_test
 

@@ -42,8 +42,9 @@ class SupportSet(ABC):
 
     Subclasses implement :meth:`support`, returning ``(h_A(r), s_A(r), label)``; ``label`` names the
     support point (for a finite set its row index) and is what :attr:`ConeDistance.active` reports.
-    ``radius`` is an upper bound on ``|a|`` over ``A`` when known (``None`` otherwise); it makes the
-    termination tolerance exact for sets that are not finite.
+    ``radius`` is an upper bound on ``|a|`` over ``A`` when known (``None`` otherwise), composed
+    through unions and images; it is informational: the iteration normalises each support point
+    and does not need it.
     """
 
     dim: int
@@ -105,7 +106,7 @@ class Union(SupportSet):
     def support(self, r: np.ndarray) -> tuple[float, np.ndarray, Any]:
         best = None
         for i, member in enumerate(self.sets):
-            h, s, label = _support_of(member, r)
+            h, s, label = member.support(r)  # checked once, at the top, by cone_distance
             if best is None or h > best[0]:
                 best = (h, s, (i, label))
         return best
@@ -131,8 +132,8 @@ class LinearImage(SupportSet):
         self.radius = None if self.A.radius is None else float(np.linalg.norm(G, 2) * self.A.radius)
 
     def support(self, r: np.ndarray) -> tuple[float, np.ndarray, Any]:
-        h, s, label = _support_of(self.A, self.G.T @ r)
-        return h, self.G @ s, label
+        h, s, label = self.A.support(self.G.T @ r)
+        return h, self.G @ np.asarray(s, dtype=float), label
 
 
 class _DuckSet(SupportSet):
@@ -355,18 +356,40 @@ class _ActiveCone:
         self.c = self.c + self.M @ (self.cols.T @ r)
         self.r = self.b - self.cols @ self.c
 
-    def noise(self) -> float:
-        """The rounding level of ``r·a``: the larger of the floor and ``max |r·a_i|`` over actives.
-
-        In exact arithmetic ``r_k`` is orthogonal to every active generator; what is measured there
-        is the error the present state actually carries, so a support value below it is no evidence
-        of a direction of descent.
-        """
+    def floor(self) -> float:
+        """The rounding floor of ``r``: ``γ n u (|b| + Σ c_i)`` (unit generators)."""
         scale = float(np.linalg.norm(self.b) + np.sum(np.abs(self.c)))
-        floor = tol.rounding_floor(self.b.shape[0], scale)
+        return tol.rounding_floor(self.b.shape[0], scale)
+
+    def defect(self) -> float:
+        """``max |a_i·r|`` over the active generators: zero in exact arithmetic.
+
+        What is measured there is the error the present state actually carries, so a support
+        value below it is no evidence of a direction of descent.
+        """
         if self.size == 0:
-            return floor
-        return max(floor, float(np.max(np.abs(self.cols.T @ self.r))))
+            return 0.0
+        return float(np.max(np.abs(self.cols.T @ self.r)))
+
+    def evaluate(self) -> tuple[float, np.ndarray]:
+        """``(|b − p|, c⁺)`` for ``p = A_k c⁺``, ``c⁺ = max(c, 0)``: a point of the cone, so
+        ``|b − p|`` is a true upper bound of the distance whatever rounding did to ``c``."""
+        cplus = np.maximum(self.c, 0.0)
+        return float(np.linalg.norm(self.b - self.cols @ cplus)), cplus
+
+    def refresh(self) -> None:
+        """Rebuild ``M`` and ``c`` from a QR factorisation of the active columns.
+
+        A safeguard, not the normal path: it runs only when the recursive state has lost the
+        orthogonality that (5)–(7) imply (``defect() > τ|r| + floor``), which happens when the
+        active generators are nearly dependent (support points crowding on a curved set). With
+        ``A_k = QR``: ``c = R⁻¹Qᵀb`` (backward stable) and ``M = R⁻¹R⁻ᵀ``.
+        """
+        Q, R = np.linalg.qr(self.cols)
+        Rinv = np.linalg.solve(R, np.eye(R.shape[0]))
+        self.M = Rinv @ Rinv.T
+        self.c = Rinv @ (Q.T @ self.b)
+        self.r = self.b - self.cols @ self.c
 
     def solve_subproblem(self, pool: list[tuple], x: np.ndarray) -> None:
         """Make ``r`` the residual of ``p(b, co A_{k+1})`` after a generator was just added.
@@ -408,7 +431,8 @@ class _ActiveCone:
                 continue
             # Step 2: the KKT check on A_{k+1}.
             x = self.c.copy()
-            best, best_val = -1, self.noise() + tol.ANGLE * float(np.linalg.norm(self.r))
+            noise = max(self.floor(), self.defect())
+            best, best_val = -1, noise + tol.ANGLE * float(np.linalg.norm(self.r))
             for key, item in enumerate(pool):
                 if key in self.keys:
                     continue
@@ -458,6 +482,16 @@ def cone_distance(
     Generators are used as unit vectors internally (``co A`` is unchanged by positive scaling);
     the tolerances are those of :mod:`cablespan.tolerances`, all relative to the data's scale.
     If ``h_A(r_0) ≤ 0`` then ``d = |b|`` and ``p = 0`` (Theorem 3).
+
+    **What is reported.** The distance is always ``|b − p|`` for the returned point ``p = Σ c_i
+    a_i`` with ``c_i ≥ 0`` (negative coefficients left by rounding are clipped), so it is a true
+    upper bound of ``d(b, co A)`` and never exceeds ``|b|``; it is exactly 0 when it falls below
+    the rounding floor (``b ∈ co A`` at working precision). On a set that is not finite the
+    support points crowd together near convergence and the active generators become nearly
+    dependent; the recursive state is then checked against the orthogonality that (5)–(7) imply
+    and rebuilt from a QR factorisation if it has drifted, and the iteration stops
+    (``"stalled"``) when a step no longer decreases the distance. The best state seen is
+    returned.
     """
     if isinstance(generators, SupportSet) or (
         hasattr(generators, "h") and hasattr(generators, "s")
@@ -473,8 +507,9 @@ def cone_distance(
         A = None
     n = b.shape[0]
 
-    def result(cone: _ActiveCone | None, status: str, iters: int, h: float, dist=None):
-        if cone is None or cone.size == 0:
+    def result(state: tuple | None, status: str, iters: int, h: float, dist=None):
+        """Build the result from a snapshot ``(distance, c⁺, norms, points, labels)``."""
+        if state is None or not state[4]:
             return ConeDistance(
                 distance=float(np.linalg.norm(b)) if dist is None else dist,
                 point=np.zeros(n),
@@ -485,13 +520,14 @@ def cone_distance(
                 status=status,
                 support_value=h,
             )
-        coeffs = np.maximum(cone.c, 0.0) / np.asarray(cone.norms)
-        p = np.asarray(cone.points).T @ coeffs
-        d = float(np.linalg.norm(b - p)) if dist is None else dist
+        d, cplus, norms, points, labels = state
+        keep = [i for i, c in enumerate(cplus) if c > 0.0] if dist != 0.0 else range(len(cplus))
+        coeffs = np.array([cplus[i] / norms[i] for i in keep])
+        pts = np.array([points[i] for i in keep]).reshape(len(keep), n)
         return ConeDistance(
-            distance=d,
-            point=p,
-            active=list(cone.labels),
+            distance=d if dist is None else dist,
+            point=pts.T @ coeffs if len(keep) else np.zeros(n),
+            active=[labels[i] for i in keep],
             coefficients=coeffs,
             iterations=iters,
             converged=status != "iteration-cap",
@@ -535,27 +571,35 @@ def cone_distance(
         return result(None, "polar", 0, h)
 
     iterations = 0
+    best = (float(np.linalg.norm(b)), np.zeros(0), [], [], [])
     while True:
+        d, cplus = cone.evaluate()
+        state = (d, cplus, list(cone.norms), list(cone.points), list(cone.labels))
+        if d < best[0]:
+            best = state
+        floor = cone.floor()
+        if d <= floor:
+            return result(state, "interior", iterations, h, dist=0.0)
         rnorm = float(np.linalg.norm(cone.r))
-        noise = cone.noise()
-        if rnorm <= noise or cone.size == n:
-            return result(cone, "interior", iterations, h, dist=0.0)
-        eps = tol.ANGLE * rnorm + noise
+        eps = tol.ANGLE * rnorm + max(floor, cone.defect())
         if h <= eps:
-            return result(cone, "tolerance", iterations, h)
+            return result(best, "tolerance", iterations, h)
         if iterations >= cap:
-            return result(cone, "iteration-cap", iterations, h)
+            return result(best, "iteration-cap", iterations, h)
         pool = list(zip(cone.cols.T, cone.norms, cone.points, cone.labels, strict=True))
         pool.append((a, na, pt, label))
         cone.keys = list(range(cone.size))
         x = np.append(cone.c, 0.0)
         if not cone.add(a, na, pt, label, cone.size):
-            return result(cone, "stalled", iterations, h)
+            return result(best, "stalled", iterations, h)
         cone.solve_subproblem(pool, x)
         cone.refine()
+        if cone.defect() > tol.ANGLE * float(np.linalg.norm(cone.r)) + cone.floor():
+            cone.refresh()
+            if np.any(cone.c < 0.0):
+                cone.solve_subproblem(pool, np.maximum(cone.c, 0.0))
         iterations += 1
-        new_norm = float(np.linalg.norm(cone.r))
         h, a, na, pt, label = support(cone.r)
-        if new_norm >= rnorm and new_norm > cone.noise():
+        if cone.evaluate()[0] >= d and not cone.evaluate()[0] <= cone.floor():
             # Theorem 2 promises a strict decrease; none means rounding has the last word.
-            return result(cone, "stalled", iterations, h)
+            return result(best, "stalled", iterations, h)

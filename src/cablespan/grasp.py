@@ -39,8 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from . import tolerances as tol
-from .closure import ClosureResult, closure_test, regular_simplex
+from .closure import ClosureResult, closure_test
 from .cone import FiniteSet, LinearImage, SupportSet, Union
 from .errors import ConfigError
 
@@ -358,51 +357,7 @@ def force_closure(contacts: Iterable[Contact] | Grasp, targets: Any = None) -> C
     """
     if isinstance(contacts, Grasp):
         contacts = contacts.contacts
-    W = wrench_set(contacts)
-    raw = closure_test(W, targets)
-    T = regular_simplex(6) if targets is None else np.asarray(targets, dtype=float)
-    return _certified(raw, T, W.radius)
-
-
-def _certified(raw: ClosureResult, T: np.ndarray, radius: float) -> ClosureResult:
-    """Re-derive each distance from the certificate the cone distance returned.
-
-    Every :class:`~cablespan.cone.ConeDistance` carries a point ``p = Σ c_j a_j`` with ``c_j ≥ 0``
-    and ``a_j ∈ W``, so ``p ∈ co W`` and ``|w_v − p|`` is an upper bound of ``d(w_v, co W)`` (and so
-    is ``|w_v|``, as 0 ∈ co W). The cone distance's ``"interior"`` exit reports exactly 0 from its
-    recursively updated residual; on the ill-conditioned active sets that a curved friction cone
-    produces near a verdict change, that residual can drift far from ``w_v − p`` (observed: 0
-    reported with ``|w_v − p| ≈ 0.96``, a false *closed*). Here the distance is ``|w_v − p|``, set
-    to exactly 0 when it is below the rounding floor of :mod:`cablespan.tolerances`, and the verdict
-    is taken as in :func:`cablespan.closure.closure_test`: all distances below half the simplex
-    inradius (a proof of closure, since they are upper bounds). ``radius`` bounds ``|a_j|`` (for the
-    rounding scale ``|w_v| + Σ c_j |a_j|``).
-    """
-    n = T.shape[1]
-    distances = np.array(raw.distances, dtype=float)
-    for v, res in enumerate(raw.details):
-        b = T[v]
-        p = np.asarray(res.point, dtype=float)
-        gap = float(np.linalg.norm(b - p))
-        scale = float(np.linalg.norm(b) + radius * np.sum(np.abs(res.coefficients)))
-        d = min(max(gap, float(res.distance)), float(np.linalg.norm(b)))
-        distances[v] = 0.0 if gap <= tol.rounding_floor(n, scale) else d
-    computed = distances[: len(raw.details)]
-    rho = raw.margin
-    if len(raw.details) < T.shape[0]:  # early exit: some targets were not computed
-        closed = False
-    elif rho > 0.0:
-        closed = bool(np.all(computed < 0.5 * rho))
-    else:
-        closed = bool(np.all(computed == 0.0))
-    return ClosureResult(
-        closed=closed,
-        distances=distances,
-        iterations=raw.iterations,
-        converged=raw.converged,
-        details=raw.details,
-        margin=rho,
-    )
+    return closure_test(wrench_set(contacts), targets)
 
 
 def _contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:

@@ -22,9 +22,11 @@ test below is independent of the generators' lengths.
 ``ROUNDING`` (γ)
     The residual ``r_k = b − Σ c_i a_i`` is computed with an absolute rounding error of about
     ``n·u·(|b| + Σ c_i |a_i|)``, u the unit roundoff. ``floor_k = γ·n·u·(|b| + Σ c_i|a_i|)`` is
-    that error with a safety factor γ. A residual below the floor is indistinguishable from zero:
-    the point is in the cone *at working precision*, and the distance is reported as exactly 0.
-    A support value below the floor is likewise no evidence of a separating direction.
+    that error with a safety factor γ. A distance ``|b − p|`` below the floor is indistinguishable
+    from zero: the point is in the cone *at working precision*, and the distance is reported as
+    exactly 0. In the termination test the floor is raised to the measured *defect*
+    ``max_i |a_i·r_k|`` over the active generators (zero in exact arithmetic): a support value below
+    the error the state demonstrably carries is no evidence of a direction of descent.
 
 ``GRAM_PIVOT``
     A generator whose component orthogonal to the active generators has squared length
