@@ -77,9 +77,11 @@ class ResultsStore:
     safe to call from several processes at once for different chunks.
     """
 
-    def __init__(self, path: Path, n_chunks: int):
+    def __init__(self, path: Path, n_chunks: int, created_parents: tuple[Path, ...] = ()):
         self.path = Path(path)
         self.n_chunks = int(n_chunks)
+        #: parent directories this run created for a new store (removed with it by remove())
+        self.created_parents = tuple(created_parents)
 
     # ---- opening ----
     @classmethod
@@ -138,11 +140,11 @@ class ResultsStore:
                         f"{path}: holds a sweep of {mismatch}; "
                         "use --force to replace it, or choose another --out"
                     )
-        cls._create(path, template, chunk_shapes)
-        return cls(path, n_chunks), False
+        created = cls._create(path, template, chunk_shapes)
+        return cls(path, n_chunks, created), False
 
     @classmethod
-    def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict) -> None:
+    def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict) -> tuple[Path, ...]:
         parent = path.absolute().parent
         created: list[Path] = []
         try:
@@ -170,6 +172,7 @@ class ResultsStore:
                 shutil.rmtree(old, ignore_errors=True)
             else:
                 tmp.rename(path)
+            return tuple(created)
         except BaseException as exc:
             shutil.rmtree(tmp, ignore_errors=True)
             for d in reversed(created):
@@ -180,8 +183,12 @@ class ResultsStore:
             raise
 
     def remove(self) -> None:
-        """Delete the store (used when a new store fails before its first chunk)."""
+        """Delete the store (used when a new store fails before its first chunk), and the parent
+        directories created for it."""
         shutil.rmtree(self.path, ignore_errors=True)
+        for d in reversed(self.created_parents):
+            with contextlib.suppress(OSError):
+                d.rmdir()
 
     # ---- chunks ----
     def done(self) -> set[int]:
