@@ -7,6 +7,7 @@ Algorithm and Its Application to General Force-Closure Test"): see :mod:`cablesp
 from .closure import ClosureResult, closure_test, regular_simplex, seed_simplex
 from .cone import ConeDistance, FiniteSet, LinearImage, SupportSet, Union, cone_distance
 from .robot import CableRobot, load_robot
+from .sweep import sweep  # cablespan.sweep is this function; import from the module by name
 from .workspace import WrenchClosure, wrench_closure
 
 __version__ = "0.1.0"
@@ -26,5 +27,6 @@ __all__ = [
     "load_robot",
     "regular_simplex",
     "seed_simplex",
+    "sweep",
     "wrench_closure",
 ]
