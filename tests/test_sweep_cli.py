@@ -1,0 +1,95 @@
+"""``cablespan sweep`` in-process through main(): options, summary, one-line errors."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from cablespan.cli import main
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+def _sweep(capsys, *args):
+    code = main(["sweep", *map(str, args), "--progress", "log"])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_grid_and_rpy_grid_options_reach_the_store(tmp_path, capsys):
+    out = tmp_path / "s.zarr"
+    code, text, err = _sweep(
+        capsys, ROBOTS / "ipanema_1.toml", "--x", -1, 1, "--y", -1, 1, "--z", 1, 2,
+        "--count", 3, "--roll-deg-range", -5, 5, 2, "--yaw-deg-range", 0, 10, 2,
+        "--kind", "maximal", "--workers", 1, "--chunk-size", 7, "--out", out,
+    )  # fmt: skip
+    assert code == 0, err
+    assert "maximal workspace" in text and "volume m³" in text and "poses/s" in text
+    assert "sweep: 108/108 poses (100.0 %)" in err  # log lines when not on a terminal
+    ds = xr.open_zarr(out)
+    assert dict(ds.sizes) == {"x": 3, "y": 3, "z": 3, "orientation": 4, "quat": 4}
+    np.testing.assert_allclose(np.degrees(ds["roll"].values), [-5, -5, 5, 5], atol=1e-9)
+    np.testing.assert_allclose(np.degrees(ds["yaw"].values), [0, 10, 0, 10], atol=1e-9)
+    params = json.loads(ds.attrs["sweep"])
+    assert params["chunk_size"] == 7 and params["kind"] == "maximal"
+
+
+def test_pose_file_and_orientation_kind(tmp_path, capsys):
+    csv = tmp_path / "p.csv"
+    csv.write_text("x,y\n0.1,0.2\n0.3,0.4\n")
+    code, text, err = _sweep(
+        capsys, ROBOTS / "kntu_planar.toml", "--poses", csv, "--theta-range-deg", -10, 10, 3,
+        "--kind", "total", "--distances",
+    )  # fmt: skip
+    assert code == 0, err
+    assert "6 = 2 positions × 3 orientations" in text
+    code, text, err = _sweep(
+        capsys, ROBOTS / "ipanema_1.toml", "--at", 0, 0, 1.5, "--kind", "orientation",
+        "--tilt-deg", 20, "--tilt-count", 5,
+    )  # fmt: skip
+    assert code == 0, err
+    assert "of 5 orientations" in text
+
+
+def test_so3_count(tmp_path, capsys):
+    code, _, err = _sweep(
+        capsys, ROBOTS / "ipanema_1.toml", "--count", 2, "--so3", 6, "--kind", "total",
+        "--out", tmp_path / "o.zarr",
+    )  # fmt: skip
+    assert code == 0, err
+    q = xr.open_zarr(tmp_path / "o.zarr")["quaternion"].values
+    np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0)
+    assert len(np.unique(np.round(q, 9), axis=0)) == 6
+    assert math.isclose(float(q[:, 3].min()), float(np.abs(q[:, 3]).min()))  # w ≥ 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["ipanema_1.toml", "--theta-deg", "5"], "--theta-deg: only for planar robots"),
+        (["kntu_planar.toml", "--z", "0", "1"], "--z: a planar robot"),
+        (["kntu_planar.toml", "--so3", "4"], "--so3: only for spatial robots"),
+        (["planar_basic.toml", "--kind", "constant"], "needs one orientation"),
+        (["kntu_planar.toml", "--count", "3", "--resolution", "0.1"], "--count: cannot be"),
+        (["kntu_planar.toml", "--kind", "orientation"], "one position"),
+        (["kntu_planar.toml", "--at", "0", "0", "--count", "3"], "--at: cannot be combined"),
+        (["ipanema_1.toml", "--so3", "3", "--tilt-deg", "5"], "cannot be combined"),
+        (["ipanema_1.toml", "--tilt-count", "3"], "needs --tilt-deg"),
+        (["point_xz_3cables.toml", "--theta-deg", "3"], "only for planar robots"),
+        (["kntu_planar.toml", "--resolution", "-1"], "step > 0"),
+        (["kntu_planar.toml", "--workers", "0"], "--workers"),
+        (["kntu_planar.toml", "--poses", "missing.csv"], "cannot read"),
+        (["missing.toml"], "missing.toml"),
+    ],
+)
+def test_bad_options_are_one_line(capsys, args, message):
+    code, _, err = _sweep(capsys, ROBOTS / args[0], *args[1:])
+    assert code == 1
+    lines = err.strip().splitlines()
+    assert lines[-1].startswith("cablespan sweep: error: ") and message in lines[-1], err
+    assert "Traceback" not in err
