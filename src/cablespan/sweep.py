@@ -504,21 +504,34 @@ class SweepInterrupted(KeyboardInterrupt):
         self.signum, self.done, self.total, self.path = signum, done, total, path
 
 
+class _StopRequest:
+    signum: int | None = None
+
+
 @contextlib.contextmanager
-def _sigterm_as_interrupt():
-    """Turn SIGTERM into :class:`SweepInterrupted` while a sweep runs (main thread only)."""
+def _graceful_signals():
+    """SIGINT/SIGTERM while a sweep runs: finish and write the current chunk, then stop.
+
+    The first signal only records itself (the loop checks between chunks, so the chunk being
+    computed is not lost, and no exception is raised asynchronously inside Zarr or a finaliser);
+    a second one interrupts at once. Only in the main thread, where handlers can be installed.
+    """
+    stop = _StopRequest()
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield stop
         return
 
     def handler(signum, frame):
-        raise SweepInterrupted(signum)
+        if stop.signum is not None:
+            raise SweepInterrupted(signum)
+        stop.signum = signum
 
-    previous = signal.signal(signal.SIGTERM, handler)
+    previous = {sig: signal.signal(sig, handler) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
-        yield
+        yield stop
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, h in previous.items():
+            signal.signal(sig, h)
 
 
 @contextlib.contextmanager
@@ -604,8 +617,10 @@ def run(
     bar = _Progress(progress, spec.size, initial, spec.n_chunks)
     computed = 0
     try:
-        with _sigterm_as_interrupt(), _threads(workers):
+        with _graceful_signals() as stop, _threads(workers):
             for i in todo:
+                if stop.signum is not None:
+                    raise SweepInterrupted(stop.signum)
                 arrays = compute_chunk(robot, spec, i)
                 if store is not None:
                     store.write_chunk(i, chunk_region(spec, i), arrays)
