@@ -59,7 +59,7 @@ MOTIONS: dict[str, tuple[int, int]] = {
 }
 
 # Indices into the flags array.
-_EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT = range(5)
+_EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES = range(6)
 # Indices into the parameters array.
 _P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO = range(5)
 
@@ -452,60 +452,176 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
             qv[i] = s / R[i, i]
             fro += qv[i] * qv[i]
     sigma = 1.0 / math.sqrt(fro)
-    if not sigma >= prm[_P_RHO]:
-        return -1, 0, 0
+    qn = 0.0
     for d in range(n):
         s = 0.0
         for k in range(n):
             s += U[piv[k], d]
         qv[d] = -s
+        qn += s * s
+    qn = math.sqrt(qn)
     cut = 0.5 * sigma if use_cut else 0.0
-    out, dist, it, kk, _ = _query(U, nzi, mz, m, n, qv, st, seed, nseed, cut, prm)
+    out, dist, it, kk, nz = _query(U, nzi, mz, m, n, qv, st, seed, nseed, cut, prm)
+    if not prm[_P_ANGLE] * qn + nz < 0.25 * sigma:
+        return -1, it, kk  # the error bound is not below half the decision margin: unsure
     if out == _INSIDE or out == _CUT or dist < 0.5 * sigma:
         return 1, it, kk
     return 0, it, kk
+
+
+@njit(cache=True, fastmath=False)
+def _carried_bound(U, S, cS, k, n, b, prm):
+    """An upper bound on ``d(b, co W)`` from a carried combination ``Σ cS_i U[S_i]`` (cS ≥ 0).
+
+    ``|b − Σ cS_i U[S_i]|`` plus the rounding floor of its terms: the combination lies in co W,
+    so the distance can only be smaller.
+    """
+    res = 0.0
+    bn = 0.0
+    sc = 0.0
+    for i in range(k):
+        sc += cS[i]
+    for d in range(n):
+        s = 0.0
+        for i in range(k):
+            s += U[S[i], d] * cS[i]
+        t = b[d] - s
+        res += t * t
+        bn += b[d] * b[d]
+    return math.sqrt(res) + prm[_P_ROUNDING] * n * prm[_P_UNIT] * (math.sqrt(bn) + sc)
+
+
+@njit(cache=True, fastmath=False)
+def _refit(U, S, cS, k, n, b, G, y):
+    """Re-project ``b`` on span U[S] at this pose (Cholesky of the k×k Gram matrix), keeping
+    ``cS = max(c, 0)``; False if the Gram matrix is not positive definite at working precision."""
+    for i in range(k):
+        for l2 in range(i + 1):
+            s = 0.0
+            for d in range(n):
+                s += U[S[i], d] * U[S[l2], d]
+            G[i, l2] = s
+        s = 0.0
+        for d in range(n):
+            s += U[S[i], d] * b[d]
+        y[i] = s
+    for i in range(k):  # G = C Cᵀ, C lower triangular, in place
+        for l2 in range(i + 1):
+            s = G[i, l2]
+            for e in range(l2):
+                s -= G[i, e] * G[l2, e]
+            if i == l2:
+                if not s > 0.0:
+                    return False
+                G[i, i] = math.sqrt(s)
+            else:
+                G[i, l2] = s / G[l2, l2]
+    for i in range(k):
+        s = y[i]
+        for e in range(i):
+            s -= G[i, e] * y[e]
+        y[i] = s / G[i, i]
+    for i in range(k - 1, -1, -1):
+        s = y[i]
+        for e in range(i + 1, k):
+            s -= G[e, i] * y[e]
+        y[i] = s / G[i, i]
+    for i in range(k):
+        cS[i] = y[i] if y[i] > 0.0 else 0.0
+    return True
 
 
 # --------------------------------------------------------------------------------------------------
 # One pose, one chunk, the parallel drivers
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False)
-def _pose(U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow):
+def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
     """Closure of one pose (generators = rows of ``U[nzi[:mz]]``): (closed, iterations).
 
-    ``warm[v, :nwarm[v]]`` is the final active set of target v at the previous pose (row ``k`` for
-    the one-query test); updated in place.
+    ``warm[v, :nwarm[v]]`` and ``wc[v, :nwarm[v]]`` are the final active set of target v at the
+    previous pose and its coefficients; ``nwarm[k]`` (k = number of targets) is the target that
+    failed there (−1: none). All are updated in place.
+
+    Order of work, each step a proof that agrees with the reference's verdict:
+
+    1. with warm poses, a carried combination (the previous pose's coefficients on its active
+       set, else their re-projection at this pose) whose residual plus rounding floor is below
+       ``ρ/2`` passes the target: ``d(w_v, co W)`` is below it, and the reference passes every
+       target closer than ``ρ/2``. When distances are asked it must instead be at the rounding
+       floor (the reference's "interior": distance 0);
+    2. else, with no carried state, the one-query test;
+    3. else the target's own iteration, warm-started from the carried set.
     """
-    E, Q, R, qv, seed = aux
+    E, Q, R, qv, seed, G, S, Nb, t0, tt, yv, last, tw = aux
     act = st[0]
+    c = st[4]
     k_t = T.shape[0]
     rho = prm[_P_RHO]
     total = 0
-    if flags[_ONE_QUERY] and not want_dist and rho > 0.0:
-        ns = 0
-        if flags[_WARM_POSES] and have_prev:
-            ns = nwarm[k_t]
-            for i in range(ns):
-                seed[i] = warm[k_t, i]
+    warm_ok = flags[_WARM_POSES] and have_prev
+    if flags[_CERTIFICATES] and rho > 0.0:
+        labels_mode = not want_dist
+        for attempt in range(2):
+            try_open = (attempt == 0) == (last[0] == 0)
+            if try_open and labels_mode:
+                for d in range(n):
+                    s = 0.0
+                    for jj in range(mz):
+                        s += U[nzi[jj], d]
+                    yv[d] = -s
+                if _certify_open(U, nzi, mz, n, yv, prm, 8):
+                    last[0] = 0
+                    return False, 0
+            elif not try_open:
+                if _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, warm_ok and last[0] == 1):
+                    last[0] = 1
+                    for jj in range(mz):
+                        tw[nzi[jj]] = tt[nzi[jj]]
+                    if want_dist:
+                        for tv in range(k_t):
+                            drow[tv] = 0.0
+                    return True, 0
+        last[0] = -1
+    if flags[_ONE_QUERY] and not want_dist and rho > 0.0 and not warm_ok:
         verdict, it, kk = _one_query(
-            U, nzi, mz, m, n, st, E, Q, R, qv, seed, ns, prm, flags[_MARGIN_CUT]
+            U, nzi, mz, m, n, st, E, Q, R, qv, seed, 0, prm, flags[_MARGIN_CUT]
         )
         total += it
-        for i in range(kk):
-            warm[k_t, i] = act[i]
-        nwarm[k_t] = kk
         if verdict >= 0:
+            for tv in range(k_t):
+                nwarm[tv] = 0
+            nwarm[k_t] = -1
             return verdict == 1, total
     closed = True
     cut = 0.5 * rho if (flags[_MARGIN_CUT] and not want_dist and rho > 0.0) else 0.0
+    labels_only = not want_dist and rho > 0.0
+    first = nwarm[k_t] if warm_ok else -1
+    nwarm[k_t] = -1
     prev_k = -1
-    for tv in range(k_t):
+    for step in range(k_t):
+        if first >= 0:  # the target that failed at the previous pose goes first
+            tv = first if step == 0 else (step - 1 if step - 1 < first else step)
+        else:
+            tv = step
+        k = nwarm[tv]
+        if warm_ok and k > 0:
+            b = T[tv]
+            floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * _norm(b, n)
+            bound = _carried_bound(U, warm[tv], wc[tv], k, n, b, prm) if labels_only else np.inf
+            if not bound < 0.5 * rho and (labels_only or k == n):
+                if _refit(U, warm[tv], wc[tv], k, n, b, G, qv):
+                    bound = _carried_bound(U, warm[tv], wc[tv], k, n, b, prm)
+            if (labels_only and bound < 0.5 * rho) or (not labels_only and bound <= 2.0 * floor):
+                if want_dist:
+                    drow[tv] = 0.0
+                prev_k = -1
+                continue
         ns = 0
-        if flags[_WARM_POSES] and have_prev:
-            ns = nwarm[tv]
+        if warm_ok and k > 0:
+            ns = k
             for i in range(ns):
                 seed[i] = warm[tv, i]
-        elif flags[_WARM_TARGETS] and prev_k >= 0:
+        elif flags[_WARM_TARGETS] and prev_k > 0:
             ns = prev_k
             for i in range(ns):
                 seed[i] = act[i]
@@ -514,11 +630,14 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want
         prev_k = kk
         for i in range(kk):
             warm[tv, i] = act[i]
+            wc[tv, i] = c[i] if c[i] > 0.0 else 0.0
         nwarm[tv] = kk
         if want_dist:
             drow[tv] = dist
         ok = out == _INSIDE or out == _CUT or dist == 0.0 or dist < 0.5 * rho
         if not ok:
+            if closed:
+                nwarm[k_t] = tv
             closed = False
             if flags[_EARLY_EXIT] and not want_dist:
                 break
@@ -546,10 +665,19 @@ def _scratch(m, n, k_t):
         np.zeros((n, n)),  # R
         np.zeros(n),  # qv: the query point / a column of R⁻¹
         np.zeros(n + 1, dtype=np.int64),  # seed: a warm-start active set
+        np.zeros((n + 1, n + 1)),  # G: Cholesky factor of a carried set's Gram matrix
+        np.zeros((n, n)),  # S: Cholesky factor of W Wᵀ
+        np.zeros((m, 2)),  # Nb: a null basis (k ≤ 2)
+        np.zeros(m),  # t0
+        np.zeros(m),  # tt: a candidate null vector
+        np.zeros(n),  # yv: a candidate separating direction
+        np.full(1, -1, dtype=np.int64),  # last: previous certified verdict (1 closed, 0 open)
+        np.zeros(m),  # tw: the previous pose's closure certificate
     )
     warm = np.zeros((k_t + 1, n + 1), dtype=np.int64)
+    wc = np.zeros((k_t + 1, n + 1))
     nwarm = np.zeros(k_t + 1, dtype=np.int64)
-    return st, aux, warm, nwarm
+    return st, aux, warm, wc, nwarm
 
 
 @njit(cache=True, fastmath=False)
@@ -563,7 +691,7 @@ def _invalid(T, want_dist, drow):
 def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
     n = W.shape[1]
     m = W.shape[2]
-    st, aux, warm, nwarm = _scratch(m, n, T.shape[0])
+    st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     U = np.zeros((m, n))
     nzi = np.zeros(m, dtype=np.int64)
     have_prev = False
@@ -592,7 +720,7 @@ def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, 
             have_prev = False
             continue
         c, it = _pose(
-            U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow
+            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
@@ -679,7 +807,7 @@ def _chunk_poses(
 ):
     m = A.shape[0]
     n = T.shape[1]
-    st, aux, warm, nwarm = _scratch(m, n, T.shape[0])
+    st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     U = np.zeros((m, n))
     nzi = np.zeros(m, dtype=np.int64)
     Rm = np.eye(3)
@@ -708,7 +836,7 @@ def _chunk_poses(
             have_prev = False
             continue
         c, it = _pose(
-            U, nzi, mz, m, n, T, st, aux, warm, nwarm, have_prev, flags, prm, want_dist, drow
+            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
@@ -747,8 +875,10 @@ def _kernel_poses(
 # --------------------------------------------------------------------------------------------------
 # Python API
 # --------------------------------------------------------------------------------------------------
-def _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut) -> np.ndarray:
-    return np.array([early_exit, warm_targets, warm_poses, one_query, margin_cut], dtype=np.bool_)
+def _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates) -> np.ndarray:
+    return np.array(
+        [early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates], dtype=np.bool_
+    )
 
 
 def _targets(targets, n: int) -> np.ndarray:
@@ -771,6 +901,7 @@ def closure_batch(
     warm_targets: bool = True,
     warm_poses: bool = True,
     one_query: bool = True,
+    certificates: bool = True,
     chunk: int = 256,
 ) -> BatchClosure:
     """Wrench closure of each structure matrix in a batch: the compiled kernel.
@@ -790,8 +921,13 @@ def closure_batch(
     distances : bool
         Compute all k distances (``BatchClosure.distances``); the speed-ups that skip work
         (early exit, margin cut, one query) are then off.
-    early_exit, margin_cut, warm_targets, warm_poses, one_query : bool
+    early_exit, margin_cut, warm_targets, warm_poses, one_query, certificates : bool
         The speed-ups (all on by default). None of them changes a label:
+
+        * *certificates* decide a pose before any cone distance: a strictly positive null vector
+          with a proven margin (:func:`_certify`) proves closure, a direction with every
+          generator strictly on its negative side (:func:`_certify_open`) proves the opposite;
+          either is a proof, and the reference (being right at its margin ρ/2) agrees with it;
 
         * *early exit* skips targets after one has failed — the verdict is then known;
         * *margin cut* stops a target once ``|r_k| < ρ/2``: the reference's final distance is at
@@ -824,7 +960,7 @@ def closure_batch(
             raise ValueError(f"valid: expected shape ({N},), got shape {valid.shape}")
     T = _targets(targets, n)
     prm = _params(simplex_inradius(T))
-    flags = _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut)
+    flags = _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates)
     closure = np.zeros(N, dtype=np.bool_)
     iters = np.zeros(N, dtype=np.int32)
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
@@ -920,7 +1056,12 @@ def closure_poses(
     T = _targets(targets, n)
     prm = _params(simplex_inradius(T))
     opts = dict(
-        early_exit=True, margin_cut=True, warm_targets=True, warm_poses=True, one_query=True
+        early_exit=True,
+        margin_cut=True,
+        warm_targets=True,
+        warm_poses=True,
+        one_query=True,
+        certificates=True,
     )
     chunk = int(speedups.pop("chunk", 256))
     unknown = set(speedups) - set(opts)
@@ -953,3 +1094,219 @@ def closure_poses(
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
     )
+
+
+# --------------------------------------------------------------------------------------------------
+# Closure certificate: a strictly positive null vector
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False)
+def _gram_cholesky(U, nzi, mz, n, S, zb):
+    """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S) and ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if
+    ``W Wᵀ`` is not positive definite at working precision."""
+    for d in range(n):
+        for e in range(d + 1):
+            s = 0.0
+            for jj in range(mz):
+                j = nzi[jj]
+                s += U[j, d] * U[j, e]
+            S[d, e] = s
+    for d in range(n):
+        for e in range(d + 1):
+            s = S[d, e]
+            for f in range(e):
+                s -= S[d, f] * S[e, f]
+            if d == e:
+                if not s > 0.0:
+                    return 0.0
+                S[d, d] = math.sqrt(s)
+            else:
+                S[d, e] = s / S[e, e]
+    fro = 0.0
+    for col in range(n):
+        for d in range(col, n):
+            s = 1.0 if d == col else 0.0
+            for f in range(col, d):
+                s -= S[d, f] * zb[f]
+            zb[d] = s / S[d, d]
+            fro += zb[d] * zb[d]
+    return 1.0 / math.sqrt(fro)
+
+
+@njit(cache=True, fastmath=False)
+def _project_null(U, nzi, mz, n, S, zb, t0, t):
+    """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` with the Cholesky factor in S (entries of zero rows: 0)."""
+    for d in range(n):
+        s = 0.0
+        for jj in range(mz):
+            j = nzi[jj]
+            s += U[j, d] * t0[j]
+        zb[d] = s
+    for d in range(n):
+        s = zb[d]
+        for f in range(d):
+            s -= S[d, f] * zb[f]
+        zb[d] = s / S[d, d]
+    for d in range(n - 1, -1, -1):
+        s = zb[d]
+        for f in range(d + 1, n):
+            s -= S[f, d] * zb[f]
+        zb[d] = s / S[d, d]
+    for jj in range(mz):
+        j = nzi[jj]
+        s = 0.0
+        for d in range(n):
+            s += U[j, d] * zb[d]
+        t[j] = t0[j] - s
+
+
+@njit(cache=True, fastmath=False)
+def _check_null(U, nzi, mz, n, t, sigma, prm):
+    """True if ``t`` proves closure: ``t_min > 0`` and ``√m (|W t| + floor) < σ t_min``."""
+    tmin = np.inf
+    tsum = 0.0
+    for jj in range(mz):
+        j = nzi[jj]
+        if t[j] < tmin:
+            tmin = t[j]
+        tsum += abs(t[j])
+    if not tmin > 0.0:
+        return False
+    en = 0.0
+    for d in range(n):
+        s = 0.0
+        for jj in range(mz):
+            j = nzi[jj]
+            s += U[j, d] * t[j]
+        en += s * s
+    floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * tsum
+    return math.sqrt(mz) * (math.sqrt(en) + floor) < sigma * tmin
+
+
+@njit(cache=True, fastmath=False)
+def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
+    """Try to prove closure with a strictly positive null vector of W: True if proven.
+
+    **Claim.** Let ``t`` have ``t_min = min t_i > 0``, ``e = W t`` and ``σ ≤ σ_min(W)``. If
+    ``√m |e| < σ t_min`` then W positively spans R^n.
+
+    *Proof.* Otherwise a unit y has ``y·w_i ≤ 0`` for all i. Then
+    ``t_i |y·w_i| ≤ Σ_j t_j |y·w_j| = −y·e ≤ |e|``, so ``|Wᵀ y| ≤ √m |e| / t_min < σ``,
+    contradicting ``|Wᵀ y| ≥ σ_min(W)``. ∎ (|e| is taken with the rounding floor of its terms,
+    σ = 1/|C⁻¹|_F from the Cholesky factor of ``W Wᵀ``; both bounds are on the safe side.)
+
+    **The candidate t.** The null space of W has dimension k = m − n (rank n); it is spanned by
+    the projections ``P e_j`` (``P = I − Wᵀ(WWᵀ)⁻¹W``). For k = 1 the candidate is ``±P e_j``; for
+    k = 2 the rows of the null basis N (m × 2) are points of the plane, ``N α > 0`` asks for a
+    direction inside every half-plane ``{α : N_i·α > 0}``, an intersection of angular intervals,
+    and α is the bisector of the intersection (the most interior direction); for k ≥ 3 the
+    candidate is the projection ``P 1`` of the all-ones tension. With ``use_tw`` the previous
+    pose's certificate ``tw``, projected, is tried first. A candidate that does not prove closure
+    proves nothing: the caller falls back to the simplex test.
+    """
+    k = mz - n
+    if k < 1:
+        return False
+    sigma = _gram_cholesky(U, nzi, mz, n, S, zb)
+    if not sigma > 0.0:
+        return False
+    m = U.shape[0]
+    if use_tw:  # the previous pose's certificate, projected on this pose's null space
+        _project_null(U, nzi, mz, n, S, zb, tw, t)
+        if _check_null(U, nzi, mz, n, t, sigma, prm):
+            return True
+    for j in range(m):
+        t0[j] = 0.0
+        t[j] = 0.0
+    if k >= 3:
+        for jj in range(mz):
+            t0[nzi[jj]] = 1.0
+        _project_null(U, nzi, mz, n, S, zb, t0, t)
+        return _check_null(U, nzi, mz, n, t, sigma, prm)
+    # A null basis of k orthonormal vectors (columns of Nb) from P e_j, j = nzi[0], nzi[1], ...
+    got = 0
+    for jj in range(mz):
+        if got == k:
+            break
+        j0 = nzi[jj]
+        t0[j0] = 1.0
+        _project_null(U, nzi, mz, n, S, zb, t0, t)
+        t0[j0] = 0.0
+        before = 0.0
+        for ii in range(mz):
+            before += t[nzi[ii]] * t[nzi[ii]]
+        for g in range(got):
+            s = 0.0
+            for ii in range(mz):
+                s += Nb[nzi[ii], g] * t[nzi[ii]]
+            for ii in range(mz):
+                t[nzi[ii]] -= s * Nb[nzi[ii], g]
+        after = 0.0
+        for ii in range(mz):
+            after += t[nzi[ii]] * t[nzi[ii]]
+        if not after > 0.25 * before or not after > 0.0:
+            continue
+        nrm = math.sqrt(after)
+        for ii in range(mz):
+            Nb[nzi[ii], got] = t[nzi[ii]] / nrm
+        got += 1
+    if got < k:
+        return False
+    if k == 1:
+        sgn = 0.0
+        for ii in range(mz):
+            sgn += Nb[nzi[ii], 0]
+        sgn = 1.0 if sgn >= 0.0 else -1.0
+        for ii in range(mz):
+            t[nzi[ii]] = sgn * Nb[nzi[ii], 0]
+        return _check_null(U, nzi, mz, n, t, sigma, prm)
+    # k == 2: intersect the angular intervals (φ_i − π/2, φ_i + π/2), relative to φ_0.
+    phi0 = math.atan2(Nb[nzi[0], 1], Nb[nzi[0], 0])
+    lo = -0.5 * math.pi
+    hi = 0.5 * math.pi
+    for ii in range(1, mz):
+        j = nzi[ii]
+        dphi = math.atan2(Nb[j, 1], Nb[j, 0]) - phi0
+        if dphi > math.pi:
+            dphi -= 2.0 * math.pi
+        elif dphi <= -math.pi:
+            dphi += 2.0 * math.pi
+        lo = max(lo, dphi - 0.5 * math.pi)
+        hi = min(hi, dphi + 0.5 * math.pi)
+        if not lo < hi:
+            return False
+    ang = phi0 + 0.5 * (lo + hi)
+    ca = math.cos(ang)
+    sa = math.sin(ang)
+    for ii in range(mz):
+        j = nzi[ii]
+        t[j] = Nb[j, 0] * ca + Nb[j, 1] * sa
+    return _check_null(U, nzi, mz, n, t, sigma, prm)
+
+
+@njit(cache=True, fastmath=False)
+def _certify_open(U, nzi, mz, n, y, prm, steps):
+    """Try to prove non-closure: a y with ``w_j·y < −floor(|y|)`` for every generator. True if
+    proven (then ``co W ⊂ {x : y·x ≤ 0}`` ≠ R^n, and by the inradius argument of
+    :mod:`cablespan.closure` some target is at least ρ from the cone: the reference says open).
+
+    The candidate starts at ``y = −Σ w_j`` (or the caller's y) and each step moves y away from the
+    generator that violates most; any y is allowed, the test alone is the proof.
+    """
+    for _ in range(steps + 1):
+        yn = _norm(y, n)
+        worst = -np.inf
+        wj = -1
+        for jj in range(mz):
+            j = nzi[jj]
+            v = _dot(U, j, y, n)
+            if v > worst:
+                worst = v
+                wj = j
+        if worst < -(prm[_P_ROUNDING] * n * prm[_P_UNIT] * yn):
+            return True
+        if wj < 0 or not yn > 0.0:
+            return False
+        step = worst + 0.1 * yn
+        for d in range(n):
+            y[d] -= step * U[wj, d]
+    return False
