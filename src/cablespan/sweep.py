@@ -444,13 +444,20 @@ class _Progress:
         if mode == "bar":
             from tqdm import tqdm
 
+            try:
+                size = os.get_terminal_size(self.stream.fileno())
+                width, height = size.columns, size.lines
+            except (AttributeError, OSError, ValueError):
+                width = height = 0
             self.bar = tqdm(
                 total=total,
                 initial=initial,
                 unit="pose",
                 unit_scale=True,
                 file=self.stream,
-                dynamic_ncols=True,
+                dynamic_ncols=width > 0,
+                ncols=None if width > 0 else 100,  # a terminal reporting a 0 × 0 size:
+                nrows=None if height > 0 else 24,  # tqdm would hide the bar
                 smoothing=0.1,
                 desc="sweep",
             )
