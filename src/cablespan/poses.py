@@ -238,7 +238,8 @@ class PositionList:
         return self.positions[s]
 
     def describe(self) -> dict[str, Any]:
-        return {"type": "list", "count": self.size, "sha256": self.digest, "source": self.source}
+        # the content, not the file name: the same trajectory from another path is the same sweep
+        return {"type": "list", "count": self.size, "sha256": self.digest}
 
 
 def _read_csv(path: Path) -> np.ndarray:
