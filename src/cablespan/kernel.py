@@ -339,19 +339,24 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         _refine(U, kk, n, b, r, act, M, c, v)
     cap = m + 10 * n
     iterations = 0
+    best_d = bnorm
     while True:
+        d = _distance_of(U, kk, n, b, act, c, ap)
+        if d < best_d:
+            best_d = d
+        floor = _floor(kk, n, bnorm, c, prm)
+        if d <= floor:
+            return _INSIDE, 0.0, iterations, kk, floor
         rnorm = _norm(r, n)
         nz = _noise(U, kk, n, bnorm, r, act, c, prm)
-        if rnorm <= nz or kk == n:
-            return _INSIDE, 0.0, iterations, kk, nz
-        if cut > 0.0 and rnorm < cut:
-            return _CUT, rnorm, iterations, kk, nz
+        if cut > 0.0 and d < cut:
+            return _CUT, d, iterations, kk, nz
         if not have_h:
             h, j = _support(U, nzi, mz, r, n)
             have_h = True
         eps = angle * rnorm + nz
         if h <= eps or iterations >= cap:
-            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz
+            return _OUTSIDE, best_d, iterations, kk, nz
         for i in range(kk):
             pool[i] = act[i]
             key[i] = i
@@ -359,15 +364,99 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         pool[kk] = j
         x[kk] = 0.0
         if not _add(U, j, kk, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
-            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz  # stalled
+            return _OUTSIDE, best_d, iterations, kk, nz  # stalled
+        npool = kk + 1
         kk += 1
-        kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, kk, prm)
+        kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm)
         _refine(U, kk, n, b, r, act, M, c, v)
+        if _defect(U, kk, n, r, act) > angle * _norm(r, n) + _floor(kk, n, bnorm, c, prm):
+            _refresh(U, kk, n, b, r, act, M, c, Atb, v, w)
+            neg = False
+            for i in range(kk):
+                if c[i] < 0.0:
+                    neg = True
+            if neg:
+                for i in range(kk):
+                    x[i] = c[i] if c[i] > 0.0 else 0.0
+                kk = _subproblem(
+                    U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm
+                )
         iterations += 1
-        new_norm = _norm(r, n)
         h, j = _support(U, nzi, mz, r, n)
-        if new_norm >= rnorm and new_norm > _noise(U, kk, n, bnorm, r, act, c, prm):
-            return _OUTSIDE, _distance_of(U, kk, n, b, act, c, ap), iterations, kk, nz  # stalled
+        dn = _distance_of(U, kk, n, b, act, c, ap)
+        if dn >= d and not dn <= _floor(kk, n, bnorm, c, prm):
+            return _OUTSIDE, best_d, iterations, kk, nz  # stalled: the best state is reported
+
+
+@njit(cache=True, fastmath=False)
+def _floor(kk, n, bnorm, c, prm):
+    """The rounding floor ``γ n u (|b| + Σ|c_i|)`` of the current state."""
+    s = 0.0
+    for i in range(kk):
+        s += abs(c[i])
+    return prm[_P_ROUNDING] * n * prm[_P_UNIT] * (bnorm + s)
+
+
+@njit(cache=True, fastmath=False)
+def _defect(U, kk, n, r, act):
+    """``max |a_i·r|`` over the active generators (zero in exact arithmetic)."""
+    out = 0.0
+    for i in range(kk):
+        t = abs(_dot(U, act[i], r, n))
+        if t > out:
+            out = t
+    return out
+
+
+@njit(cache=True, fastmath=False)
+def _refresh(U, kk, n, b, r, act, M, c, Atb, qb, tmp):
+    """Rebuild ``M`` and ``c`` from a QR factorisation of the active columns (the reference's
+    safeguard when the recursive state has drifted): ``c = R⁻¹Qᵀb``, ``M = R⁻¹R⁻ᵀ``."""
+    Qm = np.empty((n, kk))
+    Rm = np.zeros((kk, kk))
+    for i in range(kk):  # modified Gram–Schmidt, twice for orthogonality
+        for d in range(n):
+            Qm[d, i] = U[act[i], d]
+        for _ in range(2):
+            for l2 in range(i):
+                s = 0.0
+                for d in range(n):
+                    s += Qm[d, l2] * Qm[d, i]
+                Rm[l2, i] += s
+                for d in range(n):
+                    Qm[d, i] -= s * Qm[d, l2]
+        s = 0.0
+        for d in range(n):
+            s += Qm[d, i] * Qm[d, i]
+        s = math.sqrt(s)
+        Rm[i, i] = s
+        if s > 0.0:
+            for d in range(n):
+                Qm[d, i] /= s
+    Ri = np.zeros((kk, kk))
+    for col in range(kk):
+        for i in range(kk - 1, -1, -1):
+            s = 1.0 if i == col else 0.0
+            for l2 in range(i + 1, kk):
+                s -= Rm[i, l2] * Ri[l2, col]
+            Ri[i, col] = s / Rm[i, i]
+    for i in range(kk):
+        for l2 in range(kk):
+            s = 0.0
+            for e in range(kk):
+                s += Ri[i, e] * Ri[l2, e]
+            M[i, l2] = s
+    for i in range(kk):
+        s = 0.0
+        for d in range(n):
+            s += Qm[d, i] * b[d]
+        qb[i] = s
+    for i in range(kk):
+        s = 0.0
+        for e in range(kk):
+            s += Ri[i, e] * qb[e]
+        c[i] = s
+    _residual(U, kk, n, b, r, act, c)
 
 
 # --------------------------------------------------------------------------------------------------
