@@ -61,12 +61,13 @@ MOTIONS: dict[str, tuple[int, int]] = {
 # Indices into the flags array.
 _EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES = range(6)
 # Indices into the parameters array.
-_P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO = range(5)
+_P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN = range(6)
 
 
-def _params(rho: float) -> np.ndarray:
+def _params(rho: float, min_length: float = 0.0) -> np.ndarray:
     return np.array(
-        [tol.ANGLE, tol.GRAM_PIVOT, tol.ROUNDING, tol.UNIT_ROUNDOFF, rho], dtype=np.float64
+        [tol.ANGLE, tol.GRAM_PIVOT, tol.ROUNDING, tol.UNIT_ROUNDOFF, rho, min_length],
+        dtype=np.float64,
     )
 
 
@@ -337,6 +338,21 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             x[i] = 0.0  # the origin: a feasible start for Lawson–Hanson on the seed set
         kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm)
         _refine(U, kk, n, b, r, act, M, c, v)
+        # A warm state must be what the cold iteration would hold: nonnegative coefficients and a
+        # residual orthogonal to the active generators. If rounding on a badly conditioned carried
+        # set spoilt either (Lawson–Hanson can cycle there), start cold: the reference's path.
+        spoilt = False
+        for i in range(kk):
+            if c[i] < 0.0:
+                spoilt = True
+        if spoilt or _defect(U, kk, n, r, act) > angle * _norm(r, n) + _floor(kk, n, bnorm, c, prm):
+            kk = 0
+            for d in range(n):
+                r[d] = b[d]
+            h, j = _support(U, nzi, mz, b, n)
+            have_h = True
+            if h <= 0.0:
+                return _OUTSIDE, bnorm, 0, 0, 0.0
     cap = m + 10 * n
     iterations = 0
     best_d = bnorm
@@ -860,7 +876,7 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
             ln2 += ell[d] * ell[d]
         scale = math.sqrt(la) + math.sqrt(lp) + math.sqrt(lb)
         ln = math.sqrt(ln2)
-        floor = prm[_P_ROUNDING] * dims * prm[_P_UNIT] * scale
+        floor = max(prm[_P_ROUNDING] * dims * prm[_P_UNIT] * scale, prm[_P_MINLEN])
         if not (ln > floor and ln < np.inf):
             return False, 0
         for d in range(dims):
@@ -1080,6 +1096,7 @@ def closure_poses(
     thetas: np.ndarray | None = None,
     targets: np.ndarray | None = None,
     distances: bool = False,
+    min_length: float = 0.0,
     **speedups,
 ) -> PoseClosure:
     """Wrench closure of many poses, the structure matrices built inside the kernel (fused).
@@ -1101,7 +1118,10 @@ def closure_poses(
     thetas : array_like, shape (N,) or scalar, optional
         Rotation angle about z per pose, or one for all (planar_rigid; default 0).
     targets, distances, **speedups
-        As :func:`closure_batch`.
+        As :func:`cablespan.kernel.closure_batch`.
+    min_length : float
+        Cables not longer than this (metres) also count as zero-length, e.g.
+        ``CABLE_LENGTH_REL * robot.scale`` to match :func:`cablespan.structure.structure_matrices`.
 
     Returns
     -------
@@ -1143,7 +1163,9 @@ def closure_poses(
     if th.ndim != 1 or th.shape[0] not in (1, N):
         raise ValueError(f"thetas: expected shape ({N},) or a scalar, got {th.shape}")
     T = _targets(targets, n)
-    prm = _params(simplex_inradius(T))
+    if not (np.isfinite(min_length) and min_length >= 0.0):
+        raise ValueError(f"min_length: expected a finite number ≥ 0, got {min_length!r}")
+    prm = _params(simplex_inradius(T), float(min_length))
     opts = dict(
         early_exit=True,
         margin_cut=True,
