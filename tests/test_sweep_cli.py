@@ -93,3 +93,47 @@ def test_bad_options_are_one_line(capsys, args, message):
     lines = err.strip().splitlines()
     assert lines[-1].startswith("cablespan sweep: error: ") and message in lines[-1], err
     assert "Traceback" not in err
+
+
+def test_sweep_writes_recording_and_figures_beside_the_store(tmp_path, capsys):
+    import rerun.chunk as rc
+    from PIL import Image
+
+    store = tmp_path / "run" / "point.zarr"
+    code, out, err = _sweep(
+        capsys, ROBOTS / "point_xz_4cables.toml", "--out", store, "--resolution", "0.05"
+    )
+    assert code == 0, err
+    rrd = tmp_path / "run" / "point_xz_4cables.rrd"
+    fig = tmp_path / "run" / "point_xz_4cables_workspace.png"
+    assert f"recording  {rrd}" in out and f"figure     {fig}" in out
+    ds = xr.open_zarr(store)
+    # The recording holds one workspace point per swept position, read with rerun's reader.
+    counts = {}
+    for chunk in rc.RrdReader(rrd).stream():
+        counts[chunk.entity_path] = counts.get(chunk.entity_path, 0) + chunk.num_rows
+    assert "/workspace/closure" in counts and "/world/frame/anchors" in counts
+    with Image.open(fig) as im:
+        assert im.size[0] > 400 and im.size[1] > 300
+    assert ds.closure.size == ds.x.size * ds.y.size
+
+
+def test_sweep_refuses_unwritable_recording_before_work(tmp_path, capsys):
+    blocker = tmp_path / "afile"
+    blocker.write_text("not a directory")
+    code, out, err = _sweep(
+        capsys, ROBOTS / "point_xz_4cables.toml", "--rrd", blocker / "x.rrd", "--resolution", "0.1"
+    )
+    assert code == 1
+    assert err.strip().splitlines()[-1] == (
+        f"cablespan sweep: error: {blocker / 'x.rrd'}: expected a writable file path, "
+        f"found {blocker} in the way"
+    )
+    assert "robot " not in out  # refused before the sweep ran
+
+
+def test_sweep_without_out_writes_no_artefacts(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    code, _out, err = _sweep(capsys, ROBOTS / "point_xz_4cables.toml", "--resolution", "0.1")
+    assert code == 0, err
+    assert list(tmp_path.iterdir()) == []

@@ -20,6 +20,7 @@ import math
 import os
 import signal
 import sys
+from pathlib import Path
 
 from ..errors import CablespanError, ConfigError
 from ..poses import Orientations, PositionGrid, PositionList
@@ -104,6 +105,24 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--force", action="store_true", help="replace a store of a different robot or sweep"
     )
+    a = parser.add_argument_group(
+        "recording and figures (default: beside the store given with --out; none without it)"
+    )
+    a.add_argument(
+        "--rrd",
+        metavar="PATH",
+        help="rerun recording to write (default with --out: NAME.rrd beside the store)",
+    )
+    a.add_argument(
+        "--plots",
+        metavar="DIR",
+        help="directory for the figures (default with --out: the store's directory)",
+    )
+    a.add_argument(
+        "--format", choices=("png", "svg", "pdf"), default="png", help="figure format (png)"
+    )
+    a.add_argument("--no-rrd", action="store_true", help="do not write the rerun recording")
+    a.add_argument("--no-plots", action="store_true", help="do not draw the figures")
     parser.add_argument(
         "--progress",
         choices=("auto", "bar", "log", "none"),
@@ -237,6 +256,9 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
+    for explicit in (args.rrd, args.plots):  # beside-the-store paths are checked with the store
+        if explicit:
+            _check_writable(Path(explicit))
     try:
         outcome = run_sweep(robot, spec, args)
     except SweepInterrupted as exc:
@@ -257,7 +279,40 @@ def run(args: argparse.Namespace) -> int:
     print(outcome.summary)
     if args.out:
         print(f"store      {args.out}  (xarray.open_zarr)")
+    rrd, plots = _artefact_paths(args, robot)
+    if rrd is not None:
+        from ..record import write_sweep_recording
+
+        print(
+            f"recording  {write_sweep_recording(robot, outcome.dataset, rrd)}  (open: rerun FILE)"
+        )
+    if plots is not None:
+        from ..plot import write_sweep_figures
+
+        for fig in write_sweep_figures(robot, outcome.dataset, plots, fmt=args.format):
+            print(f"figure     {fig}")
     return 0
+
+
+def _check_writable(path: Path) -> None:
+    """Refuse, before any work, an artefact path whose nearest existing ancestor is unwritable."""
+    probe = path.resolve()
+    while not probe.exists():
+        probe = probe.parent
+    if (probe == path.resolve() and probe.is_dir() and path.suffix == ".rrd") or (
+        probe != path.resolve() and not probe.is_dir()
+    ):
+        raise CablespanError(f"{path}: expected a writable file path, found {probe} in the way")
+    if not os.access(probe if probe.is_dir() else probe.parent, os.W_OK):
+        raise CablespanError(f"{path}: cannot write here ({probe} is not writable)")
+
+
+def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path | None]:
+    """Where the recording and the figures go: explicit flags, else beside the store."""
+    beside = Path(args.out).resolve().parent if args.out else None
+    rrd = None if args.no_rrd else args.rrd or (beside / f"{robot.name}.rrd" if beside else None)
+    plots = None if args.no_plots else args.plots or beside
+    return (None if rrd is None else Path(rrd)), (None if plots is None else Path(plots))
 
 
 def run_sweep(robot, spec, args):
