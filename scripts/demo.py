@@ -1,7 +1,11 @@
 """The main job, run by ``make demo``: everything a newcomer should see, written into ``--out``.
 
 1. The seed paper's grasp examples (Section V): seven distances per grasp and a Fig. 2 bar chart.
-2. Once sweeps exist: a sweep of a shipped robot, writing the results store, ``.rrd`` and plots.
+2. The default sweep of IPAnema 1 (spatial, 8 cables, constant orientation) and of CASPR's planar
+   "basic" robot (total workspace over θ = −30…30°): for each a Zarr results store, a rerun
+   recording ``NAME.rrd`` and the figures, all in ``--out``.
+
+Running it again resumes the stores (they are complete, so nothing is recomputed) and redraws.
 """
 
 from __future__ import annotations
@@ -12,6 +16,7 @@ import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+ROBOTS = HERE.parent / "robots"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -19,7 +24,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=Path("out"), help="output directory")
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
+    cli = [sys.executable, "-m", "cablespan"]
     steps = [[sys.executable, str(HERE / "seed_examples.py"), "--out", str(args.out)]]
+    for robot in ("ipanema_1", "planar_basic"):
+        store = args.out / f"{robot}.zarr"
+        steps.append([*cli, "sweep", str(ROBOTS / f"{robot}.toml"), "--out", str(store)])
     for cmd in steps:
         print("+", " ".join(cmd), flush=True)
         status = subprocess.call(cmd)
