@@ -74,7 +74,7 @@ def _params(rho: float, min_length: float = 0.0) -> np.ndarray:
 # --------------------------------------------------------------------------------------------------
 # The active cone: (8)–(12), (17), projection, refinement, noise
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _norm(y, n):
     s = 0.0
     for d in range(n):
@@ -82,7 +82,7 @@ def _norm(y, n):
     return math.sqrt(s)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _dot(U, j, y, n):
     s = 0.0
     for d in range(n):
@@ -90,7 +90,7 @@ def _dot(U, j, y, n):
     return s
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _add(U, j, keyval, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
     """Append unit generator ``U[j]`` to the ``kk`` active ones by (8)–(12); False if λ ≤ pivot."""
     for i in range(kk):
@@ -133,7 +133,7 @@ def _add(U, j, keyval, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
     return True
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _drop(U, i, kk, n, act, key, M, Atb, c, x):
     """Remove active column ``i`` by (17) (``C11 − C12 C21/C22``); returns the new size."""
     C22 = M[i, i]
@@ -172,7 +172,7 @@ def _drop(U, i, kk, n, act, key, M, Atb, c, x):
     return kk
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _residual(U, kk, n, b, r, act, c):
     """``r = b − A_k c`` (the reference's ``b − cols @ c``)."""
     for d in range(n):
@@ -182,7 +182,7 @@ def _residual(U, kk, n, b, r, act, c):
         r[d] = b[d] - s
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _project(U, kk, n, b, r, act, M, Atb, c):
     """(5)–(7): ``c = M A_kᵀ b``, ``r = b − A_k c``."""
     for i in range(kk):
@@ -193,7 +193,7 @@ def _project(U, kk, n, b, r, act, M, Atb, c):
     _residual(U, kk, n, b, r, act, c)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _refine(U, kk, n, b, r, act, M, c, v):
     """One step of iterative refinement: ``c += M A_kᵀ (b − A_k c)``."""
     if kk == 0:
@@ -209,7 +209,7 @@ def _refine(U, kk, n, b, r, act, M, c, v):
     _residual(U, kk, n, b, r, act, c)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _noise(U, kk, n, bnorm, r, act, c, prm):
     """The rounding level of ``r·a``: max(floor, max |a_i·r| over the active generators)."""
     s = 0.0
@@ -224,7 +224,7 @@ def _noise(U, kk, n, bnorm, r, act, c, prm):
     return out
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _support(U, nzi, mz, r, n):
     """``h_A(r)`` over the nonzero unit generators and the first index attaining it."""
     best = -np.inf
@@ -238,7 +238,7 @@ def _support(U, nzi, mz, r, n):
     return best, bj
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm):
     """Lawson–Hanson on the pool ``A_{k+1}`` (see ``_ActiveCone.solve_subproblem``); new size."""
     guard = 4 * (n + 1) * (n + 1)
@@ -283,7 +283,7 @@ def _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, n
     return kk
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _distance_of(U, kk, n, b, act, c, ap):
     """``|b − Σ max(c_i, 0) a_i|``: the reference's reported distance."""
     for d in range(n):
@@ -299,7 +299,7 @@ def _distance_of(U, kk, n, b, act, c, ap):
 _INSIDE, _OUTSIDE, _CUT = 0, 1, 2
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
     """Distance from ``b`` to the cone of the rows of ``U`` (seed §III), optionally warm-started.
 
@@ -358,6 +358,8 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
     best_d = bnorm
     while True:
         d = _distance_of(U, kk, n, b, act, c, ap)
+        if not d < np.inf:  # NaN or inf from a breakdown: report the best finite state
+            return _OUTSIDE, best_d, iterations, kk, 0.0
         if d < best_d:
             best_d = d
         floor = _floor(kk, n, bnorm, c, prm)
@@ -404,7 +406,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             return _OUTSIDE, best_d, iterations, kk, nz  # stalled: the best state is reported
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _floor(kk, n, bnorm, c, prm):
     """The rounding floor ``γ n u (|b| + Σ|c_i|)`` of the current state."""
     s = 0.0
@@ -413,7 +415,7 @@ def _floor(kk, n, bnorm, c, prm):
     return prm[_P_ROUNDING] * n * prm[_P_UNIT] * (bnorm + s)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _defect(U, kk, n, r, act):
     """``max |a_i·r|`` over the active generators (zero in exact arithmetic)."""
     out = 0.0
@@ -424,7 +426,7 @@ def _defect(U, kk, n, r, act):
     return out
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _refresh(U, kk, n, b, r, act, M, c, Atb, qb, tmp):
     """Rebuild ``M`` and ``c`` from a QR factorisation of the active columns (the reference's
     safeguard when the recursive state has drifted): ``c = R⁻¹Qᵀb``, ``M = R⁻¹R⁻ᵀ``."""
@@ -478,7 +480,7 @@ def _refresh(U, kk, n, b, r, act, M, c, Atb, qb, tmp):
 # --------------------------------------------------------------------------------------------------
 # The one-query closure test
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     """The one-query closure test. Returns (verdict, iterations, size): 1 closed, 0 open, −1 unsure.
 
@@ -574,7 +576,7 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     return 0, it, kk
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _carried_bound(U, S, cS, k, n, b, prm):
     """An upper bound on ``d(b, co W)`` from a carried combination ``Σ cS_i U[S_i]`` (cS ≥ 0).
 
@@ -596,7 +598,7 @@ def _carried_bound(U, S, cS, k, n, b, prm):
     return math.sqrt(res) + prm[_P_ROUNDING] * n * prm[_P_UNIT] * (math.sqrt(bn) + sc)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _refit(U, S, cS, k, n, b, G, y):
     """Re-project ``b`` on span U[S] at this pose (Cholesky of the k×k Gram matrix), keeping
     ``cS = max(c, 0)``; False if the Gram matrix is not positive definite at working precision."""
@@ -639,7 +641,7 @@ def _refit(U, S, cS, k, n, b, G, y):
 # --------------------------------------------------------------------------------------------------
 # One pose, one chunk, the parallel drivers
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
     """Closure of one pose (generators = rows of ``U[nzi[:mz]]``): (closed, iterations).
 
@@ -749,7 +751,7 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
     return closed, total
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _scratch(m, n, k_t):
     st = (
         np.zeros(n + 1, dtype=np.int64),  # act
@@ -785,14 +787,14 @@ def _scratch(m, n, k_t):
     return st, aux, warm, wc, nwarm
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _invalid(T, want_dist, drow):
     if want_dist:
         for tv in range(T.shape[0]):
             drow[tv] = _norm(T[tv], T.shape[1])
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
     n = W.shape[1]
     m = W.shape[2]
@@ -832,7 +834,7 @@ def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, 
         have_prev = True
 
 
-@njit(cache=True, parallel=True, fastmath=False)
+@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
 def _kernel_matrices(W, valid, T, flags, prm, want_dist, chunk, closure, iters, dist):
     N = W.shape[0]
     nchunks = (N + chunk - 1) // chunk
@@ -842,7 +844,7 @@ def _kernel_matrices(W, valid, T, flags, prm, want_dist, chunk, closure, iters, 
         _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
 
@@ -906,7 +908,7 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     return True, mz
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
     lo, hi, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
 ):
@@ -948,7 +950,7 @@ def _chunk_poses(
         have_prev = True
 
 
-@njit(cache=True, parallel=True, fastmath=False)
+@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
 def _kernel_poses(
     code, A, B, P, Rs, thetas, T, flags, prm, want_dist, chunk, closure, valid, iters, dist
 ):
@@ -1210,7 +1212,7 @@ def closure_poses(
 # --------------------------------------------------------------------------------------------------
 # Closure certificate: a strictly positive null vector
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _gram_cholesky(U, nzi, mz, n, S, zb):
     """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S) and ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if
     ``W Wᵀ`` is not positive definite at working precision."""
@@ -1243,7 +1245,7 @@ def _gram_cholesky(U, nzi, mz, n, S, zb):
     return 1.0 / math.sqrt(fro)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _project_null(U, nzi, mz, n, S, zb, t0, t):
     """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` with the Cholesky factor in S (entries of zero rows: 0)."""
     for d in range(n):
@@ -1270,7 +1272,7 @@ def _project_null(U, nzi, mz, n, S, zb, t0, t):
         t[j] = t0[j] - s
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _check_null(U, nzi, mz, n, t, sigma, prm):
     """True if ``t`` proves closure: ``t_min > 0`` and ``√m (|W t| + floor) < σ t_min``."""
     tmin = np.inf
@@ -1293,7 +1295,7 @@ def _check_null(U, nzi, mz, n, t, sigma, prm):
     return math.sqrt(mz) * (math.sqrt(en) + floor) < sigma * tmin
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
     """Try to prove closure with a strictly positive null vector of W: True if proven.
 
@@ -1394,7 +1396,7 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
     return _check_null(U, nzi, mz, n, t, sigma, prm)
 
 
-@njit(cache=True, fastmath=False)
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _certify_open(U, nzi, mz, n, y, prm, steps):
     """Try to prove non-closure: a y with ``w_j·y < −floor(|y|)`` for every generator. True if
     proven (then ``co W ⊂ {x : y·x ≤ 0}`` ≠ R^n, and by the inradius argument of

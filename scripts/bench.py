@@ -1,0 +1,341 @@
+"""Benchmark of the compiled closure kernel against the reference and two independent solvers.
+
+One run prints, per case, poses/s and the kernel's speed-up over each method, and how far the
+labels agree:
+
+* ``kernel``   — :func:`cablespan.kernel.closure_poses` (fused: structure matrices built inside)
+  and :func:`cablespan.kernel.closure_batch` (on materialised structure matrices);
+* ``reference`` — the same algorithm in numpy/Python
+  (:func:`cablespan.batch.closure_batch_reference`);
+* ``HiGHS LP`` — per pose: ``rank W = n`` and ``{W t = 0, t ≥ 1}`` feasible (scipy linprog);
+* ``NNLS``     — per pose: scipy nnls on each of the n+1 simplex targets, the residual
+  ``|W x − b|`` recomputed; closed iff every residual is below ρ/2 (ρ = 1/n, the simplex
+  inradius). NNLS solves the projection onto the cone exactly, so the residual *is* the distance:
+  an open pose has a target at least ρ away, a closed one has residuals at rounding level; ρ/2 is
+  the reference's own decision threshold (:mod:`cablespan.closure`).
+
+The slow methods run on a subsample (every k-th pose); the ratios are per pose. Speed-ups are
+toggled one at a time (all on, then each off). Usage::
+
+    .venv/bin/python scripts/bench.py            # full: up to 10^7 poses
+    .venv/bin/python scripts/bench.py --quick    # up to 10^5 poses, small subsamples
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linprog, nnls
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOTS_JSON = Path("/work/shared/reference/robots.json")
+SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "warm_targets", "early_exit")
+
+
+# --------------------------------------------------------------------------------------------------
+# Geometry
+# --------------------------------------------------------------------------------------------------
+def robot_geometry(toml_name: str, json_name: str):
+    """(anchors, attachments, bounds, source) from robots/*.toml if loadable, else robots.json."""
+    try:
+        from cablespan import robot as robot_mod
+
+        r = robot_mod.load_robot(ROOT / "robots" / toml_name)
+        b = r.default_sweep.bounds if r.default_sweep is not None else None
+        return np.array(r.anchors), np.array(r.attachments), b, f"robots/{toml_name}"
+    except Exception as exc:  # the robot files are being added by someone else
+        data = json.loads(ROBOTS_JSON.read_text())[json_name]
+        cables = data["cable_sets"][data["default_set"]]
+        A = np.array([c["base_a"] for c in cables], dtype=float)
+        B = np.array([c["platform_b"] for c in cables], dtype=float)
+        if A.shape[1] == 2:
+            A = np.hstack([A, np.zeros((len(A), 1))])
+            B = np.hstack([B, np.zeros((len(B), 1))])
+        lo, hi = A.min(axis=0), A.max(axis=0)
+        return A, B, tuple(zip(lo, hi, strict=True)), f"robots.json ({type(exc).__name__})"
+
+
+def grid(bounds, N: int) -> np.ndarray:
+    """About N positions on a regular grid over ``bounds`` (last axis fastest)."""
+    d = len(bounds)
+    ext = np.array([hi - lo for lo, hi in bounds], dtype=float)
+    h = (np.prod(ext) / N) ** (1.0 / d)
+    axes = [np.linspace(lo, hi, max(2, round((hi - lo) / h) + 1)) for lo, hi in bounds]
+    mesh = np.meshgrid(*axes, indexing="ij")
+    P = np.stack([x.reshape(-1) for x in mesh], axis=1)
+    if d == 2:
+        P = np.hstack([P, np.zeros((len(P), 1))])
+    return P
+
+
+def rot_x(deg: float) -> np.ndarray:
+    a = np.deg2rad(deg)
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def structure(motion: str, A, B, P, R) -> np.ndarray:
+    """W (N, n, m): u = (a − p − R b)/|·|, w = [u ; (R b) × u] (planar: fx, fy, mz)."""
+    rb = B @ R.T
+    ell = A[None] - P[:, None] - rb[None]
+    u = ell / np.linalg.norm(ell, axis=2, keepdims=True)
+    mom = np.cross(rb[None], u)
+    if motion == "planar_rigid":
+        W = np.concatenate([u[..., :2], mom[..., 2:]], axis=2)
+    else:
+        W = np.concatenate([u, mom], axis=2)
+    return np.ascontiguousarray(W.transpose(0, 2, 1))
+
+
+# --------------------------------------------------------------------------------------------------
+# Per-pose solvers
+# --------------------------------------------------------------------------------------------------
+def lp_closed(W: np.ndarray) -> bool:
+    n, m = W.shape
+    if np.linalg.matrix_rank(W) < n:
+        return False
+    res = linprog(np.zeros(m), A_eq=W, b_eq=np.zeros(n), bounds=(1, None), method="highs")
+    return res.status == 0
+
+
+def nnls_closed(W: np.ndarray, T: np.ndarray, tol: float) -> tuple[bool, np.ndarray]:
+    d = np.empty(len(T))
+    for v, b in enumerate(T):
+        x, _ = nnls(W, b)
+        d[v] = np.linalg.norm(W @ x - b)  # recomputed, not nnls's own report
+    return bool(np.all(d <= tol)), d
+
+
+def rate(fn, N: int) -> tuple[float, object]:
+    t = time.perf_counter()
+    out = fn()
+    return N / (time.perf_counter() - t), out
+
+
+# --------------------------------------------------------------------------------------------------
+# Compile time in a fresh process
+# --------------------------------------------------------------------------------------------------
+COMPILE_SNIPPET = """
+import time, numpy as np
+t0 = time.perf_counter()
+from cablespan.kernel import closure_batch, closure_poses
+t1 = time.perf_counter()
+A = np.array([[-2, 1.5, 2], [2, 1.5, 2], [2, -1.5, 2], [-2, -1.5, 2],
+              [-2, 1.5, 0], [2, 1.5, 0], [2, -1.5, 0], [-2, -1.5, 0]], float)
+B = 0.06 * np.sign(A) * np.array([1, 1, 0])
+closure_poses("spatial_rigid", A, B, np.array([[0.0, 0.0, 1.0]]))
+t2 = time.perf_counter()
+closure_batch(np.random.default_rng(0).normal(size=(2, 3, 5)))
+t3 = time.perf_counter()
+print(f"{t1 - t0:.3f} {t2 - t1:.3f} {t3 - t2:.3f}")
+"""
+
+
+def compile_times() -> list[tuple[str, float, float, float]]:
+    out = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for label in ("empty cache (first run)", "warm cache (second run)"):
+            res = subprocess.run(
+                [sys.executable, "-c", COMPILE_SNIPPET],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+                cwd=ROOT,
+            )
+            a, b, c = (float(x) for x in res.stdout.split())
+            out.append((label, a, b, c))
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# Cases
+# --------------------------------------------------------------------------------------------------
+def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
+    from cablespan.batch import closure_batch_reference
+    from cablespan.closure import regular_simplex
+    from cablespan.kernel import closure_batch, closure_poses
+
+    n = {"spatial_rigid": 6, "planar_rigid": 3}[motion]
+    T = regular_simplex(n)
+    rho = 1.0 / n
+    kw = dict(rotations=R) if motion == "spatial_rigid" else dict(thetas=0.0)
+    N = len(P)
+    print(f"\n## {name}: {N:,} poses, n = {n}, m = {A.shape[0]}")
+
+    closure_poses(motion, A, B, P[:10], **kw)  # compiled (cached) before timing
+    r_k, res = rate(lambda: closure_poses(motion, A, B, P, **kw), N)
+    labels = res.closure
+    print(f"closed fraction {labels.mean():.4f}; invalid {np.sum(~res.valid)}")
+
+    # materialised structure matrices, the contract path
+    nb = min(N, args.batch_max)
+    Wb = structure(motion, A, B, P[:nb], R if motion == "spatial_rigid" else np.eye(3))
+    closure_batch(Wb[:10])
+    r_b, resb = rate(lambda: closure_batch(Wb), nb)
+    agree_b = np.mean(resb.closure == labels[:nb])
+
+    # slow methods on a subsample
+    step = max(1, N // args.sample)
+    idx = np.arange(0, N, step)[: args.sample]
+    Ws = structure(motion, A, B, P[idx], R if motion == "spatial_rigid" else np.eye(3))
+    r_ref, ref = rate(lambda: closure_batch_reference(Ws), len(idx))
+    nl = min(len(idx), args.lp_sample)
+    r_lp, lp = rate(lambda: np.array([lp_closed(w) for w in Ws[:nl]]), nl)
+    r_nn, nn = rate(lambda: np.array([nnls_closed(w, T, 0.5 * rho)[0] for w in Ws[:nl]]), nl)
+    kl = labels[idx]
+
+    rows = [
+        ("kernel closure_poses (fused)", r_k, N, 1.0, 1.0),
+        ("kernel closure_batch (W given)", r_b, nb, agree_b, r_k / r_b),
+        ("reference (numpy/Python)", r_ref, len(idx), np.mean(ref.closure == kl), r_k / r_ref),
+        ("HiGHS LP per pose", r_lp, nl, np.mean(lp == kl[:nl]), r_k / r_lp),
+        ("NNLS per pose (tol ρ/2)", r_nn, nl, np.mean(nn == kl[:nl]), r_k / r_nn),
+    ]
+    print(
+        f"{'method':34s} {'poses/s':>14s} {'poses':>10s} {'labels = kernel':>16s} {'kernel ×':>10s}"
+    )
+    for label, r, cnt, agree, ratio in rows:
+        print(f"{label:34s} {r:14,.0f} {cnt:10,d} {agree:16.6f} {ratio:10.1f}")
+
+    # distances
+    nd = min(N, args.batch_max)
+    r_d, resd = rate(lambda: closure_poses(motion, A, B, P[:nd], **kw, distances=True), nd)
+    nnd = np.array([nnls_closed(w, T, 0.5 * rho)[1] for w in Ws[:nl]])
+    kd = closure_poses(motion, A, B, P[idx[:nl]], **kw, distances=True).distances
+    print(
+        f"distances=True: kernel {r_d:,.0f} poses/s = {r_d / r_nn:,.1f}× NNLS; "
+        f"max |d_kernel − d_NNLS| = {np.max(np.abs(kd - nnd)):.2e} on {nl} poses; "
+        f"labels = kernel: {np.mean(resd.closure == labels[:nd]):.6f}"
+    )
+
+    # speed-ups toggled
+    print("speed-ups (all on; then each one off):")
+    base = None
+    for off in (None, *SPEEDUPS):
+        opts = {} if off is None else {off: False}
+        r, rs = rate(lambda opts=opts: closure_poses(motion, A, B, P, **kw, **opts), N)
+        base = r if base is None else base
+        same = np.array_equal(rs.closure, labels)
+        tag = "all on" if off is None else f"{off} off"
+        print(
+            f"  {tag:22s} {r:14,.0f} poses/s  ({r / base:5.2f}× all-on)  labels identical: {same}"
+        )
+    r, rs = rate(lambda: closure_poses(motion, A, B, P, **kw, **{s: False for s in SPEEDUPS}), N)
+    print(
+        f"  {'all off':22s} {r:14,.0f} poses/s  ({r / base:5.2f}× all-on)  "
+        f"labels identical: {np.array_equal(rs.closure, labels)}"
+    )
+    return r_k
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--quick", action="store_true", help="small sizes (about a minute)")
+    args = p.parse_args(argv)
+    args.sample = 300 if args.quick else 1000
+    args.lp_sample = 150 if args.quick else 500
+    args.batch_max = 10**5 if args.quick else 10**6
+    sizes = [10**4, 10**5] if args.quick else [10**4, 10**5, 10**6, 10**7]
+    main_n = sizes[-1] if args.quick else 10**6
+
+    import numba
+
+    from cablespan.kernel import closure_poses
+
+    print("# cablespan closure benchmark")
+    print(
+        f"python {sys.version.split()[0]}, numpy {np.__version__}, numba {numba.__version__}, "
+        f"threads {numba.get_num_threads()}, cores {os.cpu_count()}, load {os.getloadavg()}"
+    )
+    print("\n## JIT compile (fresh process, NUMBA_CACHE_DIR = a new temporary directory)")
+    for label, imp, poses, batch in compile_times():
+        print(
+            f"{label:26s} import {imp:6.2f} s, first closure_poses {poses:6.2f} s, "
+            f"first closure_batch {batch:6.2f} s"
+        )
+
+    A, B, bounds, src = robot_geometry("ipanema_1.toml", "IPAnema_1")
+    print(f"\nIPAnema 1 geometry from {src}; sweep box {bounds}")
+    P = grid(bounds, main_n)
+    r_id = bench_case("IPAnema 1, identity orientation", "spatial_rigid", A, B, P, np.eye(3), args)
+    bench_case("IPAnema 1, 5° tilt about x", "spatial_rigid", A, B, P, rot_x(5.0), args)
+
+    print("\n## IPAnema 1 (identity): linear cost growth, fused kernel")
+    print(f"{'poses':>12s} {'seconds':>10s} {'poses/s':>14s} {'ns/pose':>10s}")
+    for N in sizes:
+        PN = grid(bounds, N)
+        closure_poses("spatial_rigid", A, B, PN[:10])
+        t = time.perf_counter()
+        closure_poses("spatial_rigid", A, B, PN)
+        dt = time.perf_counter() - t
+        print(f"{len(PN):12,d} {dt:10.3f} {len(PN) / dt:14,.0f} {dt / len(PN) * 1e9:10.0f}")
+    numba.set_num_threads(1)
+    r1, _ = rate(lambda: closure_poses("spatial_rigid", A, B, P), len(P))
+    numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
+    print(f"one thread: {r1:,.0f} poses/s (all threads: {r_id:,.0f})")
+
+    A2, B2, bounds2, src2 = robot_geometry("planar_basic.toml", "Example_planar_XY")
+    b2 = tuple(bounds2[:2]) if len(bounds2) >= 2 else bounds2
+    print(f"\nplanar 4-cable geometry from {src2}; sweep box {b2}")
+    bench_case(
+        "planar 4-cable rigid (CASPR Example_planar_XY)",
+        "planar_rigid",
+        A2,
+        B2,
+        grid(b2, main_n),
+        np.eye(3),
+        args,
+    )
+
+    print("\n## memory")
+    PN = grid(bounds, 10**6)
+    tracemalloc.start()
+    closure_poses("spatial_rigid", A, B, PN)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    print(
+        f"closure_poses on {len(PN):,} poses: traced peak {peak / 2**20:.1f} MiB "
+        f"(positions in: {PN.nbytes / 2**20:.1f} MiB); no (N, n, m) array "
+        f"(that would be {len(PN) * 48 * 8 / 2**20:.0f} MiB)"
+    )
+    print(f"process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10:.0f} MiB")
+
+    print("\n## grasp test (seed §V, curved friction cones)")
+    try:
+        from cablespan.grasp import force_closure, load_grasp
+
+        for fname, model in (("gold_ingot_a.toml", None), ("gold_ingot_b.toml", "elliptic")):
+            g = load_grasp(ROOT / "robots" / fname, soft_finger_model=model)
+            force_closure(g)
+            reps = 3 if args.quick else 10
+            t = time.perf_counter()
+            for _ in range(reps):
+                res = force_closure(g)
+            dt = (time.perf_counter() - t) / reps
+            print(
+                f"{fname} ({model or 'file model'}): closed={res.closed}, "
+                f"{dt * 1e6:,.0f} µs per grasp (Python reference; not compiled, see notes)"
+            )
+    except ImportError as exc:
+        print(f"skipped: cablespan.grasp not importable ({exc})")
+    print(
+        "note: the kernel handles finite generator sets only; the grasp's friction cones are "
+        "support-mapping sets (Python objects), which numba cannot call."
+    )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
