@@ -15,7 +15,7 @@ labels agree:
   the reference's own decision threshold (:mod:`cablespan.closure`).
 
 The slow methods run on a subsample (every k-th pose); the ratios are per pose. Speed-ups are
-toggled one at a time (all on, then each off). Usage::
+toggled one at a time (defaults, then each one off; warm_targets, off by default, on).\nUsage::
 
     .venv/bin/python scripts/bench.py            # full: up to 10^7 poses
     .venv/bin/python scripts/bench.py --quick    # up to 10^5 poses, small subsamples
@@ -39,7 +39,7 @@ from scipy.optimize import linprog, nnls
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOTS_JSON = Path("/work/shared/reference/robots.json")
-SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "warm_targets", "early_exit")
+SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -221,20 +221,25 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     )
 
     # speed-ups toggled
-    print("speed-ups (all on; then each one off):")
+    print("speed-ups (defaults: all on but warm_targets; then each one toggled):")
     base = None
     for off in (None, *SPEEDUPS):
         opts = {} if off is None else {off: False}
         r, rs = rate(lambda opts=opts: closure_poses(motion, A, B, P, **kw, **opts), N)
         base = r if base is None else base
         same = np.array_equal(rs.closure, labels)
-        tag = "all on" if off is None else f"{off} off"
+        tag = "default" if off is None else f"{off} off"
         print(
-            f"  {tag:22s} {r:14,.0f} poses/s  ({r / base:5.2f}× all-on)  labels identical: {same}"
+            f"  {tag:22s} {r:14,.0f} poses/s  ({r / base:5.2f}× default)  labels identical: {same}"
         )
+    r, rs = rate(lambda: closure_poses(motion, A, B, P, **kw, warm_targets=True), N)
+    print(
+        f"  {'warm_targets on':22s} {r:14,.0f} poses/s  ({r / base:5.2f}× default)  "
+        f"labels identical: {np.array_equal(rs.closure, labels)}"
+    )
     r, rs = rate(lambda: closure_poses(motion, A, B, P, **kw, **{s: False for s in SPEEDUPS}), N)
     print(
-        f"  {'all off':22s} {r:14,.0f} poses/s  ({r / base:5.2f}× all-on)  "
+        f"  {'all off':22s} {r:14,.0f} poses/s  ({r / base:5.2f}× default)  "
         f"labels identical: {np.array_equal(rs.closure, labels)}"
     )
     return r_k

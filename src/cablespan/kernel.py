@@ -1005,7 +1005,7 @@ def closure_batch(
     *,
     early_exit: bool = True,
     margin_cut: bool = True,
-    warm_targets: bool = True,
+    warm_targets: bool = False,
     warm_poses: bool = True,
     one_query: bool = True,
     certificates: bool = True,
@@ -1029,7 +1029,9 @@ def closure_batch(
         Compute all k distances (``BatchClosure.distances``); the speed-ups that skip work
         (early exit, margin cut, one query) are then off.
     early_exit, margin_cut, warm_targets, warm_poses, one_query, certificates : bool
-        The speed-ups (all on by default). None of them changes a label:
+        The speed-ups (all on by default but ``warm_targets``, which measured slower: with warm
+        poses on, the previous target's set is rarely a better start than the cold one). None of
+        them changes a label:
 
         * *certificates* decide a pose before any cone distance: a strictly positive null vector
           with a proven margin (:func:`_certify`) proves closure, a direction with every
@@ -1171,7 +1173,7 @@ def closure_poses(
     opts = dict(
         early_exit=True,
         margin_cut=True,
-        warm_targets=True,
+        warm_targets=False,
         warm_poses=True,
         one_query=True,
         certificates=True,
