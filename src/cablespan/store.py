@@ -27,6 +27,21 @@ and the metadata is consolidated again.
 
 A new store is built in a temporary directory beside the target and renamed into place, so a
 failure before the store exists leaves nothing behind.
+
+fsspec URLs
+-----------
+``path`` may also be an fsspec URL (``s3://bucket/run.zarr``, ``gs://…``, ``file:///abs/run.zarr``;
+anything with ``://``), for stores that the workers of a cluster reach over the network. The data
+and the markers then go through fsspec (Zarr's ``FsspecStore``; markers are empty objects
+``_chunks_done/<index>``, listed afresh each time) with the same rule: a chunk is done iff its
+marker exists, and the marker is written only after all of the chunk's data. Object stores have
+no rename, so a URL store is created *in place*: the root's identity attributes (``robot_hash``,
+``sweep``) are written last, after every array exists, and a store interrupted while being created
+has none of them — it is then refused as "not a cablespan results store" (delete it by hand).
+``force`` deletes the old store and then writes the new one (not atomic, unlike a local path).
+The protocol's fsspec implementation must be installed wherever the store is written (``s3fs``
+for ``s3://``, ``gcsfs`` for ``gs://``); credentials come from that library's usual environment
+or config files. ``file://`` URLs create missing parent directories (``auto_mkdir``).
 """
 
 from __future__ import annotations
@@ -46,7 +61,7 @@ import zarr
 
 from .errors import OutputError
 
-__all__ = ["DONE_DIR", "IDENTITY_ATTRS", "ResultsStore", "open_results"]
+__all__ = ["DONE_DIR", "IDENTITY_ATTRS", "ResultsStore", "is_url", "open_results", "zarr_store"]
 
 #: Directory of per-chunk completion markers inside the store.
 DONE_DIR = "_chunks_done"
@@ -55,15 +70,46 @@ DONE_DIR = "_chunks_done"
 IDENTITY_ATTRS = ("robot_hash", "sweep")
 
 
-def _consolidate(path: Path) -> None:
+def is_url(path: str | Path) -> bool:
+    """Whether ``path`` is an fsspec URL (``protocol://…``) rather than a local path."""
+    return isinstance(path, str) and "://" in path
+
+
+def _storage_options(url: str) -> dict[str, Any]:
+    protocol = url.split("://", 1)[0]
+    return {"auto_mkdir": True} if protocol in ("file", "local") else {}
+
+
+def _url_fs(url: str):
+    """(fsspec filesystem, root path inside it) of a store URL."""
+    import fsspec
+
+    return fsspec.core.url_to_fs(url, **_storage_options(url))
+
+
+def zarr_store(path: str | Path):
+    """What to hand Zarr or xarray for ``path``: a local path string, or an ``FsspecStore``."""
+    if is_url(path):
+        from zarr.storage import FsspecStore
+
+        return FsspecStore.from_url(str(path), storage_options=_storage_options(str(path)))
+    return str(path)
+
+
+def _consolidate(path: str | Path) -> None:
     with warnings.catch_warnings():
         # zarr warns that consolidated metadata is not (yet) part of the v3 spec; xarray reads it
         warnings.simplefilter("ignore", category=UserWarning)
-        zarr.consolidate_metadata(str(path))
+        zarr.consolidate_metadata(zarr_store(path))
 
 
 def open_results(path: str | Path) -> xr.Dataset:
     """Open a results store lazily (``xarray.open_zarr``), checking it is one."""
+    if is_url(path):
+        fs, root = _url_fs(str(path))
+        if not fs.isfile(f"{root}/zarr.json"):
+            raise OutputError(f"{path}: not a results store (no zarr.json)")
+        return xr.open_zarr(zarr_store(path))
     path = Path(path)
     if not (path / "zarr.json").is_file():
         raise OutputError(f"{path}: not a results store (no zarr.json)")
@@ -77,11 +123,28 @@ class ResultsStore:
     safe to call from several processes at once for different chunks.
     """
 
-    def __init__(self, path: Path, n_chunks: int, created_parents: tuple[Path, ...] = ()):
-        self.path = Path(path)
+    def __init__(self, path: str | Path, n_chunks: int, created_parents: tuple[Path, ...] = ()):
+        #: a local :class:`~pathlib.Path`, or the fsspec URL (str) of a remote store
+        self.path: Path | str = str(path).rstrip("/") if is_url(path) else Path(path)
         self.n_chunks = int(n_chunks)
         #: parent directories this run created for a new store (removed with it by remove())
         self.created_parents = tuple(created_parents)
+        self._fs = None
+
+    @property
+    def url(self) -> bool:
+        """Whether the store is reached through fsspec (an URL)."""
+        return isinstance(self.path, str)
+
+    def _remote(self):
+        if self._fs is None:
+            self._fs = _url_fs(self.path)
+        return self._fs
+
+    def __getstate__(self):  # the fsspec filesystem is rebuilt where the store is unpickled
+        state = dict(self.__dict__)
+        state["_fs"] = None
+        return state
 
     # ---- opening ----
     @classmethod
@@ -118,6 +181,8 @@ class ResultsStore:
             The path cannot be written, holds something else, or holds a store of another sweep
             (without ``force``).
         """
+        if is_url(path):
+            return cls._create_or_resume_url(str(path), template, chunk_shapes, n_chunks, force)
         path = Path(path)
         if path.exists() or path.is_symlink():
             if not path.is_dir():
@@ -142,6 +207,58 @@ class ResultsStore:
                     )
         created = cls._create(path, template, chunk_shapes)
         return cls(path, n_chunks, created), False
+
+    @classmethod
+    def _create_or_resume_url(
+        cls, url: str, template: xr.Dataset, chunk_shapes: dict, n_chunks: int, force: bool
+    ) -> tuple[ResultsStore, bool]:
+        url = url.rstrip("/")
+        fs = root = existing = None
+        try:
+            fs, root = _url_fs(url)
+        except (ImportError, ValueError) as exc:  # unknown protocol, or its library missing
+            raise OutputError(f"{url}: cannot be opened ({exc})") from None
+        try:
+            if fs.isfile(root):
+                raise OutputError(f"{url}: exists and is not a directory; choose another --out")
+            existing = None
+            try:
+                existing = _parse_root_attrs(fs.cat_file(f"{root}/zarr.json"))
+            except FileNotFoundError:
+                pass
+            if existing is None:
+                if fs.isdir(root) and fs.ls(root, detail=False):
+                    raise OutputError(
+                        f"{url}: exists and is not a cablespan results store; "
+                        "choose another --out (it is never overwritten)"
+                    )
+            else:
+                mismatch = _mismatch(existing, template.attrs)
+                if not mismatch:
+                    return cls(url, n_chunks), True
+                if not force:
+                    raise OutputError(
+                        f"{url}: holds a sweep of {mismatch}; "
+                        "use --force to replace it, or choose another --out"
+                    )
+                fs.rm(root, recursive=True)
+            bare = template.copy()
+            bare.attrs = {k: v for k, v in template.attrs.items() if k not in IDENTITY_ATTRS}
+            _write_template(url, bare, chunk_shapes)
+            # the identity last: a store cut short while being created is never resumed
+            group = zarr.open_group(zarr_store(url), mode="r+", use_consolidated=False)
+            attrs = dict(template.attrs)  # in the template's order: the bytes of a local store
+            attrs.update({k: v for k, v in group.attrs.asdict().items() if k not in attrs})
+            group.attrs.put(attrs)
+            _consolidate(url)
+        except OSError as exc:
+            if isinstance(exc, OutputError):
+                raise
+            with contextlib.suppress(Exception):
+                if existing is None or force:
+                    fs.rm(root, recursive=True)
+            raise OutputError(f"{url}: cannot be written ({_reason(exc)})") from None
+        return cls(url, n_chunks), False
 
     @classmethod
     def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict) -> tuple[Path, ...]:
@@ -185,6 +302,11 @@ class ResultsStore:
     def remove(self) -> None:
         """Delete the store (used when a new store fails before its first chunk), and the parent
         directories created for it."""
+        if self.url:
+            fs, root = self._remote()
+            with contextlib.suppress(OSError):
+                fs.rm(root, recursive=True)
+            return
         shutil.rmtree(self.path, ignore_errors=True)
         for d in reversed(self.created_parents):
             with contextlib.suppress(OSError):
@@ -193,10 +315,28 @@ class ResultsStore:
     # ---- chunks ----
     def done(self) -> set[int]:
         """Indices of the chunks whose data is durable."""
+        if self.url:
+            fs, root = self._remote()
+            fs.invalidate_cache()
+            try:
+                names = fs.ls(f"{root}/{DONE_DIR}", detail=False, refresh=True)
+            except FileNotFoundError:
+                return set()
+            return {
+                int(b) for b in (n.rstrip("/").rsplit("/", 1)[-1] for n in names) if b.isdigit()
+            }
         d = self.path / DONE_DIR
         if not d.is_dir():
             return set()
         return {int(name) for name in os.listdir(d) if name.isdigit()}
+
+    def is_done(self, index: int) -> bool:
+        """Whether chunk ``index`` has its marker (one stat, not a listing)."""
+        if self.url:
+            fs, root = self._remote()
+            fs.invalidate_cache()
+            return bool(fs.exists(f"{root}/{DONE_DIR}/{int(index)}"))
+        return (self.path / DONE_DIR / str(int(index))).exists()
 
     def write_chunk(self, index: int, region: dict[str, tuple[slice, ...]], arrays: dict) -> None:
         """Write one chunk's arrays, then its completion marker.
@@ -209,11 +349,18 @@ class ResultsStore:
             Per variable, the slices of the chunk in that variable's array.
         arrays : dict of ndarray
             Per variable, the chunk's values (the shape of the region).
+
+        Idempotent: writing a chunk again (a retried task, a resumed sweep) writes the same bytes
+        into the same files.
         """
         try:
-            group = zarr.open_group(str(self.path), mode="r+", use_consolidated=False)
+            group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
             for name, values in arrays.items():
                 group[name][region[name]] = np.asarray(values)
+            if self.url:
+                fs, root = self._remote()
+                fs.pipe_file(f"{root}/{DONE_DIR}/{int(index)}", b"")
+                return
             marks = self.path / DONE_DIR
             marks.mkdir(exist_ok=True)
             (marks / str(int(index))).touch()
@@ -226,14 +373,14 @@ class ResultsStore:
     def finalize(self) -> bool:
         """Mark the store complete if every chunk is done; returns whether it is."""
         complete = self.is_complete()
-        group = zarr.open_group(str(self.path), mode="r+", use_consolidated=False)
+        group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
         if bool(group.attrs.get("complete", False)) != complete:
             group.attrs["complete"] = complete
         _consolidate(self.path)
         return complete
 
     def open(self) -> xr.Dataset:
-        return xr.open_zarr(self.path)
+        return xr.open_zarr(zarr_store(self.path))
 
     def _cleanup_partials(self) -> None:
         # a process killed inside a Zarr write leaves "<key>.<uuid>.partial" files: drop them
@@ -244,13 +391,14 @@ class ResultsStore:
                         os.unlink(os.path.join(root, f))
 
 
-def _write_template(path: Path, template: xr.Dataset, chunk_shapes: dict) -> None:
+def _write_template(path: str | Path, template: xr.Dataset, chunk_shapes: dict) -> None:
     """Coordinates via xarray, data variables as empty chunked Zarr arrays, then consolidate."""
     coords = xr.Dataset(coords=template.coords, attrs=dict(template.attrs))
+    target = zarr_store(path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", category=UserWarning)
-        coords.to_zarr(path, mode="w", zarr_format=3, consolidated=False, compute=True)
-    group = zarr.open_group(str(path), mode="r+", use_consolidated=False)
+        coords.to_zarr(target, mode="w", zarr_format=3, consolidated=False, compute=True)
+    group = zarr.open_group(target, mode="r+", use_consolidated=False)
     for name, var in template.data_vars.items():
         dtype = np.dtype(var.dtype)
         fill: Any = np.nan if dtype.kind == "f" else dtype.type(0)
@@ -271,12 +419,18 @@ def _read_root_attrs(path: Path) -> dict | None:
     if not meta.is_file():
         return None
     try:
-        with open(meta) as f:
-            attrs = json.load(f).get("attributes", {})
-    except (OSError, ValueError):
+        return _parse_root_attrs(meta.read_bytes())
+    except OSError:
+        return None
+
+
+def _parse_root_attrs(raw: bytes) -> dict | None:
+    try:
+        attrs = json.loads(raw).get("attributes", {})
+    except (ValueError, AttributeError):
         return None
     # a cablespan store is a Zarr group carrying the identity attributes
-    return attrs if all(k in attrs for k in IDENTITY_ATTRS) else None
+    return attrs if isinstance(attrs, dict) and all(k in attrs for k in IDENTITY_ATTRS) else None
 
 
 def _mismatch(existing: dict, wanted: dict) -> str | None:

@@ -25,7 +25,8 @@ filled from the trailing dim (all orientations of a position first, then z, y, x
 generated per chunk, so memory does not grow with the sweep — and writing is separate
 (:class:`cablespan.store.ResultsStore`), so another backend may run chunks elsewhere and write them
 into the same store. :func:`run` drives the in-process backend: it computes the chunks not yet
-marked done, in order, writing each one as it finishes.
+marked done, in order, writing each one as it finishes. With ``scheduler=`` it hands the chunks
+to the Dask backend (:mod:`cablespan.distributed`): one task per chunk, written by the workers.
 """
 
 from __future__ import annotations
@@ -568,7 +569,50 @@ class SweepOutcome:
     summary: SweepSummary
     computed_chunks: int
     reused_chunks: int
-    path: Path | None
+    path: Path | str | None  # a local path, or the store's fsspec URL
+
+
+def _open_target(robot, spec: SweepSpec, out, force: bool):
+    """The store (created or resumed) or the in-memory result: ``(store, done, fresh, result)``.
+
+    ``fresh``: the store was created by this run (removed again if the run fails before its first
+    chunk). ``result``: the in-memory Dataset when ``out`` is None, else None.
+    """
+    if out is None:
+        return None, set(), False, _dataset(robot, spec, lazy=False)
+    template = _dataset(robot, spec, lazy=True)
+    chunks = {name: spec.chunk_shape for name in VARIABLES}
+    if spec.distances:
+        chunks["distance"] = (*spec.chunk_shape, spec.n + 1)
+    store, resumed = ResultsStore.create_or_resume(
+        out, template, chunks, spec.n_chunks, force=force
+    )
+    return store, store.done(), not resumed, None
+
+
+def _fill(result: xr.Dataset, spec: SweepSpec, index: int, arrays: dict) -> None:
+    region = chunk_region(spec, index)
+    for name, values in arrays.items():
+        result[name].values[region[name]] = values
+
+
+def _outcome(spec, store, result, done, todo, computed, t0) -> SweepOutcome:
+    elapsed = time.monotonic() - t0
+    computed_poses = sum(spec.chunk_poses(i) for i in todo)
+    if store is not None:
+        store.finalize()
+        ds = store.open()
+    else:
+        result.attrs["complete"] = True
+        ds = result
+    summ = summary(ds, elapsed=elapsed, computed_poses=computed_poses)
+    return SweepOutcome(
+        dataset=ds,
+        summary=summ,
+        computed_chunks=computed,
+        reused_chunks=len(done),
+        path=None if store is None else store.path,
+    )
 
 
 def run(
@@ -579,6 +623,8 @@ def run(
     force: bool = False,
     workers: int | None = None,
     progress: str | bool | None = None,
+    scheduler=None,
+    retries: int | None = None,
 ) -> SweepOutcome:
     """Run a sweep in this process, in memory (``out=None``) or into a results store.
 
@@ -586,39 +632,43 @@ def run(
     ----------
     robot : CableRobot
     spec : SweepSpec
-    out : path, optional
-        The store directory. A store of the same robot (hash) and parameters is resumed: only
+    out : path or fsspec URL, optional
+        The store directory (a URL such as ``s3://bucket/run.zarr`` goes through fsspec, see
+        :mod:`cablespan.store`). A store of the same robot (hash) and parameters is resumed: only
         chunks without a completion marker are computed. One of a different sweep is refused
         (:class:`~cablespan.errors.OutputError`) unless ``force``.
     force : bool
         Replace a store of a different sweep.
     workers : int, optional
-        Threads of the compiled kernel (default: all cores).
+        Threads of the compiled kernel (default: all cores; on a cluster, per task, default 1).
     progress : {"auto", "bar", "log", "none"} or bool, optional
         ``"auto"``: a tqdm bar on a TTY, log lines otherwise. Default: none.
+    scheduler : str or distributed.Client, optional
+        Run the chunks as tasks on a Dask cluster instead (``"tcp://host:8786"`` or a connected
+        client; needs the ``distributed`` extra): see :func:`cablespan.distributed.run`.
+    retries : int, optional
+        With ``scheduler``: how often a chunk whose task raised is retried.
 
     Raises
     ------
     SweepInterrupted
         On SIGINT/SIGTERM; every chunk written so far stays, marked done.
     """
-    t0 = time.monotonic()
-    store = None
-    done: set[int] = set()
-    if out is not None:
-        template = _dataset(robot, spec, lazy=True)
-        chunks = {name: spec.chunk_shape for name in VARIABLES}
-        if spec.distances:
-            chunks["distance"] = (*spec.chunk_shape, spec.n + 1)
-        store, resumed = ResultsStore.create_or_resume(
-            out, template, chunks, spec.n_chunks, force=force
+    if scheduler is not None:
+        from .distributed import run as run_on_cluster
+
+        return run_on_cluster(
+            robot,
+            spec,
+            scheduler,
+            out=out,
+            force=force,
+            workers=workers,
+            progress=progress,
+            retries=retries,
         )
-        fresh = not resumed
-        done = store.done()
-        result = None
-    else:
-        fresh = False
-        result = _dataset(robot, spec, lazy=False)
+    t0 = time.monotonic()
+    store, done, fresh, result = _open_target(robot, spec, out, force)
     todo = [i for i in range(spec.n_chunks) if i not in done]
     initial = sum(spec.chunk_poses(i) for i in done)
     bar = _Progress(progress, spec.size, initial, spec.n_chunks)
@@ -632,9 +682,7 @@ def run(
                 if store is not None:
                     store.write_chunk(i, chunk_region(spec, i), arrays)
                 else:
-                    region = chunk_region(spec, i)
-                    for name, values in arrays.items():
-                        result[name].values[region[name]] = values
+                    _fill(result, spec, i, arrays)
                 computed += 1
                 fresh = False
                 bar.update(spec.chunk_poses(i), len(done) + computed)
@@ -650,22 +698,7 @@ def run(
             store.remove()
         raise
     bar.close()
-    elapsed = time.monotonic() - t0
-    computed_poses = sum(spec.chunk_poses(i) for i in todo)
-    if store is not None:
-        store.finalize()
-        ds = store.open()
-    else:
-        result.attrs["complete"] = True
-        ds = result
-    summ = summary(ds, elapsed=elapsed, computed_poses=computed_poses)
-    return SweepOutcome(
-        dataset=ds,
-        summary=summ,
-        computed_chunks=computed,
-        reused_chunks=len(done),
-        path=None if out is None else Path(out),
-    )
+    return _outcome(spec, store, result, done, todo, computed, t0)
 
 
 def sweep(
@@ -680,6 +713,8 @@ def sweep(
     chunk_size: int | None = None,
     workers: int | None = None,
     progress: str | bool | None = None,
+    scheduler=None,
+    retries: int | None = None,
 ) -> xr.Dataset:
     """Sweep a robot's workspace; the per-pose results as an :class:`xarray.Dataset`.
 
@@ -693,10 +728,15 @@ def sweep(
     kind : {"constant", "total", "maximal", "orientation"}, optional
     distances : bool
         Keep the n + 1 cone distances per pose (variable ``distance``).
-    out : path, optional
+    out : path or fsspec URL, optional
         Write (or resume) a Zarr results store there and return it opened lazily; without it the
         sweep runs in memory (for small sweeps).
-    force, chunk_size, workers, progress
+    scheduler : str or distributed.Client, optional
+        Run on a Dask cluster (``"tcp://host:8786"``, or a client): each chunk is a task, and the
+        workers write into ``out``, which they must all reach (a shared filesystem path or an
+        fsspec URL). The default ``chunk_size`` is then
+        :data:`cablespan.distributed.DEFAULT_CHUNK_SIZE`.
+    force, chunk_size, workers, progress, retries
         See :func:`run` and :class:`SweepSpec`.
 
     Examples
@@ -709,10 +749,21 @@ def sweep(
         from .robot import load_robot
 
         robot = load_robot(robot)
+    if scheduler is not None and chunk_size is None:
+        from .distributed import DEFAULT_CHUNK_SIZE as chunk_size
     spec = make_spec(
         robot, positions, orientations, kind=kind, distances=distances, chunk_size=chunk_size
     )
-    return run(robot, spec, out=out, force=force, workers=workers, progress=progress).dataset
+    return run(
+        robot,
+        spec,
+        out=out,
+        force=force,
+        workers=workers,
+        progress=progress,
+        scheduler=scheduler,
+        retries=retries,
+    ).dataset
 
 
 # --------------------------------------------------------------------------------------------------

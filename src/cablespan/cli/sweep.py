@@ -8,6 +8,13 @@ Options override the robot file's ``[sweep]`` table. Examples::
     cablespan sweep robots/ipanema_1.toml --kind orientation --at 0 0 1.5 --tilt-deg 30 \\
         --tilt-count 50
 
+On a Dask cluster (``pip install 'cablespan[distributed]'``), each chunk is a task on a worker,
+which writes it into the store; ``--out`` must then be a path every worker shares, or an
+fsspec URL::
+
+    cablespan sweep robots/ipanema_1.toml --scheduler tcp://head:8786 --out /shared/ipanema.zarr
+    cablespan sweep robots/ipanema_1.toml --scheduler tcp://head:8786 --out s3://bucket/ip.zarr
+
 Interrupted (Ctrl-C, SIGTERM, or killed), the same command resumes: only unfinished chunks are
 computed. Exit status 0 done, 1 an error (one line on stderr), 130 / 143 interrupted by SIGINT /
 SIGTERM.
@@ -22,8 +29,11 @@ import signal
 import sys
 from pathlib import Path
 
+from ..distributed import DEFAULT_CHUNK_SIZE as DISTRIBUTED_CHUNK_SIZE
+from ..distributed import DEFAULT_RETRIES, import_distributed
 from ..errors import CablespanError, ConfigError
 from ..poses import Orientations, PositionGrid, PositionList
+from ..store import is_url
 from ..sweep import DEFAULT_CHUNK_SIZE, KINDS, SweepInterrupted, make_spec
 from ..sweep import run as run_in_process
 from .info import load_quietly
@@ -98,9 +108,24 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--chunk-size",
         type=int,
-        default=DEFAULT_CHUNK_SIZE,
         metavar="POSES",
-        help=f"poses per chunk, the unit of writing and resuming (default {DEFAULT_CHUNK_SIZE})",
+        help=f"poses per chunk, the unit of writing and resuming (default {DEFAULT_CHUNK_SIZE}; "
+        f"with --scheduler {DISTRIBUTED_CHUNK_SIZE})",
+    )
+    d = parser.add_argument_group("Dask cluster (needs: pip install 'cablespan[distributed]')")
+    d.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the chunks as tasks on this Dask scheduler, e.g. tcp://HOST:8786; the workers "
+        "write into --out, which they must all reach (a shared path or an fsspec URL such as "
+        "s3://bucket/run.zarr); --workers is then the kernel's threads per task (default 1)",
+    )
+    d.add_argument(
+        "--retries",
+        type=int,
+        metavar="N",
+        help=f"with --scheduler: retries of a chunk task that failed (default {DEFAULT_RETRIES}; "
+        "a task on a worker that died is rerun by Dask regardless)",
     )
     parser.add_argument(
         "--force", action="store_true", help="replace a store of a different robot or sweep"
@@ -236,6 +261,14 @@ def run(args: argparse.Namespace) -> int:
         print(f"cablespan sweep: note: {note}", file=sys.stderr)
     if args.workers is not None and args.workers < 1:
         raise CablespanError(f"--workers: expected N ≥ 1, got {args.workers}")
+    scheduler = getattr(args, "scheduler", None)
+    if scheduler is not None:
+        import_distributed()  # the missing extra: one line, before any work
+    elif getattr(args, "retries", None) is not None:
+        raise CablespanError("--retries: only with --scheduler")
+    chunk_size = args.chunk_size
+    if chunk_size is None:
+        chunk_size = DEFAULT_CHUNK_SIZE if scheduler is None else DISTRIBUTED_CHUNK_SIZE
     try:
         spec = make_spec(
             robot,
@@ -243,7 +276,7 @@ def run(args: argparse.Namespace) -> int:
             _orientations(args, robot),
             kind=args.kind,
             distances=args.distances,
-            chunk_size=args.chunk_size,
+            chunk_size=chunk_size,
         )
     except ConfigError as exc:
         if exc.path is None:  # a value given on the command line
@@ -252,7 +285,9 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "
         f"({', '.join(spec.dims)}), kind {spec.kind}, {spec.n_chunks} chunks of ≤ "
-        f"{math.prod(spec.chunk_shape)} poses" + (f" -> {args.out}" if args.out else ""),
+        f"{math.prod(spec.chunk_shape)} poses"
+        + (f" -> {args.out}" if args.out else "")
+        + (f" on {scheduler}" if scheduler else ""),
         file=sys.stderr,
         flush=True,
     )
@@ -309,7 +344,12 @@ def _check_writable(path: Path) -> None:
 
 def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path | None]:
     """Where the recording and the figures go: explicit flags, else beside the store."""
-    beside = Path(args.out).resolve().parent if args.out else None
+    beside = None
+    if args.out and not is_url(args.out):
+        beside = Path(args.out).resolve().parent
+    elif args.out and args.out.startswith("file://"):
+        beside = Path(args.out[len("file://") :]).resolve().parent
+    # other URLs (s3://…): no local directory beside the store; only explicit --rrd / --plots
     rrd = None if args.no_rrd else args.rrd or (beside / f"{robot.name}.rrd" if beside else None)
     plots = None if args.no_plots else args.plots or beside
     return (None if rrd is None else Path(rrd)), (None if plots is None else Path(plots))
@@ -323,4 +363,6 @@ def run_sweep(robot, spec, args):
         force=args.force,
         workers=args.workers,
         progress=args.progress,
+        scheduler=getattr(args, "scheduler", None),
+        retries=getattr(args, "retries", None),
     )

@@ -1,0 +1,260 @@
+"""Sweeps on a real Dask cluster (LocalCluster, worker processes): equal to local runs byte for
+byte; a worker SIGKILLed mid-sweep; a client SIGKILLed mid-sweep, then resumed; the missing
+extra."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+from cablespan.cli import main
+from cablespan.errors import CablespanError, OutputError
+from cablespan.poses import Orientations, PositionGrid
+from cablespan.robot import load_robot
+from cablespan.store import DONE_DIR
+from cablespan.sweep import make_spec, run, sweep
+
+distributed = pytest.importorskip("distributed")
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+KNTU = str(ROBOTS / "kntu_planar.toml")
+CLI = [
+    sys.executable,
+    "-c",
+    "import sys; from cablespan.cli import main; sys.exit(main(sys.argv[1:]))",
+]
+# 30 × 30 positions in chunks of 10 poses: 90 tasks of ~20 ms, so a kill lands mid-way
+ARGS = ["sweep", KNTU, "--count", "30", "--chunk-size", "10", "--progress", "log"]
+ARGS += ["--no-rrd", "--no-plots"]
+
+
+def _tree(path: Path) -> dict[str, bytes]:
+    out = {}
+    for root, _dirs, files in os.walk(path):
+        for f in files:
+            p = Path(root) / f
+            out[str(p.relative_to(path))] = p.read_bytes()
+    return out
+
+
+def _markers(path: Path) -> int:
+    d = path / DONE_DIR
+    return len(os.listdir(d)) if d.is_dir() else 0
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            memory_limit=0,
+            dashboard_address=None,
+        ) as cl,
+        distributed.Client(cl) as client,
+    ):
+        yield cl, client
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """The in-process run of ARGS."""
+    robot = load_robot(KNTU)
+    spec = make_spec(robot, PositionGrid.from_count(robot.default_sweep.bounds, 30), chunk_size=10)
+    out = tmp_path_factory.mktemp("ref") / "ref.zarr"
+    run(robot, spec, out=out)
+    return out, robot, spec
+
+
+def _ready(client, n: int = 2) -> dict[str, int]:
+    client.wait_for_workers(n, timeout=60)
+    return client.run(os.getpid)
+
+
+# ---- same result as a local run ----
+def test_cluster_sweep_equals_local_sweep(cluster, reference, tmp_path):
+    cl, client = cluster
+    ref, robot, spec = reference
+    _ready(client)
+    out = tmp_path / "d.zarr"
+    outcome = run(robot, spec, out=out, scheduler=client)
+    assert outcome.computed_chunks == spec.n_chunks and outcome.reused_chunks == 0
+    assert _markers(out) == spec.n_chunks
+    assert _tree(out) == _tree(ref)  # byte for byte, attrs included
+    xr.testing.assert_identical(outcome.dataset.load(), xr.open_zarr(ref).load())
+    # the same through an fsspec URL (file://) and the scheduler's address
+    url = f"file://{tmp_path / 'u.zarr'}"
+    by_url = run(robot, spec, out=url, scheduler=cl.scheduler_address)
+    assert by_url.path == url
+    assert _tree(tmp_path / "u.zarr") == _tree(ref)
+    # in memory: the arrays come back to the client
+    mem = run(robot, spec, scheduler=client)
+    xr.testing.assert_identical(mem.dataset, xr.open_zarr(ref).load())
+    # rerun: complete, nothing computed
+    again = run(robot, spec, out=url, scheduler=client)
+    assert again.computed_chunks == 0 and again.reused_chunks == spec.n_chunks
+
+
+def test_api_orientation_set_with_distances(cluster, tmp_path):
+    _, client = cluster
+    _ready(client)
+    robot = load_robot(KNTU)
+    grid = PositionGrid.from_count(robot.default_sweep.bounds, 7)
+    o = Orientations.theta_grid(-0.3, 0.3, 3)
+    kw = dict(kind="maximal", distances=True, chunk_size=8)
+    local = sweep(robot, grid, o, **kw, out=tmp_path / "l.zarr")
+    remote = sweep(robot, grid, o, **kw, out=tmp_path / "r.zarr", scheduler=client)
+    xr.testing.assert_identical(local.load(), remote.load())
+    assert _tree(tmp_path / "l.zarr") == _tree(tmp_path / "r.zarr")
+
+
+def test_cli_on_the_cluster(cluster, reference, tmp_path, capsys):
+    cl, client = cluster
+    ref, _, spec = reference
+    _ready(client)
+    out = tmp_path / "c.zarr"
+    code = main([*ARGS, "--out", str(out), "--scheduler", cl.scheduler_address, "--retries", "1"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert f"on {cl.scheduler_address}" in captured.err
+    assert f"chunk {spec.n_chunks}/{spec.n_chunks}" in captured.err  # the log lines
+    assert "closed     840 of 900 positions" in captured.out  # the summary
+    assert _tree(out) == _tree(ref)
+
+
+# ---- faults ----
+def test_worker_killed_mid_sweep(cluster, reference, tmp_path):
+    _, client = cluster
+    ref, robot, spec = reference
+    pids = _ready(client)
+    victim = sorted(pids.values())[0]
+    out = tmp_path / "k.zarr"
+    at_kill: list[int] = []
+
+    def killer():
+        t0 = time.monotonic()
+        while _markers(out) < 5 and time.monotonic() - t0 < 120:
+            time.sleep(0.002)
+        at_kill.append(_markers(out))
+        os.kill(victim, signal.SIGKILL)
+
+    thread = threading.Thread(target=killer)
+    thread.start()
+    outcome = run(robot, spec, out=out, scheduler=client)
+    thread.join()
+    assert 5 <= at_kill[0] < spec.n_chunks  # the kill landed mid-sweep
+    assert outcome.computed_chunks == spec.n_chunks
+    assert sorted(os.listdir(out / DONE_DIR), key=int) == [str(i) for i in range(spec.n_chunks)]
+    assert _tree(out) == _tree(ref)  # nothing lost, nothing duplicated or torn
+    after = _ready(client)  # the nanny restarted the killed worker
+    assert victim not in after.values()
+
+
+def _start(out: Path, address: str) -> subprocess.Popen:
+    return subprocess.Popen(
+        [*CLI, *ARGS, "--out", str(out), "--scheduler", address],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+
+
+def test_client_killed_then_resumed(cluster, reference, tmp_path):
+    cl, client = cluster
+    ref, _, spec = reference
+    _ready(client)
+    out = tmp_path / "c.zarr"
+    proc = _start(out, cl.scheduler_address)
+    t0 = time.monotonic()
+    while _markers(out) < 3:
+        assert proc.poll() is None, proc.communicate()[1]
+        assert time.monotonic() - t0 < 120
+        time.sleep(0.002)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    # the scheduler drops the dead client's tasks; the ones already running may still finish
+    last, stable_since = -1, time.monotonic()
+    while time.monotonic() - stable_since < 1.5:
+        now = _markers(out)
+        if now != last:
+            last, stable_since = now, time.monotonic()
+        time.sleep(0.05)
+    done = _markers(out)
+    assert 3 <= done < spec.n_chunks
+    assert bool(xr.open_zarr(out).attrs["complete"]) is False
+    again = subprocess.run(
+        [*CLI, *ARGS, "--out", str(out), "--scheduler", cl.scheduler_address],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert again.returncode == 0, again.stderr
+    assert f"resumed: {done} chunks were already in the store" in again.stderr
+    assert _markers(out) == spec.n_chunks
+    assert _tree(out) == _tree(ref)
+
+
+# ---- errors ----
+def _cli(argv, cwd: Path) -> tuple[int, str]:
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stderr(io.StringIO()) as err:
+            code = main(argv)
+    finally:
+        os.chdir(here)
+    return code, err.getvalue()
+
+
+def test_missing_extra_is_one_line(tmp_path, monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` fails
+    code, err = _cli(
+        ["sweep", KNTU, "--count", "4", "--out", "s.zarr", "--scheduler", "tcp://127.0.0.1:1"],
+        tmp_path,
+    )
+    assert code == 1
+    lines = [ln for ln in err.splitlines() if ln.startswith("cablespan sweep: error")]
+    assert len(lines) == 1 and "Traceback" not in err
+    assert "pip install 'cablespan[distributed]'" in lines[0]
+    assert list(tmp_path.iterdir()) == []  # refused before any work
+    with pytest.raises(CablespanError, match=r"cablespan\[distributed\]"):
+        sweep(KNTU, PositionGrid.from_count([(-1, 1), (-1, 1)], 3), scheduler="tcp://x:1")
+
+
+def test_retries_without_scheduler_is_refused(tmp_path):
+    code, err = _cli(["sweep", KNTU, "--count", "4", "--retries", "2"], tmp_path)
+    assert code == 1 and "--retries: only with --scheduler" in err
+
+
+# ---- fsspec URL stores, in-process (no cluster needed) ----
+def test_url_store_resume_refusal_and_bad_protocol(tmp_path, reference):
+    ref, robot, spec = reference
+    url = f"file://{tmp_path}/deep/er/s.zarr"  # parents are created
+    first = run(robot, spec, out=url)
+    assert first.computed_chunks == spec.n_chunks
+    assert _tree(tmp_path / "deep/er/s.zarr") == _tree(ref)
+    again = run(robot, spec, out=url)
+    assert again.computed_chunks == 0
+    other = make_spec(robot, PositionGrid.from_count(robot.default_sweep.bounds, 9))
+    with pytest.raises(OutputError, match=r"other parameters .*--force"):
+        run(robot, other, out=url)
+    replaced = run(robot, other, out=url, force=True)
+    assert replaced.computed_chunks == other.n_chunks
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "keep.txt").write_text("precious")
+    with pytest.raises(OutputError, match="not a cablespan results store"):
+        run(robot, spec, out=f"file://{tmp_path}/junk")
+    assert (tmp_path / "junk" / "keep.txt").read_text() == "precious"
+    with pytest.raises(OutputError, match="cannot be opened"):
+        run(robot, spec, out="nosuchprotocol://bucket/s.zarr")
