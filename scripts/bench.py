@@ -15,7 +15,8 @@ labels agree:
   the reference's own decision threshold (:mod:`cablespan.closure`).
 
 The slow methods run on a subsample (every k-th pose); the ratios are per pose. Speed-ups are
-toggled one at a time (defaults, then each one off; warm_targets, off by default, on).\nUsage::
+toggled one at a time (defaults, then each one off; warm_targets, off by default, on).
+Usage::
 
     .venv/bin/python scripts/bench.py            # full: up to 10^7 poses
     .venv/bin/python scripts/bench.py --quick    # up to 10^5 poses, small subsamples
@@ -39,6 +40,7 @@ from scipy.optimize import linprog, nnls
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOTS_JSON = Path("/work/shared/reference/robots.json")
+KERNEL_REPEAT = 3  # kernel timings: best of 3
 SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit")
 
 
@@ -88,7 +90,8 @@ def structure(motion: str, A, B, P, R) -> np.ndarray:
     """W (N, n, m): u = (a − p − R b)/|·|, w = [u ; (R b) × u] (planar: fx, fy, mz)."""
     rb = B @ R.T
     ell = A[None] - P[:, None] - rb[None]
-    u = ell / np.linalg.norm(ell, axis=2, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):  # a zero-length cable: NaN → invalid
+        u = ell / np.linalg.norm(ell, axis=2, keepdims=True)
     mom = np.cross(rb[None], u)
     if motion == "planar_rigid":
         W = np.concatenate([u[..., :2], mom[..., 2:]], axis=2)
@@ -116,10 +119,14 @@ def nnls_closed(W: np.ndarray, T: np.ndarray, tol: float) -> tuple[bool, np.ndar
     return bool(np.all(d <= tol)), d
 
 
-def rate(fn, N: int) -> tuple[float, object]:
-    t = time.perf_counter()
-    out = fn()
-    return N / (time.perf_counter() - t), out
+def rate(fn, N: int, repeat: int = 1) -> tuple[float, object]:
+    """Poses per second of ``fn()`` (best of ``repeat`` runs: the machine is shared and noisy)."""
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return N / best, out
 
 
 # --------------------------------------------------------------------------------------------------
@@ -175,7 +182,7 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     print(f"\n## {name}: {N:,} poses, n = {n}, m = {A.shape[0]}")
 
     closure_poses(motion, A, B, P[:10], **kw)  # compiled (cached) before timing
-    r_k, res = rate(lambda: closure_poses(motion, A, B, P, **kw), N)
+    r_k, res = rate(lambda: closure_poses(motion, A, B, P, **kw), N, KERNEL_REPEAT)
     labels = res.closure
     print(f"closed fraction {labels.mean():.4f}; invalid {np.sum(~res.valid)}")
 
@@ -183,7 +190,7 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     nb = min(N, args.batch_max)
     Wb = structure(motion, A, B, P[:nb], R if motion == "spatial_rigid" else np.eye(3))
     closure_batch(Wb[:10])
-    r_b, resb = rate(lambda: closure_batch(Wb), nb)
+    r_b, resb = rate(lambda: closure_batch(Wb), nb, KERNEL_REPEAT)
     agree_b = np.mean(resb.closure == labels[:nb])
 
     # slow methods on a subsample
@@ -211,7 +218,9 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
 
     # distances
     nd = min(N, args.batch_max)
-    r_d, resd = rate(lambda: closure_poses(motion, A, B, P[:nd], **kw, distances=True), nd)
+    r_d, resd = rate(
+        lambda: closure_poses(motion, A, B, P[:nd], **kw, distances=True), nd, KERNEL_REPEAT
+    )
     nnd = np.array([nnls_closed(w, T, 0.5 * rho)[1] for w in Ws[:nl]])
     kd = closure_poses(motion, A, B, P[idx[:nl]], **kw, distances=True).distances
     print(
@@ -225,14 +234,16 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     base = None
     for off in (None, *SPEEDUPS):
         opts = {} if off is None else {off: False}
-        r, rs = rate(lambda opts=opts: closure_poses(motion, A, B, P, **kw, **opts), N)
+        r, rs = rate(
+            lambda opts=opts: closure_poses(motion, A, B, P, **kw, **opts), N, KERNEL_REPEAT
+        )
         base = r if base is None else base
         same = np.array_equal(rs.closure, labels)
         tag = "default" if off is None else f"{off} off"
         print(
             f"  {tag:22s} {r:14,.0f} poses/s  ({r / base:5.2f}× default)  labels identical: {same}"
         )
-    r, rs = rate(lambda: closure_poses(motion, A, B, P, **kw, warm_targets=True), N)
+    r, rs = rate(lambda: closure_poses(motion, A, B, P, **kw, warm_targets=True), N, KERNEL_REPEAT)
     print(
         f"  {'warm_targets on':22s} {r:14,.0f} poses/s  ({r / base:5.2f}× default)  "
         f"labels identical: {np.array_equal(rs.closure, labels)}"
@@ -282,14 +293,12 @@ def main(argv=None) -> int:
     for N in sizes:
         PN = grid(bounds, N)
         closure_poses("spatial_rigid", A, B, PN[:10])
-        t = time.perf_counter()
-        closure_poses("spatial_rigid", A, B, PN)
-        dt = time.perf_counter() - t
+        dt = len(PN) / rate(lambda PN=PN: closure_poses("spatial_rigid", A, B, PN), len(PN), 2)[0]
         print(f"{len(PN):12,d} {dt:10.3f} {len(PN) / dt:14,.0f} {dt / len(PN) * 1e9:10.0f}")
     numba.set_num_threads(1)
-    r1, _ = rate(lambda: closure_poses("spatial_rigid", A, B, P), len(P))
+    r1, _ = rate(lambda: closure_poses("spatial_rigid", A, B, P), len(P), KERNEL_REPEAT)
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
-    print(f"one thread: {r1:,.0f} poses/s (all threads: {r_id:,.0f})")
+    print(f"one thread: {r1:,.0f} poses/s (all threads: {r_id:,.0f}; best of {KERNEL_REPEAT})")
 
     A2, B2, bounds2, src2 = robot_geometry("planar_basic.toml", "Example_planar_XY")
     b2 = tuple(bounds2[:2]) if len(bounds2) >= 2 else bounds2

@@ -11,29 +11,48 @@ per task, all per-thread scratch of fixed size, no Python per pose):
 The per-target iteration is the reference :func:`cablespan.cone.cone_distance` transcribed
 operation by operation: unit generators; add a generator by (8)–(12) with ``λ = |a − A w|²``; drop
 one by (17) in the form ``C11 − C12 C21 / C22``; the Lawson–Hanson subproblem on ``A_{k+1}``; one
-refinement step; stop when ``h ≤ τ|r| + noise`` (noise = max(rounding floor, max |a_i·r| over the
-active generators)), "interior" when ``|r| ≤ noise`` or n generators are active. The closure
+refinement step, and a QR refresh when the state has drifted; stop when ``h ≤ τ|r| + noise``
+(noise = max(rounding floor, max |a_i·r| over the active generators)); "interior" when the
+reported distance ``|b − A c⁺|`` is at the rounding floor; the best state on a stall. The closure
 decision is the reference's (:func:`cablespan.closure.closure_test`): a target passes iff its
 distance is exactly 0 or below ``ρ/2``, ρ the inradius of the targets' simplex.
 
 Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`closure_batch`):
 
+``certificates``
+    decide a pose before any cone distance: a strictly positive null vector with a proven margin
+    (:func:`_certify`) proves closure; a direction with every generator strictly on its negative
+    side (:func:`_certify_open`) proves the opposite. Neither proves anything when it fails; the
+    pose then goes on to the steps below;
+``one_query``
+    the one-query closure test (:func:`_one_query`), used when no warm state is at hand, falling
+    back to the simplex test whenever its error bound is not below half its proven margin;
 ``early_exit``
     stop at the first target that fails (only when distances are not asked);
 ``margin_cut``
-    stop a target's iteration as soon as ``|r_k| < ρ/2``: the distance only decreases from there
-    (Theorem 2), so the reference's verdict on that target is already known;
-``warm_targets`` / ``warm_poses``
-    start a target's iteration from an active set carried over: from the previous target of the
-    same pose, or from the same target of the previous pose of the chunk (poses in a chunk are
-    processed in order by one thread, so neighbouring grid poses warm each other);
-``one_query``
-    the one-query closure test (:func:`_one_query`), falling back to the simplex test whenever its
-    proven margin is smaller than the simplex's.
+    stop a target's iteration as soon as the reported distance ``|b − A c⁺|`` (an upper bound)
+    is below ``ρ/2``: the reference passes the target then too;
+``warm_poses`` / ``warm_targets``
+    start a target's iteration from an active set carried over: from the same target at the
+    previous pose of the chunk (poses in a chunk are processed in order by one thread, so
+    neighbouring grid poses warm each other; the carried combination itself, or its re-projection,
+    passes the target when its residual is below ρ/2), or from the previous target of the same
+    pose (off by default: measured slower). A warm state that rounding has spoilt (a negative
+    coefficient, or a residual not orthogonal to the active set) is dropped for a cold start.
 
-Tolerances are those of :mod:`cablespan.tolerances`, passed to the compiled code as arguments (not
-frozen into the on-disk cache). The only tolerance added here is none: the zero-length test on a
-cable uses :func:`cablespan.tolerances.rounding_floor` on the length's own terms.
+**Tolerances** (all from :mod:`cablespan.tolerances`, passed to the compiled code as arguments so
+that they are not frozen into the on-disk cache; no new ones):
+
+* the iteration's own: ``ANGLE`` (τ), ``GRAM_PIVOT``, the rounding floor ``ROUNDING·n·u·scale``;
+* the closure decision: a target passes iff its distance is 0 or ``< ρ/2`` (ρ the simplex
+  inradius, :func:`cablespan.closure.simplex_inradius`) — the reference's rule, proven safe
+  because an open system has a target at least ρ from its cone;
+* the one-query test decides at ``σ/2`` and is used only when ``τ|q| + noise < σ/4`` (σ a proven
+  lower bound of the basis' smallest singular value): factors from the margin argument, not tuned;
+* the certificates compare against the rounding floor of the quantities they compute;
+* a cable is of zero length when ``|a − p − R b|`` is at or below the rounding floor of its terms
+  (``ROUNDING·d·u·(|a| + |p| + |R b|)``: below it the direction is rounding noise), or below the
+  caller's ``min_length`` (:func:`closure_poses`).
 """
 
 from __future__ import annotations
@@ -503,8 +522,9 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     **Consistency with the reference.** The basis is chosen by pivoted modified Gram–Schmidt on
     the unit generators (largest residual first), which maximises the margin; rank < n is declared
     when the largest squared residual is ≤ ``GRAM_PIVOT``, the reference's own test for "in the
-    active span". The verdict is used only when ``σ ≥ ρ``, i.e. when its proven margin is at
-    least the reference's; otherwise (−1) the caller runs the simplex test itself.
+    active span". The verdict is used only when the query's own error bound ``τ|q| + noise`` is
+    below ``σ/4``, half the decision margin, so that no error within the bound can flip it;
+    otherwise (−1) the caller runs the simplex test itself.
     """
     gram = prm[_P_GRAM]
     for jj in range(mz):
