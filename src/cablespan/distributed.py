@@ -55,16 +55,18 @@ from .sweep import (
 
 __all__ = ["DEFAULT_CHUNK_SIZE", "DEFAULT_RETRIES", "connect", "import_distributed", "run"]
 
-#: Poses per chunk on a cluster by default: 2¹⁴ = 16384. From ``scripts/bench_dask.py`` (2-core
-#: machine, LocalCluster of 1 × 1-thread worker, kntu_planar, reference closure path): the fixed
-#: cost of a chunk task (scheduling, unpickling the robot and spec, opening the Zarr group,
-#: writing three arrays and the marker) is ≈ 10–15 ms, whatever the chunk size. A chunk of 2¹⁴
-#: poses computes for ≥ 1 s even with the compiled kernel (≲ 10⁴–10⁵ poses/s per core), so the
-#: overhead stays ≤ 1–2 %; and it is 8× smaller than the in-process default (2¹⁷), so a sweep of
-#: 10⁶ poses still makes ≈ 60 tasks to balance over the workers and a lost worker loses seconds,
-#: not minutes. A store's chunk size is part of its identity: resume a sweep with the chunk size
-#: it was started with (``--chunk-size``), on a cluster or locally.
-DEFAULT_CHUNK_SIZE = 1 << 14
+#: Poses per chunk on a cluster by default: 2¹⁸ = 262144. From ``scripts/bench_dask.py --kernel
+#: compiled`` (2-core machine shared with other jobs, LocalCluster of 1-thread worker processes,
+#: kntu_planar): the fixed cost of a chunk task (scheduling, unpickling robot and spec, opening
+#: the Zarr group, three array writes, the marker) is ≈ 45–60 ms per chunk, against ≈ 12 ms for a
+#: chunk in process; the compiled kernel computes ≈ 2.6·10⁵ poses/s per worker thread. So a 2¹⁷
+#: chunk (the in-process default) spends ≈ 10 % in that fixed cost, 2¹⁸ ≈ 5 %, and 2¹⁸ gave the
+#: best 2-worker throughput of the table (4.6·10⁵ poses/s, 1.6× one worker; 2¹² chunks: 1.0·10⁵).
+#: Larger chunks would cut the fixed cost further but balance worse over many workers and lose
+#: more to a killed worker; a spatial 2¹⁸ chunk holds ≈ 100 MB of structure matrices. A store's
+#: chunk size is part of its identity: resume a sweep with the chunk size it was started with
+#: (``--chunk-size``), on a cluster or locally.
+DEFAULT_CHUNK_SIZE = 1 << 18
 
 #: Retries of a chunk task that raised (a worker's death is handled by Dask separately).
 DEFAULT_RETRIES = 3
