@@ -137,3 +137,15 @@ def test_sweep_without_out_writes_no_artefacts(tmp_path, capsys, monkeypatch):
     code, _out, err = _sweep(capsys, ROBOTS / "point_xz_4cables.toml", "--resolution", "0.1")
     assert code == 0, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_resume_adopts_the_stores_chunk_size(tmp_path, capsys):
+    store = tmp_path / "s.zarr"
+    robot = ROBOTS / "point_xz_4cables.toml"
+    code, _, err = _sweep(capsys, robot, "--out", store, "--resolution", "0.05", "--chunk-size", 97)
+    assert code == 0, err
+    # The same sweep without --chunk-size (as after a cluster run) resumes instead of refusing.
+    code, _, err = _sweep(capsys, robot, "--out", store, "--resolution", "0.05", "--no-plots")
+    assert code == 0, err
+    assert "resumed:" in err
+    assert json.loads(xr.open_zarr(store).attrs["sweep"])["chunk_size"] == 97

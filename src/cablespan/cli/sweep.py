@@ -109,8 +109,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--chunk-size",
         type=int,
         metavar="POSES",
-        help=f"poses per chunk, the unit of writing and resuming (default {DEFAULT_CHUNK_SIZE}; "
-        f"with --scheduler {DISTRIBUTED_CHUNK_SIZE})",
+        help=f"poses per chunk, the unit of writing and resuming (default: an existing store's, "
+        f"else {DEFAULT_CHUNK_SIZE}; with --scheduler {DISTRIBUTED_CHUNK_SIZE})",
     )
     d = parser.add_argument_group("Dask cluster (needs: pip install 'cablespan[distributed]')")
     d.add_argument(
@@ -267,6 +267,8 @@ def run(args: argparse.Namespace) -> int:
     elif getattr(args, "retries", None) is not None:
         raise CablespanError("--retries: only with --scheduler")
     chunk_size = args.chunk_size
+    if chunk_size is None:  # resume with the store's own chunking, wherever it was started
+        chunk_size = _stored_chunk_size(args.out) if args.out and not args.force else None
     if chunk_size is None:
         chunk_size = DEFAULT_CHUNK_SIZE if scheduler is None else DISTRIBUTED_CHUNK_SIZE
     try:
@@ -327,6 +329,18 @@ def run(args: argparse.Namespace) -> int:
         for fig in write_sweep_figures(robot, outcome.dataset, plots, fmt=args.format):
             print(f"figure     {fig}")
     return 0
+
+
+def _stored_chunk_size(out: str) -> int | None:
+    """The chunk size recorded in an existing results store at ``out``, if there is one."""
+    import json
+
+    from ..store import open_results
+
+    try:
+        return int(json.loads(open_results(out).attrs["sweep"])["chunk_size"])
+    except (CablespanError, OSError, KeyError, ValueError, TypeError):
+        return None
 
 
 def _check_writable(path: Path) -> None:
