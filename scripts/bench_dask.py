@@ -1,7 +1,6 @@
 """Sweeps on a Dask LocalCluster: poses/s against workers and chunk size, and the cost per chunk.
 
     .venv/bin/python scripts/bench_dask.py                    # kntu_planar, 1 and 2 workers
-    .venv/bin/python scripts/bench_dask.py --kernel compiled  # as if workspace used kernel.py
 
 Prints, for a fixed number of poses:
 
@@ -34,14 +33,6 @@ from cablespan.robot import load_robot  # noqa: E402
 from cablespan.sweep import make_spec, run  # noqa: E402
 
 
-def _use_compiled_kernel() -> str:
-    """Point workspace.closure_batch at the compiled kernel in this process (bench only)."""
-    from cablespan import kernel, workspace
-
-    workspace.closure_batch = kernel.closure_batch
-    return "compiled"
-
-
 def _noop(i):
     return i
 
@@ -62,24 +53,20 @@ def _timed(fn):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("--robot", default=str(ROOT / "robots" / "kntu_planar.toml"))
-    p.add_argument("--poses", type=int, help="poses per sweep in the table (2048; compiled 2¹⁹)")
+    p.add_argument("--poses", type=int, help="poses per sweep in the table (default 2¹⁹)")
     p.add_argument("--sizes", type=int, nargs="+", help="chunk sizes (default: by kernel)")
     p.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     p.add_argument("--tiny", type=int, default=100, help="1-pose chunks for the fixed cost")
-    p.add_argument("--kernel", choices=("current", "compiled"), default="current")
     args = p.parse_args(argv)
-    compiled = args.kernel == "compiled"
-    args.poses = args.poses or (1 << 19 if compiled else 2048)
-    args.sizes = args.sizes or (
-        [1 << 12, 1 << 15, 1 << 17, 1 << 18] if compiled else [16, 128, 512]
-    )
+    args.poses = args.poses or 1 << 19
+    args.sizes = args.sizes or [1 << 12, 1 << 15, 1 << 17, 1 << 18]
 
     from distributed import Client, LocalCluster, as_completed
 
     robot = load_robot(args.robot)
     if robot.motion not in ("planar", "planar-point"):
         p.error("use a planar robot (the grid is 2-D)")
-    kernel = _use_compiled_kernel() if args.kernel == "compiled" else "workspace.closure_batch"
+    kernel = "wrench_closure (compiled kernel)"
     print(
         f"robot {robot.name}, {args.poses} poses per sweep, kernel: {kernel}, "
         f"{os.cpu_count()} cores"
@@ -112,8 +99,6 @@ def main(argv=None) -> int:
             ) as cluster,
             Client(cluster) as client,
         ):
-            if args.kernel == "compiled":
-                client.run(_use_compiled_kernel)
             run(robot, _spec(robot, 64, 8), scheduler=client)  # warm-up: imports, JIT
             futs = [client.submit(_noop, i, pure=False) for i in range(args.tiny)]
             t_noop, _ = _timed(lambda fs=futs: [f.result() for f in as_completed(fs)])

@@ -34,19 +34,11 @@ def _maxrss_mib() -> float:
 
 
 def child(args) -> None:
-    import cablespan.workspace as workspace
     from cablespan.poses import PositionGrid
     from cablespan.robot import load_robot
     from cablespan.sweep import DEFAULT_CHUNK_SIZE, make_spec, run
 
-    kernel_note = "workspace.closure_batch"
-    if workspace.closure_batch.__module__ == "cablespan.batch":
-        # wrench_closure still calls the pure-Python reference; point its documented indirection at
-        # the compiled kernel (same contract) so that 10⁷ poses take minutes, not hours
-        from cablespan import kernel
-
-        workspace.closure_batch = kernel.closure_batch
-        kernel_note = "kernel.closure_batch (set by this script)"
+    kernel_note = "wrench_closure (compiled kernel, fused structure matrices)"
     robot = load_robot(args.robot)
     d = len(robot.default_sweep.bounds)
     per_axis = max(2, math.ceil(args.size ** (1.0 / d) - 1e-9))  # at least N poses

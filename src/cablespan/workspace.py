@@ -14,18 +14,24 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import batch
-from .structure import structure_matrices
+from . import batch, kernel
+from .structure import CABLE_LENGTH_REL, _positions, _rotations, structure_matrices
 
 if TYPE_CHECKING:
     from .robot import CableRobot
 
-__all__ = ["WrenchClosure", "closure_batch", "wrench_closure"]
+__all__ = ["METHODS", "WrenchClosure", "wrench_closure"]
 
-#: The batch closure function, ``(W (N, n, m), valid (N,), targets=None, distances=False) ->
-#: BatchClosure``. The single indirection through which this module calls it: point it at the
-#: compiled kernel (:mod:`cablespan.kernel`) once that honours the same contract.
-closure_batch = batch.closure_batch_reference
+#: ``method`` of :func:`wrench_closure`: the compiled kernel, structure matrices built inside it
+#: (the default), or the plain numpy/Python reference on the batched structure matrices.
+METHODS = ("kernel", "reference")
+
+_KERNEL_MOTION = {
+    "planar-point": "planar_point",
+    "planar": "planar_rigid",
+    "spatial-point": "spatial_point",
+    "spatial": "spatial_rigid",
+}
 
 
 @dataclass(frozen=True)
@@ -51,7 +57,12 @@ class WrenchClosure:
 
 
 def wrench_closure(
-    robot: CableRobot, positions: Any, orientations: Any = None, distances: bool = False
+    robot: CableRobot,
+    positions: Any,
+    orientations: Any = None,
+    distances: bool = False,
+    *,
+    method: str = "kernel",
 ) -> WrenchClosure:
     """Wrench closure of ``robot`` at each pose.
 
@@ -66,6 +77,11 @@ def wrench_closure(
     distances : bool
         Return all n + 1 target distances; otherwise the test may stop at the first target found
         outside the cone.
+    method : {"kernel", "reference"}
+        ``"kernel"``: :func:`cablespan.kernel.closure_poses`, compiled and parallel over poses,
+        building the structure matrices inside. ``"reference"``: :func:`structure_matrices` and
+        :func:`cablespan.batch.closure_batch_reference`, pose by pose in Python. Both give the same
+        labels (tested); iteration counts differ, as the kernel's speed-ups skip work.
 
     Returns
     -------
@@ -76,8 +92,33 @@ def wrench_closure(
     ValueError
         Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
     """
-    W, valid = structure_matrices(robot, positions, orientations)
-    res = closure_batch(W, valid, distances=distances)
+    if method == "reference":
+        W, valid = structure_matrices(robot, positions, orientations)
+        res = batch.closure_batch_reference(W, valid, distances=distances)
+    elif method == "kernel":
+        P = _positions(robot, positions)  # validates shapes and values
+        N = P.shape[0]
+        R = _rotations(robot, N, orientations)  # validates (planar: θ), identity when None
+        thetas = None
+        if robot.motion == "planar":
+            thetas = (
+                np.zeros(N)
+                if orientations is None
+                else np.broadcast_to(np.asarray(orientations, dtype=float), (N,))
+            )
+        res = kernel.closure_poses(
+            _KERNEL_MOTION[robot.motion],
+            robot.anchors,
+            robot.attachments,
+            P,
+            rotations=np.ascontiguousarray(R) if robot.motion == "spatial" else None,
+            thetas=thetas,
+            distances=distances,
+            min_length=CABLE_LENGTH_REL * robot.scale,
+        )
+        valid = np.asarray(res.valid, dtype=bool)
+    else:
+        raise ValueError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     return WrenchClosure(
         closure=np.asarray(res.closure, dtype=bool) & valid,
         valid=valid,
