@@ -77,7 +77,9 @@ def test_default_sweep_matches_wrench_closure(path):
     assert ds["closure"].shape == shape
     np.testing.assert_array_equal(ds["closure"].values, res.closure.reshape(shape))
     np.testing.assert_array_equal(ds["valid"].values, res.valid.reshape(shape))
-    np.testing.assert_array_equal(ds["iterations"].values, res.iterations.reshape(shape))
+    # Iteration counts depend on the kernel's warm starts, which follow the chunking: not compared.
+    its = ds["iterations"].values
+    assert its.dtype == np.int32 and np.all(its >= 0) and np.all(its[~ds["valid"].values] == 0)
     assert ds.attrs["robot_hash"] == robot.source_hash
     assert ds.attrs["kind"] == ("constant" if shape[-1] == 1 else "total")
 
@@ -88,7 +90,10 @@ def test_distances_match_wrench_closure():
     ds = sweep(robot, grid, distances=True, chunk_size=50)
     res, shape = _reference(robot, grid, robot.default_sweep.orientations, distances=True)
     assert ds["distance"].dims == ("x", "y", "orientation", "target")
-    np.testing.assert_array_equal(ds["distance"].values, res.distances.reshape(*shape, 4))
+    # Warm starts follow the chunking, so distances agree to rounding, labels exactly.
+    np.testing.assert_allclose(
+        ds["distance"].values, res.distances.reshape(*shape, 4), rtol=0, atol=1e-12
+    )
     np.testing.assert_array_equal(ds["closure"].values, res.closure.reshape(shape))
 
 
