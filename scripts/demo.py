@@ -2,8 +2,8 @@
 
 1. The seed paper's grasp examples (Section V): seven distances per grasp and a Fig. 2 bar chart.
 2. The default sweep of IPAnema 1 (spatial, 8 cables, constant orientation) and of CASPR's planar
-   "basic" robot (total workspace over θ = −30…30°): for each a Zarr results store, a rerun
-   recording ``NAME.rrd`` and the figures, all in ``--out``.
+   "basic" robot (total workspace over θ = −30…30°, with the distances to closure): for each a
+   Zarr results store, a rerun recording ``NAME.rrd`` and the figures, all in ``--out``.
 
 Running it again resumes the stores (they are complete, so nothing is recomputed) and redraws.
 """
@@ -26,9 +26,9 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     cli = [sys.executable, "-m", "cablespan"]
     steps = [[sys.executable, str(HERE / "seed_examples.py"), "--out", str(args.out)]]
-    for robot in ("ipanema_1", "planar_basic"):
+    for robot, extra in (("ipanema_1", []), ("planar_basic", ["--distances"])):
         store = args.out / f"{robot}.zarr"
-        steps.append([*cli, "sweep", str(ROBOTS / f"{robot}.toml"), "--out", str(store)])
+        steps.append([*cli, "sweep", str(ROBOTS / f"{robot}.toml"), "--out", str(store), *extra])
     for cmd in steps:
         print("+", " ".join(cmd), flush=True)
         status = subprocess.call(cmd)
