@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
+from . import tolerances as tol
 from .orientation import rotation_about_z
 
 if TYPE_CHECKING:
@@ -38,10 +39,8 @@ __all__ = [
     "structure_matrix_pinocchio",
 ]
 
-#: A cable shorter than this times ``robot.scale`` has zero length: the pose is invalid.
-#: (Relative: 1e-9 of the robot's size is far below any physical clearance and far above the
-#: rounding error of ``a − p − R b``, which is ~1e-16 of the scale.)
-CABLE_LENGTH_REL: float = 1e-9
+#: Re-exported from :mod:`cablespan.tolerances`, where it is defined and justified.
+CABLE_LENGTH_REL: float = tol.CABLE_LENGTH_REL
 
 #: rows of the full 6-D wrench kept for each motion class
 _ROWS = {

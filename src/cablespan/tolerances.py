@@ -35,6 +35,13 @@ test below is independent of the generators' lengths.
     to the active span and ``r_k·a > ε``, so ``λ ≥ (ε/|r_k|)² ≥ τ²``), hence ``GRAM_PIVOT < τ²``
     only ever catches rounding.
 
+``CABLE_LENGTH_REL``
+    A cable whose length ``|a_i − p − R b_i|`` is at most ``CABLE_LENGTH_REL · robot.scale`` has
+    zero length: its direction is undefined and the pose is *invalid* (not closed, no NaN). 1e-9
+    of the robot's size is far below any physical clearance and far above the rounding error of
+    ``a − p − R b`` (~1e-16 of the scale). The compiled kernel applies the same bound (its
+    ``min_length``) and, in addition, the rounding floor of the three terms.
+
 ``ITERATION_CAP_PER_DIM``
     For a set that is not finite the iteration converges only in the limit (Theorem 3); it stops
     after ``ITERATION_CAP_PER_DIM·n + ITERATION_CAP_BASE`` outer iterations and says
@@ -56,6 +63,9 @@ ROUNDING: float = 16.0
 
 #: λ threshold (squared sine of the angle between a new generator and the active span).
 GRAM_PIVOT: float = 1e-26
+
+#: Zero-length cable, relative to the robot's scale (see above).
+CABLE_LENGTH_REL: float = 1e-9
 
 #: Outer-iteration cap for sets that are not finite: ITERATION_CAP_PER_DIM * n + ITERATION_CAP_BASE.
 ITERATION_CAP_PER_DIM: int = 200
