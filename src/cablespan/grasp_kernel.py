@@ -1,0 +1,780 @@
+"""Compiled seed §IV force-closure test for grasps: the cone distance to ``W = ∪ G_i(U_i)``.
+
+Reference: the seed paper, "A New Distance Algorithm and Its Application to General Force-Closure
+Test" (shared/reference/000_1e4aa46ed88830c2.txt), Section III (the distance iteration), Section
+IV (the grasp wrench set (27)–(32)) and the closed-form support mappings (33)–(36). Equation
+numbers below are the paper's.
+
+This is the same algorithm, step for step and with the same tolerances, as the reference path
+``grasp.force_closure`` → :func:`cablespan.closure.closure_test` → :func:`cablespan.cone_distance`
+on the support-mapping set :func:`cablespan.grasp.wrench_set`, compiled with numba:
+
+* the support of the union is the member with the largest ``h`` (Theorem 1a, (30)), first member
+  on ties, each member by its linear image (Theorem 1b, (31)–(32)): ``h_{W_i}(r) = h_{U_i}(G_iᵀr)``
+  and ``s_{W_i}(r) = G_i s_{U_i}(G_iᵀr)`` with ``h_{U_i}``/``s_{U_i}`` of FPC (33), PCwF (34),
+  SFCl (35) and SFCe (36); when ``h_T = 0`` the point ``(1, μ, 0[, 0])`` of ``U_i``;
+* support points are normalised to unit length; a generator is added by (8)–(12) with
+  ``λ = |a − A_k w|²``, dropped by (17); the subproblem over ``A_{k+1}`` is Lawson–Hanson; one
+  refinement step; a QR refresh when the orthogonality defect exceeds ``τ|r| + floor``; the best
+  state is kept on a stall; the distance is ``|b − A_k c⁺|``, reported as exactly 0 when it is at
+  most the rounding floor (:mod:`cablespan.tolerances`);
+* the verdict is Proposition 2 with the decision at half the simplex inradius ρ, as in
+  :func:`cablespan.closure.closure_test`.
+
+Contacts are passed as arrays (see :func:`pack_contacts`): a kind code per contact (0 FPC, 1 PCwF,
+2 SFCl, 3 SFCe), ``G_iᵀ`` padded to 4×6, μ and μ_s. Only distances, iteration counts and the
+convergence flag are returned (no active sets or coefficients); use the reference path for those.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numba import njit, prange
+
+from . import tolerances as tol
+from .closure import regular_simplex, simplex_inradius
+
+__all__ = [
+    "KIND_CODES",
+    "CompiledClosure",
+    "force_closure_batch",
+    "force_closure_compiled",
+    "pack_contacts",
+]
+
+#: Kind codes of the packed contact arrays.
+KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
+
+# Stop codes per target (the reference's ``status``).
+_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP = 0, 1, 2, 3, 4, 5
+
+
+# --------------------------------------------------------------------------------------------------
+# Support mapping of W = ∪ G_i(U_i): (30)–(36)
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _hypot3(x, y, z):
+    """``√(x² + y² + z²)`` without overflow (scaled by the largest magnitude)."""
+    m = max(abs(x), abs(y), abs(z))
+    if m == 0.0 or not math.isfinite(m):
+        return m
+    x, y, z = x / m, y / m, z / m
+    return m * math.sqrt(x * x + y * y + z * z)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _support(kinds, GT, mus, mss, r, n, out):
+    """Write the unit support point of W at ``r`` into ``out``; return ``h_W(r)/|s_W(r)|``.
+
+    The member with the largest (unnormalised) ``h`` wins, the first one on ties, as in
+    :class:`cablespan.cone.Union`. ``GT[i]`` is ``G_iᵀ`` padded with zero rows to 4×6.
+    """
+    best_h = -np.inf
+    best_i = -1
+    s1 = 0.0
+    s2 = 0.0
+    s3 = 0.0
+    s4 = 0.0
+    for i in range(kinds.shape[0]):
+        kind = kinds[i]
+        u1 = 0.0
+        u4 = 0.0
+        for d in range(n):
+            u1 += GT[i, 0, d] * r[d]
+        if kind == 0:  # FPC (33): U = {1}
+            h, t1, t2, t3, t4 = u1, 1.0, 0.0, 0.0, 0.0
+        else:
+            u2 = 0.0
+            u3 = 0.0
+            for d in range(n):
+                u2 += GT[i, 1, d] * r[d]
+                u3 += GT[i, 2, d] * r[d]
+            mu = mus[i]
+            t1, t4 = 1.0, 0.0
+            if kind == 1 or kind == 2:
+                tn = math.hypot(u2, u3)
+                h_circle = mu * tn
+                if kind == 2:
+                    u4 = 0.0
+                    for d in range(n):
+                        u4 += GT[i, 3, d] * r[d]
+                    h_vertex = mss[i] * abs(u4)
+                else:
+                    h_vertex = -1.0
+                if h_circle >= h_vertex:  # PCwF (34); SFCl (35) on the friction circle
+                    if tn > 0.0:
+                        t2, t3 = mu * u2 / tn, mu * u3 / tn
+                    else:
+                        t2, t3 = mu, 0.0
+                    h = u1 + h_circle
+                else:  # SFCl (35) at a spin vertex
+                    t2, t3, t4 = 0.0, 0.0, math.copysign(mss[i], u4)
+                    h = u1 + h_vertex
+            else:  # SFCe (36)
+                u4 = 0.0
+                for d in range(n):
+                    u4 += GT[i, 3, d] * r[d]
+                ms = mss[i]
+                a2, a3, a4 = mu * u2, mu * u3, ms * u4
+                h_t = _hypot3(a2, a3, a4)
+                if h_t > 0.0:
+                    t2, t3, t4 = mu * (a2 / h_t), mu * (a3 / h_t), ms * (a4 / h_t)
+                else:
+                    t2, t3 = mu, 0.0
+                h = u1 + h_t
+        if best_i < 0 or h > best_h:
+            best_h, best_i = h, i
+            s1, s2, s3, s4 = t1, t2, t3, t4
+    ns = 0.0
+    for d in range(n):
+        x = (
+            GT[best_i, 0, d] * s1
+            + GT[best_i, 1, d] * s2
+            + GT[best_i, 2, d] * s3
+            + GT[best_i, 3, d] * s4
+        )
+        out[d] = x
+        ns += x * x
+    ns = math.sqrt(ns)
+    if ns == 0.0:
+        return 0.0
+    for d in range(n):
+        out[d] /= ns
+    return best_h / ns
+
+
+# --------------------------------------------------------------------------------------------------
+# The active cone (rows of C are the unit generators): (5)–(12), (17)
+# --------------------------------------------------------------------------------------------------
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _norm(y, n):
+    s = 0.0
+    for d in range(n):
+        s += y[d] * y[d]
+    return math.sqrt(s)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _residual(C, k, n, b, c, r):
+    """``r = b − Σ c_j C_j``."""
+    for d in range(n):
+        r[d] = b[d]
+    for j in range(k):
+        for d in range(n):
+            r[d] -= c[j] * C[j, d]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _floor(k, n, bnorm, c, prm):
+    """Rounding floor ``γ n u (|b| + Σ|c_j|)``."""
+    s = bnorm
+    for j in range(k):
+        s += abs(c[j])
+    return prm[1] * n * s
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _defect(C, k, n, r):
+    """``max_j |C_j·r|`` (zero in exact arithmetic)."""
+    m = 0.0
+    for j in range(k):
+        s = 0.0
+        for d in range(n):
+            s += C[j, d] * r[d]
+        if abs(s) > m:
+            m = abs(s)
+    return m
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _evaluate(C, k, n, b, c, tmp):
+    """``|b − Σ max(c_j, 0) C_j|``."""
+    for d in range(n):
+        tmp[d] = b[d]
+    for j in range(k):
+        cj = max(c[j], 0.0)
+        for d in range(n):
+            tmp[d] -= cj * C[j, d]
+    return _norm(tmp, n)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _add(C, k, n, a, b, r, M, Atb, c, keys, key, v, w, ap, prm):
+    """Append unit generator ``a`` by (8)–(12); False if ``λ = |a − A_k w|² ≤ GRAM_PIVOT``."""
+    if k >= C.shape[0]:
+        return False
+    for i in range(k):
+        s = 0.0
+        for d in range(n):
+            s += C[i, d] * a[d]
+        v[i] = s
+    for i in range(k):
+        s = 0.0
+        for j in range(k):
+            s += M[i, j] * v[j]
+        w[i] = s
+    lam = 0.0
+    for d in range(n):
+        x = a[d]
+        for j in range(k):
+            x -= C[j, d] * w[j]
+        ap[d] = x
+        lam += x * x
+    if not lam > prm[2]:
+        return False
+    ar = 0.0
+    ab = 0.0
+    for d in range(n):
+        ar += a[d] * r[d]
+        ab += a[d] * b[d]
+    for i in range(k):
+        for j in range(k):
+            M[i, j] += w[i] * w[j] / lam
+        M[i, k] = -w[i] / lam
+        M[k, i] = -w[i] / lam
+    M[k, k] = 1.0 / lam
+    t = ar / lam
+    for i in range(k):
+        c[i] -= w[i] * t
+    c[k] = t
+    for d in range(n):
+        r[d] -= t * ap[d]
+        C[k, d] = a[d]
+    Atb[k] = ab
+    keys[k] = key
+    return True
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _drop(C, k, n, i, M, Atb, c, keys, x, nx):
+    """Remove generator ``i`` of ``k``: the reduced Gram inverse by (17), ``C11 − C12 C21/C22``.
+
+    ``x`` (length ``nx``, the Lawson–Hanson iterate) loses its entry ``i`` too when ``nx > 0``.
+    """
+    C22 = M[i, i]
+    if C22 > 0.0 and math.isfinite(C22):
+        for p in range(k):
+            if p == i:
+                continue
+            for q in range(k):
+                if q == i:
+                    continue
+                M[p, q] -= M[p, i] * M[i, q] / C22
+        _compact_matrix(M, k, i)
+    else:  # rounding destroyed positive definiteness: rebuild from the Gram matrix
+        _compact_rows(C, k, i, n)
+        G = np.empty((k - 1, k - 1))
+        for p in range(k - 1):
+            for q in range(k - 1):
+                s = 0.0
+                for d in range(n):
+                    s += C[p, d] * C[q, d]
+                G[p, q] = s
+        P = np.linalg.pinv(G)
+        for p in range(k - 1):
+            for q in range(k - 1):
+                M[p, q] = P[p, q]
+        _compact_vec(Atb, k, i)
+        _compact_vec(c, k, i)
+        _compact_ivec(keys, k, i)
+        if nx > 0:
+            _compact_vec(x, nx, i)
+        return
+    _compact_rows(C, k, i, n)
+    _compact_vec(Atb, k, i)
+    _compact_vec(c, k, i)
+    _compact_ivec(keys, k, i)
+    if nx > 0:
+        _compact_vec(x, nx, i)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _compact_matrix(M, k, i):
+    for p in range(k):
+        pp = p if p < i else p + 1
+        if p >= k - 1:
+            break
+        for q in range(k - 1):
+            qq = q if q < i else q + 1
+            M[p, q] = M[pp, qq]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _compact_rows(C, k, i, n):
+    for p in range(i, k - 1):
+        for d in range(n):
+            C[p, d] = C[p + 1, d]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _compact_vec(y, k, i):
+    for p in range(i, k - 1):
+        y[p] = y[p + 1]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _compact_ivec(y, k, i):
+    for p in range(i, k - 1):
+        y[p] = y[p + 1]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _project(C, k, n, b, r, M, Atb, c):
+    """(5)–(7): ``c = M A_kᵀb``, ``r = b − A_k c``."""
+    for i in range(k):
+        s = 0.0
+        for j in range(k):
+            s += M[i, j] * Atb[j]
+        c[i] = s
+    _residual(C, k, n, b, c, r)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _refine(C, k, n, b, r, M, c, v):
+    """One step of iterative refinement: ``c += M A_kᵀ(b − A_k c)``; then ``r = b − A_k c``."""
+    if k == 0:
+        return
+    _residual(C, k, n, b, c, r)
+    for i in range(k):
+        s = 0.0
+        for d in range(n):
+            s += C[i, d] * r[d]
+        v[i] = s
+    for i in range(k):
+        s = 0.0
+        for j in range(k):
+            s += M[i, j] * v[j]
+        c[i] += s
+    _residual(C, k, n, b, c, r)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _refresh(C, k, n, b, r, M, c, A, qb):
+    """Rebuild ``M`` and ``c`` from ``A_k = QR``: ``c = R⁻¹Qᵀb``, ``M = R⁻¹R⁻ᵀ``.
+
+    Householder QR written out (k ≤ n + 1 columns of length n; ``A`` (n, ≥ k) and ``qb`` (≥ n)
+    are scratch): ``A`` is overwritten by R in its upper triangle, ``qb`` by ``Qᵀb``; then
+    ``R⁻¹`` by back substitution into ``M``'s lower part and ``M = R⁻¹R⁻ᵀ``.
+    """
+    for j in range(k):
+        for d in range(n):
+            A[d, j] = C[j, d]
+    for d in range(n):
+        qb[d] = b[d]
+    if k > n:  # n + 1 columns cannot be independent: keep the recursive state
+        return
+    for j in range(k):
+        # reflector annihilating A[j+1:, j]
+        sigma = 0.0
+        for d in range(j, n):
+            sigma += A[d, j] * A[d, j]
+        alpha = math.sqrt(sigma)
+        if alpha == 0.0:
+            continue
+        if A[j, j] > 0.0:
+            alpha = -alpha
+        # v = A[j:, j] - alpha e_j, stored in A[j:, j]; vᵀv = 2 alpha (alpha - A[j, j])
+        A[j, j] -= alpha
+        vv = 0.0
+        for d in range(j, n):
+            vv += A[d, j] * A[d, j]
+        if vv > 0.0:
+            for q in range(j + 1, k):
+                s = 0.0
+                for d in range(j, n):
+                    s += A[d, j] * A[d, q]
+                f = 2.0 * s / vv
+                for d in range(j, n):
+                    A[d, q] -= f * A[d, j]
+            s = 0.0
+            for d in range(j, n):
+                s += A[d, j] * qb[d]
+            f = 2.0 * s / vv
+            for d in range(j, n):
+                qb[d] -= f * A[d, j]
+        A[j, j] = alpha
+    # R⁻¹ (upper triangular) by back substitution.
+    Rinv = np.zeros((k, k))
+    for j in range(k):
+        Rinv[j, j] = 1.0 / A[j, j]
+        for i in range(j - 1, -1, -1):
+            s = 0.0
+            for p in range(i + 1, j + 1):
+                s += A[i, p] * Rinv[p, j]
+            Rinv[i, j] = -s / A[i, i]
+    for i in range(k):
+        for j in range(k):
+            s = 0.0
+            for p in range(max(i, j), k):
+                s += Rinv[i, p] * Rinv[j, p]
+            M[i, j] = s
+    for i in range(k):
+        s = 0.0
+        for p in range(i, k):
+            s += Rinv[i, p] * qb[p]
+        c[i] = s
+    _residual(C, k, n, b, c, r)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm):
+    """Lawson–Hanson over the pool ``P[:npool]`` (A_{k+1}) from the feasible ``x``; returns k.
+
+    Mirrors :meth:`cablespan.cone._ActiveCone.solve_subproblem`: drop the first coefficient to
+    reach zero on the segment from ``x`` to ``c`` (17) and re-project (5)–(7) while some
+    ``c_j < 0``; then add back the pool generator with the largest ``r·a`` above
+    ``max(floor, defect) + τ|r|``.
+    """
+    for _ in range(4 * (n + 1) * (n + 1)):
+        anyneg = False
+        kmin = -1
+        amin = np.inf
+        for j in range(k):
+            if c[j] < 0.0:
+                anyneg = True
+                alpha = x[j] / (x[j] - c[j])
+                if alpha < amin:
+                    amin, kmin = alpha, j
+        if anyneg:
+            alpha = min(max(amin, 0.0), 1.0)
+            for j in range(k):
+                x[j] = max(x[j] + alpha * (c[j] - x[j]), 0.0)
+            _drop(C, k, n, kmin, M, Atb, c, keys, x, k)
+            k -= 1
+            _project(C, k, n, b, r, M, Atb, c)
+            continue
+        for j in range(k):
+            x[j] = c[j]
+        noise = max(_floor(k, n, bnorm, c, prm), _defect(C, k, n, r))
+        best = -1
+        best_val = noise + prm[0] * _norm(r, n)
+        for key in range(npool):
+            active = False
+            for j in range(k):
+                if keys[j] == key:
+                    active = True
+                    break
+            if active:
+                continue
+            val = 0.0
+            for d in range(n):
+                val += P[key, d] * r[d]
+            if val > best_val:
+                best, best_val = key, val
+        if best < 0:
+            return k
+        if not _add(C, k, n, P[best], b, r, M, Atb, c, keys, best, v, w, ap, prm):
+            return k
+        k += 1
+        x[k - 1] = 0.0
+    return k
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _cone_distance(kinds, GT, mus, mss, b, prm, cap, ws, wm, QA, keys):
+    """Seed §III distance from ``b`` to ``co W``; returns ``(distance, iterations, status)``.
+
+    ``ws`` (n + 12, n + 2), ``wm`` (2n + 4, n + 2), ``QA`` (n, n + 2) and ``keys`` (n + 2) are
+    scratch space.
+    Mirrors :func:`cablespan.cone.cone_distance` for a support-mapping set.
+    """
+    n = b.shape[0]
+    kc = n + 2
+    C = wm[:kc, :n]
+    M = wm[kc : 2 * kc, :kc]
+    P = ws[: n + 2]
+    r = ws[n + 2]
+    a = ws[n + 3]
+    tmp = ws[n + 4]
+    c = ws[n + 5]
+    Atb = ws[n + 6]
+    x = ws[n + 7]
+    v = ws[n + 8]
+    w = ws[n + 9]
+    ap = ws[n + 10]
+    qb = ws[n + 11]
+    bnorm = _norm(b, n)
+    if bnorm == 0.0:
+        return 0.0, 0, _ORIGIN
+    for d in range(n):
+        r[d] = b[d]
+    k = 0
+    h = _support(kinds, GT, mus, mss, b, n, a)
+    if h <= 0.0:
+        return bnorm, 0, _POLAR
+    iterations = 0
+    best = bnorm
+    while True:
+        dist = _evaluate(C, k, n, b, c, tmp)
+        if dist < best:
+            best = dist
+        floor = _floor(k, n, bnorm, c, prm)
+        if dist <= floor:
+            return 0.0, iterations, _INTERIOR
+        eps = prm[0] * _norm(r, n) + max(floor, _defect(C, k, n, r))
+        if h <= eps:
+            return best, iterations, _TOLERANCE
+        if iterations >= cap:
+            return best, iterations, _CAP
+        for j in range(k):  # the pool A_{k+1}: the active generators, then the new one
+            for d in range(n):
+                P[j, d] = C[j, d]
+            keys[j] = j
+            x[j] = c[j]
+        for d in range(n):
+            P[k, d] = a[d]
+        x[k] = 0.0
+        npool = k + 1
+        if not _add(C, k, n, a, b, r, M, Atb, c, keys, k, v, w, ap, prm):
+            return best, iterations, _STALLED
+        k += 1
+        k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
+        _refine(C, k, n, b, r, M, c, v)
+        if _defect(C, k, n, r) > prm[0] * _norm(r, n) + _floor(k, n, bnorm, c, prm):
+            _refresh(C, k, n, b, r, M, c, QA, qb)
+            neg = False
+            for j in range(k):
+                if c[j] < 0.0:
+                    neg = True
+            if neg:
+                for j in range(k):
+                    x[j] = max(c[j], 0.0)
+                k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
+        iterations += 1
+        h = _support(kinds, GT, mus, mss, r, n, a)
+        dnew = _evaluate(C, k, n, b, c, tmp)
+        if dnew >= dist and not dnew <= _floor(k, n, bnorm, c, prm):
+            return best, iterations, _STALLED
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, dist, iters, status):
+    """Proposition 2 over the targets ``T`` (rows); returns ``(closed, converged)``.
+
+    ``dist``/``iters``/``status`` are filled per target (NaN / 0 / −1 for targets skipped after an
+    early exit). The verdict is the reference's: closed iff each distance is 0 or below ``ρ/2``.
+    """
+    n = T.shape[1]
+    ws = np.zeros((n + 12, n + 2))
+    QA = np.zeros((n, n + 2))
+    wm = np.zeros((2 * (n + 2), n + 2))
+    keys = np.zeros(n + 2, dtype=np.int64)
+    half = 0.5 * prm[3]
+    closed = True
+    converged = True
+    for v in range(T.shape[0]):
+        dist[v] = np.nan
+        iters[v] = 0
+        status[v] = -1
+    for v in range(T.shape[0]):
+        d, it, st = _cone_distance(kinds, GT, mus, mss, T[v], prm, cap, ws, wm, QA, keys)
+        dist[v] = d
+        iters[v] = it
+        status[v] = st
+        if st == _CAP:
+            converged = False
+        if not (d == 0.0 or d < half):
+            closed = False
+            if early_exit:
+                break
+    return closed, converged
+
+
+@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
+def _closure_batch(kinds, GT, mus, mss, counts, T, prm, cap, early_exit, closed, conv, D, It, S):
+    for g in prange(kinds.shape[0]):
+        m = counts[g]
+        c, cv = _closure(
+            kinds[g, :m], GT[g, :m], mus[g, :m], mss[g, :m], T, prm, cap, early_exit,
+            D[g], It[g], S[g],
+        )  # fmt: skip
+        closed[g] = c
+        conv[g] = cv
+
+
+# --------------------------------------------------------------------------------------------------
+# Python API
+# --------------------------------------------------------------------------------------------------
+_STATUS_NAMES = ("tolerance", "interior", "polar", "origin", "stalled", "iteration-cap")
+
+
+@dataclass(frozen=True)
+class CompiledClosure:
+    """Outcome of :func:`force_closure_compiled` (the fields of :class:`~cablespan.ClosureResult`
+    that the compiled test computes).
+
+    Attributes
+    ----------
+    closed : bool
+        Proposition 2, decided at half the margin ρ (as :func:`cablespan.closure.closure_test`).
+    distances : ndarray, shape (k,)
+        ``d(w_v, co W)`` per target; NaN for targets skipped after an early exit.
+    iterations : ndarray of int, shape (k,)
+        Outer iterations per target (0 for skipped targets).
+    converged : bool
+        False if any computed target stopped at the iteration cap.
+    statuses : tuple of str
+        The stop reason per target (``"skipped"`` after an early exit), as ``ConeDistance.status``.
+    margin : float
+        ρ, the inradius of the targets' simplex.
+    """
+
+    closed: bool
+    distances: np.ndarray
+    iterations: np.ndarray
+    converged: bool
+    statuses: tuple[str, ...]
+    margin: float = 0.0
+
+
+def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Contacts (or a Grasp) as the kernel's arrays.
+
+    Returns
+    -------
+    kinds : ndarray of int64, shape (m,)
+        :data:`KIND_CODES`.
+    GT : ndarray, shape (m, 4, 6)
+        ``G_iᵀ`` (seed §IV-A), padded with zero rows.
+    mu, mu_spin : ndarray, shape (m,)
+        0.0 where the kind takes none.
+    """
+    from .grasp import _contact_list
+
+    contacts = _contact_list(contacts)
+    m = len(contacts)
+    kinds = np.empty(m, dtype=np.int64)
+    GT = np.zeros((m, 4, 6))
+    mus = np.zeros(m)
+    mss = np.zeros(m)
+    for i, c in enumerate(contacts):
+        kinds[i] = KIND_CODES[c.kind]
+        G = c.grasp_matrix
+        GT[i, : G.shape[1]] = G.T
+        mus[i] = 0.0 if c.mu is None else c.mu
+        mss[i] = 0.0 if c.mu_spin is None else c.mu_spin
+    return kinds, GT, mus, mss
+
+
+def _targets(targets: Any) -> np.ndarray:
+    T = regular_simplex(6) if targets is None else np.asarray(targets, dtype=float)
+    if T.ndim != 2 or T.shape[1] != 6 or T.shape[0] < 7:
+        raise ValueError(f"targets: expected an array of shape (k ≥ 7, 6), got shape {T.shape}")
+    if not np.all(np.isfinite(T)):
+        raise ValueError("targets: expected finite numbers")
+    return np.ascontiguousarray(T)
+
+
+def _params(rho: float) -> np.ndarray:
+    return np.array(
+        [tol.ANGLE, tol.ROUNDING * tol.UNIT_ROUNDOFF, tol.GRAM_PIVOT, rho], dtype=np.float64
+    )
+
+
+def _cap(n: int) -> int:
+    return tol.ITERATION_CAP_PER_DIM * n + tol.ITERATION_CAP_BASE
+
+
+def force_closure_compiled(
+    contacts: Any, targets: Any = None, distances: bool = True
+) -> CompiledClosure:
+    """Seed Proposition 2 for a grasp, compiled: same algorithm and verdicts as
+    :func:`cablespan.grasp.force_closure` (``method="reference"``).
+
+    Parameters
+    ----------
+    contacts : sequence of Contact, a Grasp, or the tuple returned by :func:`pack_contacts`
+    targets : array_like, shape (k ≥ 7, 6), optional
+        Default ``regular_simplex(6)``.
+    distances : bool
+        True (default): all k distances. False: stop at the first target found outside the cone
+        (the verdict only; later distances are NaN).
+
+    Returns
+    -------
+    CompiledClosure
+    """
+    if isinstance(contacts, tuple) and len(contacts) == 4 and isinstance(contacts[0], np.ndarray):
+        kinds, GT, mus, mss = contacts
+    else:
+        kinds, GT, mus, mss = pack_contacts(contacts)
+    T = _targets(targets)
+    rho = simplex_inradius(T)
+    k = T.shape[0]
+    dist = np.empty(k)
+    iters = np.empty(k, dtype=np.int64)
+    status = np.empty(k, dtype=np.int64)
+    closed, converged = _closure(
+        kinds, GT, mus, mss, T, _params(rho), _cap(6), not distances, dist, iters, status
+    )
+    return CompiledClosure(
+        closed=bool(closed),
+        distances=dist,
+        iterations=iters,
+        converged=bool(converged),
+        statuses=tuple("skipped" if s < 0 else _STATUS_NAMES[s] for s in status),
+        margin=rho,
+    )
+
+
+@dataclass(frozen=True)
+class CompiledClosureBatch:
+    """Outcome of :func:`force_closure_batch`: one row per grasp."""
+
+    closed: np.ndarray
+    distances: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+    margin: float = 0.0
+
+
+def force_closure_batch(
+    grasps: Sequence[Any], targets: Any = None, distances: bool = True
+) -> CompiledClosureBatch:
+    """:func:`force_closure_compiled` over many grasps, in parallel (numba ``prange``).
+
+    Parameters
+    ----------
+    grasps : sequence of (sequence of Contact | Grasp)
+        Grasps may have different numbers of contacts (padded internally).
+    targets, distances
+        As for :func:`force_closure_compiled`.
+
+    Returns
+    -------
+    CompiledClosureBatch
+        ``closed`` (B,), ``distances`` (B, k), ``iterations`` (B, k), ``converged`` (B,).
+    """
+    packed = [pack_contacts(g) for g in grasps]
+    B = len(packed)
+    mmax = max((p[0].shape[0] for p in packed), default=1)
+    kinds = np.zeros((B, mmax), dtype=np.int64)
+    GT = np.zeros((B, mmax, 4, 6))
+    mus = np.zeros((B, mmax))
+    mss = np.zeros((B, mmax))
+    counts = np.zeros(B, dtype=np.int64)
+    for g, (kd, gt, mu, ms) in enumerate(packed):
+        m = kd.shape[0]
+        counts[g] = m
+        kinds[g, :m], GT[g, :m], mus[g, :m], mss[g, :m] = kd, gt, mu, ms
+    T = _targets(targets)
+    rho = simplex_inradius(T)
+    k = T.shape[0]
+    closed = np.zeros(B, dtype=np.bool_)
+    conv = np.zeros(B, dtype=np.bool_)
+    D = np.empty((B, k))
+    iters = np.empty((B, k), dtype=np.int64)
+    S = np.empty((B, k), dtype=np.int64)
+    if B:
+        _closure_batch(
+            kinds, GT, mus, mss, counts, T, _params(rho), _cap(6), not distances,
+            closed, conv, D, iters, S,
+        )  # fmt: skip
+    return CompiledClosureBatch(
+        closed=closed, distances=D, iterations=iters, converged=conv, margin=rho
+    )

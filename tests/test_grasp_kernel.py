@@ -1,0 +1,245 @@
+"""The compiled grasp force-closure test against the reference path and independent LPs.
+
+Reference: ``grasp.force_closure`` (numpy/Python, seed §III–IV). The compiled kernel runs the same
+algorithm with the same tolerances, so the verdicts, and each target's decision (``d = 0`` or
+``d < ρ/2``), must be identical. The distances differ only by the order of floating-point
+operations, which matters where the iteration ends on rounding:
+
+* polar (``d = |b|``) and interior (``d = 0``) outcomes are exact;
+* where both end by the tolerance test (or one of them finds the target interior) they agree to
+  1e-8: the seed's bound ``d_k − τ|b| ≤ d ≤ d_k`` holds up to the state defect measured there;
+* a *stalled* distance on a curved friction cone (convergence only in the limit, Theorem 3) stops
+  where rounding ends the strict decrease. Both are upper bounds of the true distance (``|b − p|``
+  for a point p of the cone), usually within 1e-9 (the median over all targets is asserted below
+  1e-9) and within 1e-4 always in these tests (near-threshold cases were seen 1.4e-5 apart;
+  test_grasp asserts 1e-5 against NNLS). For μ within 1e-5 of grasp (a)'s threshold the cone is
+  nearly a half-space, convergence is very slow and one of the two may stall far from the limit
+  (seen: 0.044 against an exact 0 found by the other): there only the verdict and the per-target
+  decisions are compared.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.grasp import Contact, force_closure, load_grasp
+from cablespan.grasp_kernel import (
+    force_closure_batch,
+    force_closure_compiled,
+    pack_contacts,
+)
+
+ROBOTS = Path(__file__).resolve().parent.parent / "robots"
+TAN30 = 1.0 / math.sqrt(3.0)
+TARGETS = {"regular": regular_simplex(6), "seed": seed_simplex()}
+
+
+def _grasp(name, model=None):
+    return load_grasp(ROBOTS / f"gold_ingot_{name}.toml", soft_finger_model=model)
+
+
+def with_mu(contacts, mu):
+    return [Contact(c.kind, c.position, c.normal, mu=mu, mu_spin=c.mu_spin) for c in contacts]
+
+
+def random_grasp(rng):
+    m = int(rng.integers(2, 6))
+    contacts = []
+    for _ in range(m):
+        q = rng.normal(size=3)
+        q /= np.linalg.norm(q)
+        n = -q + 0.6 * rng.normal(size=3)
+        n /= np.linalg.norm(n)
+        kind = str(rng.choice(["FPC", "PCwF", "SFCl", "SFCe"]))
+        mu = float(rng.uniform(0.1, 1.0)) if kind != "FPC" else None
+        ms = float(rng.uniform(0.01, 0.3)) if kind in ("SFCl", "SFCe") else None
+        contacts.append(Contact(kind, q, n, mu=mu, mu_spin=ms))
+    return contacts
+
+
+def inscribed_generators(contacts, k=32):
+    """Points of each U_i (a k-gon on the friction circle, SFCl spin vertices, an SFCe grid)
+    mapped by G_i: a polyhedral cone *inside* co W, so LP-closed ⇒ exactly closed."""
+    th = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
+    ring = np.column_stack([np.cos(th), np.sin(th)])
+    cols = []
+    for c in contacts:
+        G = c.grasp_matrix
+        if c.kind == "FPC":
+            cols.append(G[:, 0])
+            continue
+        if c.kind == "SFCe":
+            lat = np.linspace(-np.pi / 2, np.pi / 2, k // 2 + 1)
+            L, Mg = np.meshgrid(lat, th, indexing="ij")
+            cl, ml = np.cos(L).ravel(), Mg.ravel()
+            s = np.column_stack([cl * np.cos(ml), cl * np.sin(ml), np.sin(L).ravel()])
+            U = np.column_stack([np.ones(len(s)), c.mu * s[:, :2], c.mu_spin * s[:, 2]])
+        else:
+            U = np.column_stack([np.ones(k), c.mu * ring])
+            if c.kind == "SFCl":
+                U = np.column_stack([U, np.zeros(k)])
+                U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
+        cols.extend((G @ U.T).T)
+    return np.array(cols).T
+
+
+def lp_closed(A):
+    """Finite force closure: rank 6 and A t = 0 for some t ≥ 1 (HiGHS)."""
+    n, m = A.shape
+    if np.linalg.matrix_rank(A) < n:
+        return False
+    res = linprog(np.zeros(m), A_eq=A, b_eq=np.zeros(n), bounds=[(1, None)] * m, method="highs")
+    assert res.status in (0, 2), res.message
+    return res.status == 0
+
+
+def assert_same(ref, kern, stall=1e-4):
+    """Identical verdicts and per-target decisions; distances as the module docstring says.
+
+    ``stall=None`` (nearly degenerate cones): only the verdict and each target's decision
+    (``d = 0 or d < ρ/2``) are compared.
+    """
+    assert kern.closed == ref.closed
+    assert kern.converged == ref.converged
+    assert kern.margin == pytest.approx(ref.margin, rel=1e-15)
+    half = 0.5 * ref.margin
+    for v, det in enumerate(ref.details):
+        d_ref, d_k, st = ref.distances[v], kern.distances[v], kern.statuses[v]
+        assert (d_ref == 0.0 or d_ref < half) == (d_k == 0.0 or d_k < half), (v, d_ref, d_k)
+        if stall is None:
+            continue
+        if det.status == "polar" or st == "polar":
+            assert det.status == st and d_k == pytest.approx(d_ref, rel=1e-15)
+        elif det.status == st == "interior":
+            assert d_ref == d_k == 0.0
+        elif {det.status, st} <= {"interior", "tolerance"}:
+            assert abs(d_k - d_ref) <= 1e-8, (v, det.status, st, d_ref, d_k)
+        else:
+            assert abs(d_k - d_ref) <= stall, (v, det.status, st, d_ref, d_k)
+
+
+# --------------------------------------------------------------------------------------------------
+# The seed's gold-ingot grasps (Fig. 1, Fig. 2)
+# --------------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("target_name", ["regular", "seed"])
+@pytest.mark.parametrize(
+    ("name", "model"), [("a", None), ("b", "linear"), ("b", "elliptic")], ids=["a", "bl", "be"]
+)
+def test_gold_ingot_verdicts_and_distances(name, model, target_name):
+    g = _grasp(name, model)
+    T = TARGETS[target_name]
+    ref = force_closure(g, T)
+    kern = force_closure_compiled(g, T)
+    assert_same(ref, kern)
+    assert kern.closed == (name == "b")
+    if name == "b":
+        assert np.all(kern.distances == 0.0)  # Fig. 2(b)
+    else:
+        assert np.all(kern.distances > 0.0)  # Fig. 2(a)
+        assert np.max(np.abs(kern.distances - ref.distances)) <= 1e-6
+
+
+def test_grasp_b_is_closed_by_an_inscribed_lp():
+    for model in ("linear", "elliptic"):
+        g = _grasp("b", model)
+        assert lp_closed(inscribed_generators(g.contacts))
+        assert force_closure_compiled(g).closed
+
+
+@pytest.mark.parametrize("delta", [-1e-3, -1e-5, 1e-5, 1e-3])
+@pytest.mark.parametrize("target_name", ["regular", "seed"])
+def test_grasp_a_mu_bracketing_the_threshold(delta, target_name):
+    """Grasp (a) is force-closure exactly for μ > tan 30° = 1/√3 (see tests/test_grasp.py)."""
+    contacts = with_mu(_grasp("a").contacts, TAN30 + delta)
+    T = TARGETS[target_name]
+    ref = force_closure(contacts, T)
+    kern = force_closure_compiled(contacts, T)
+    assert_same(ref, kern, stall=1e-4 if abs(delta) > 1e-4 else None)
+    assert kern.closed == (delta > 0)
+    if delta > 0:  # independent truth: the inscribed polygonal cones are closed
+        assert lp_closed(inscribed_generators(contacts, k=4096 if delta < 1e-4 else 256))
+
+
+# --------------------------------------------------------------------------------------------------
+# Random grasps of mixed kinds
+# --------------------------------------------------------------------------------------------------
+def test_random_grasps_match_the_reference():
+    rng = np.random.default_rng(20261213)
+    diffs, closed = [], 0
+    for _ in range(220):
+        contacts = random_grasp(rng)
+        ref = force_closure(contacts)
+        kern = force_closure_compiled(contacts)
+        assert_same(ref, kern)
+        diffs.extend(np.abs(kern.distances - ref.distances))
+        closed += kern.closed
+    assert 20 <= closed <= 200  # both verdicts are exercised
+    assert np.median(diffs) <= 1e-9
+
+
+def test_random_grasps_against_inscribed_lp():
+    """Inscribed polyhedral cone closed ⇒ exactly closed ⇒ the compiled verdict says closed."""
+    rng = np.random.default_rng(7)
+    decided = 0
+    for _ in range(40):
+        contacts = random_grasp(rng)
+        if lp_closed(inscribed_generators(contacts, k=24)):
+            assert force_closure_compiled(contacts).closed, contacts
+            decided += 1
+    assert decided >= 3
+
+
+def test_early_exit_keeps_the_verdict():
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        contacts = random_grasp(rng)
+        full = force_closure_compiled(contacts)
+        quick = force_closure_compiled(contacts, distances=False)
+        assert quick.closed == full.closed
+        if full.closed:  # every target must be checked
+            assert np.array_equal(quick.distances, full.distances)
+        else:  # the same prefix of targets, up to and including the first one outside
+            first = int(
+                np.flatnonzero(~((full.distances == 0) | (full.distances < full.margin / 2)))[0]
+            )
+            assert np.array_equal(quick.distances[: first + 1], full.distances[: first + 1])
+            assert np.all(np.isnan(quick.distances[first + 1 :]))
+            assert set(quick.statuses[first + 1 :]) <= {"skipped"}
+
+
+def test_batch_matches_single():
+    rng = np.random.default_rng(11)
+    grasps = [random_grasp(rng) for _ in range(30)]
+    grasps += [with_mu(_grasp("a").contacts, mu) for mu in np.linspace(0.5, 0.7, 9)]
+    batch = force_closure_batch(grasps, seed_simplex())
+    for g, contacts in enumerate(grasps):
+        one = force_closure_compiled(contacts, seed_simplex())
+        assert batch.closed[g] == one.closed
+        assert batch.converged[g] == one.converged
+        assert np.array_equal(batch.distances[g], one.distances)
+        assert np.array_equal(batch.iterations[g], one.iterations)
+    # the μ sweep of grasp (a) flips exactly at 1/√3
+    mus = np.linspace(0.5, 0.7, 9)
+    assert list(batch.closed[30:]) == list(mus > TAN30)
+
+
+def test_packed_input_and_errors():
+    g = _grasp("b")
+    packed = pack_contacts(g)
+    assert packed[0].tolist() == [2, 2, 0, 0]
+    assert packed[1].shape == (4, 4, 6)
+    assert force_closure_compiled(packed).closed
+    with pytest.raises(ValueError, match="targets"):
+        force_closure_compiled(g, np.ones((6, 6)))
+    with pytest.raises(ValueError, match="contacts"):
+        force_closure_compiled([])
+    fpc = [Contact("FPC", c.position, c.normal) for c in g.contacts]
+    res = force_closure_compiled(fpc)
+    assert not res.closed and np.all(res.distances > 0.0)
+    assert_same(force_closure(fpc), res)
