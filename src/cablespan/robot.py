@@ -129,13 +129,19 @@ class DefaultSweep:
     resolution: float
     orientations: OrientationSet = field(default_factory=OrientationSet)
 
+    def axis_counts(self) -> list[int]:
+        """Grid points per axis (arithmetic only: nothing is allocated, whatever the size)."""
+        return [
+            math.floor((hi - lo) / self.resolution * (1 + 1e-12) + 1e-9) + 1
+            for lo, hi in self.bounds
+        ]
+
     def axis_values(self) -> list[np.ndarray]:
         """Grid coordinates per axis: ``lo, lo + h, …`` up to ``hi`` (included when on the grid)."""
-        out = []
-        for lo, hi in self.bounds:
-            k = math.floor((hi - lo) / self.resolution * (1 + 1e-12) + 1e-9) + 1
-            out.append(lo + self.resolution * np.arange(k))
-        return out
+        return [
+            lo + self.resolution * np.arange(k)
+            for (lo, _), k in zip(self.bounds, self.axis_counts(), strict=True)
+        ]
 
     def positions(self) -> np.ndarray:
         """All grid positions, shape (P, len(axes)), the last axis varying fastest."""
@@ -145,7 +151,7 @@ class DefaultSweep:
 
     @property
     def n_positions(self) -> int:
-        return int(np.prod([len(v) for v in self.axis_values()]))
+        return math.prod(self.axis_counts())
 
     @property
     def n_poses(self) -> int:
