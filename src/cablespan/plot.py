@@ -572,7 +572,7 @@ def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
         ax.scatter(pts[:, 0], pts[:, 1], c=_RGB[codes], s=12, edgecolors="0.3", linewidths=0.3)
         p, R, _ = reference_pose(ds, view)
         plot_robot(robot, p, R, ax=ax)
-        ax.set_aspect("equal")
+        ax.set_aspect("equal", adjustable="datalim")  # keep the box: labels stay on the canvas
     else:
         ax = _axis(ax, projection="3d")
         ax.scatter(*pts.T, c=_RGB[codes], s=10, depthshade=False)
