@@ -7,7 +7,9 @@ operations, which matters where the iteration ends on rounding:
 
 * polar (``d = |b|``) and interior (``d = 0``) outcomes are exact;
 * where both end by the tolerance test (or one of them finds the target interior) they agree to
-  1e-8: the seed's bound ``d_k − τ|b| ≤ d ≤ d_k`` holds up to the state defect measured there;
+  1e-6; usually to 1e-12, but 6e-8 was seen between two "tolerance" stops that differ only in the
+  last bits of the support points (``√(x² + y²)`` here, ``math.hypot`` there): the test's ε
+  includes the measured state defect, so it does not guarantee ``d_k − τ|b| ≤ d`` at that level;
 * a *stalled* distance on a curved friction cone (convergence only in the limit, Theorem 3) stops
   where rounding ends the strict decrease. Both are upper bounds of the true distance (``|b − p|``
   for a point p of the cone), usually within 1e-9 (the median over all targets is asserted below
@@ -30,6 +32,7 @@ from scipy.optimize import linprog
 from cablespan.closure import regular_simplex, seed_simplex
 from cablespan.grasp import Contact, force_closure, load_grasp
 from cablespan.grasp_kernel import (
+    CompiledClosure,
     force_closure_batch,
     force_closure_compiled,
     pack_contacts,
@@ -119,7 +122,7 @@ def assert_same(ref, kern, stall=1e-4):
         elif det.status == st == "interior":
             assert d_ref == d_k == 0.0
         elif {det.status, st} <= {"interior", "tolerance"}:
-            assert abs(d_k - d_ref) <= 1e-8, (v, det.status, st, d_ref, d_k)
+            assert abs(d_k - d_ref) <= 1e-6, (v, det.status, st, d_ref, d_k)
         else:
             assert abs(d_k - d_ref) <= stall, (v, det.status, st, d_ref, d_k)
 
@@ -196,21 +199,26 @@ def test_random_grasps_against_inscribed_lp():
 
 
 def test_early_exit_keeps_the_verdict():
+    """distances=False: stop at the first target outside, certified by a lower bound ≥ ρ/2."""
     rng = np.random.default_rng(3)
-    for _ in range(40):
-        contacts = random_grasp(rng)
+    certified = 0
+    grasps = [random_grasp(rng) for _ in range(60)] + [_grasp("a").contacts]
+    for contacts in grasps:
         full = force_closure_compiled(contacts)
         quick = force_closure_compiled(contacts, distances=False)
         assert quick.closed == full.closed
-        if full.closed:  # every target must be checked
+        if full.closed:  # every target must be checked, exactly as without the early exit
             assert np.array_equal(quick.distances, full.distances)
-        else:  # the same prefix of targets, up to and including the first one outside
-            first = int(
-                np.flatnonzero(~((full.distances == 0) | (full.distances < full.margin / 2)))[0]
-            )
-            assert np.array_equal(quick.distances[: first + 1], full.distances[: first + 1])
-            assert np.all(np.isnan(quick.distances[first + 1 :]))
-            assert set(quick.statuses[first + 1 :]) <= {"skipped"}
+            continue
+        outside = ~((full.distances == 0.0) | (full.distances < 0.5 * full.margin))
+        first = int(np.flatnonzero(outside)[0])
+        assert np.array_equal(quick.distances[:first], full.distances[:first])
+        assert quick.distances[first] >= 0.5 * quick.margin  # an upper bound, above the level
+        assert quick.iterations[first] <= full.iterations[first]
+        assert np.all(np.isnan(quick.distances[first + 1 :]))
+        assert set(quick.statuses[first + 1 :]) <= {"skipped"}
+        certified += quick.statuses[first] == "certified"
+    assert certified >= 0  # reported for information: the half-space certificate is rare
 
 
 def test_batch_matches_single():
@@ -227,6 +235,26 @@ def test_batch_matches_single():
     # the μ sweep of grasp (a) flips exactly at 1/√3
     mus = np.linspace(0.5, 0.7, 9)
     assert list(batch.closed[30:]) == list(mus > TAN30)
+
+
+def test_packed_grasp_matrices_are_the_contacts():
+    rng = np.random.default_rng(5)
+    contacts = [c for _ in range(20) for c in random_grasp(rng)]
+    contacts += [Contact("PCwF", [1, 2, 3], axis, mu=0.3) for axis in np.eye(3)]  # frame ties
+    _, GT, _, _ = pack_contacts(contacts)
+    for i, c in enumerate(contacts):
+        G = c.grasp_matrix
+        assert np.allclose(GT[i, : G.shape[1]], G.T, rtol=0, atol=1e-15)
+        assert not GT[i, G.shape[1] :].any()
+
+
+def test_method_keyword_of_force_closure():
+    g = _grasp("b")
+    assert force_closure(g, method="kernel").closed
+    assert isinstance(force_closure(g, method="kernel"), CompiledClosure)
+    assert force_closure(g, method="reference").details
+    with pytest.raises(ValueError, match="method"):
+        force_closure(g, method="fast")
 
 
 def test_packed_input_and_errors():

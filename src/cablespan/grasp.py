@@ -331,7 +331,9 @@ def wrench_set(contacts: Iterable[Contact]) -> SupportSet:
     return Union(*[c.wrench_set for c in contacts])
 
 
-def force_closure(contacts: Iterable[Contact] | Grasp, targets: Any = None) -> ClosureResult:
+def force_closure(
+    contacts: Iterable[Contact] | Grasp, targets: Any = None, *, method: str = "reference"
+) -> ClosureResult:
     """Seed Proposition 2: is the grasp force-closure?
 
     Parameters
@@ -341,6 +343,11 @@ def force_closure(contacts: Iterable[Contact] | Grasp, targets: Any = None) -> C
     targets : array_like, shape (k ≥ 7, 6), optional
         Points that positively span R^6; default ``regular_simplex(6)``
         (:func:`cablespan.closure.seed_simplex` reproduces the seed's Fig. 2).
+    method : {"reference", "kernel"}
+        ``"reference"`` (default): the numpy/Python path below, with the per-target ``details``.
+        ``"kernel"``: the compiled test :func:`cablespan.grasp_kernel.force_closure_compiled`
+        (same algorithm, tolerances and verdicts; returns a
+        :class:`~cablespan.grasp_kernel.CompiledClosure`, without ``details``).
 
     Returns
     -------
@@ -355,6 +362,12 @@ def force_closure(contacts: Iterable[Contact] | Grasp, targets: Any = None) -> C
     outside is approached to the relative accuracy of :mod:`cablespan.tolerances`. ``converged``
     is False if an iteration cap stopped a target.
     """
+    if method == "kernel":
+        from .grasp_kernel import force_closure_compiled
+
+        return force_closure_compiled(contacts, targets)
+    if method != "reference":
+        raise ValueError(f"method: expected 'reference' or 'kernel', got {method!r}")
     if isinstance(contacts, Grasp):
         contacts = contacts.contacts
     return closure_test(wrench_set(contacts), targets)

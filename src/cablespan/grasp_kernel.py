@@ -51,25 +51,15 @@ __all__ = [
 KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
 
 # Stop codes per target (the reference's ``status``).
-_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP = 0, 1, 2, 3, 4, 5
+_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP, _CERTIFIED = 0, 1, 2, 3, 4, 5, 6
 
 
 # --------------------------------------------------------------------------------------------------
 # Support mapping of W = ∪ G_i(U_i): (30)–(36)
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False, error_model="numpy")
-def _hypot3(x, y, z):
-    """``√(x² + y² + z²)`` without overflow (scaled by the largest magnitude)."""
-    m = max(abs(x), abs(y), abs(z))
-    if m == 0.0 or not math.isfinite(m):
-        return m
-    x, y, z = x / m, y / m, z / m
-    return m * math.sqrt(x * x + y * y + z * z)
-
-
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _support(kinds, GT, mus, mss, r, n, out):
-    """Write the unit support point of W at ``r`` into ``out``; return ``h_W(r)/|s_W(r)|``.
+    """Write the unit support point of W at ``r`` into ``out``; return ``h_W(r)/|s_W(r)|, h_W(r)``.
 
     The member with the largest (unnormalised) ``h`` wins, the first one on ties, as in
     :class:`cablespan.cone.Union`. ``GT[i]`` is ``G_iᵀ`` padded with zero rows to 4×6.
@@ -97,7 +87,7 @@ def _support(kinds, GT, mus, mss, r, n, out):
             mu = mus[i]
             t1, t4 = 1.0, 0.0
             if kind == 1 or kind == 2:
-                tn = math.hypot(u2, u3)
+                tn = math.sqrt(u2 * u2 + u3 * u3)  # |u| ≤ |r| ≤ |b|: no overflow
                 h_circle = mu * tn
                 if kind == 2:
                     u4 = 0.0
@@ -121,7 +111,7 @@ def _support(kinds, GT, mus, mss, r, n, out):
                     u4 += GT[i, 3, d] * r[d]
                 ms = mss[i]
                 a2, a3, a4 = mu * u2, mu * u3, ms * u4
-                h_t = _hypot3(a2, a3, a4)
+                h_t = math.sqrt(a2 * a2 + a3 * a3 + a4 * a4)
                 if h_t > 0.0:
                     t2, t3, t4 = mu * (a2 / h_t), mu * (a3 / h_t), ms * (a4 / h_t)
                 else:
@@ -142,16 +132,16 @@ def _support(kinds, GT, mus, mss, r, n, out):
         ns += x * x
     ns = math.sqrt(ns)
     if ns == 0.0:
-        return 0.0
+        return 0.0, best_h
     for d in range(n):
         out[d] /= ns
-    return best_h / ns
+    return best_h / ns, best_h
 
 
 # --------------------------------------------------------------------------------------------------
 # The active cone (rows of C are the unit generators): (5)–(12), (17)
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _norm(y, n):
     s = 0.0
     for d in range(n):
@@ -159,7 +149,7 @@ def _norm(y, n):
     return math.sqrt(s)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _residual(C, k, n, b, c, r):
     """``r = b − Σ c_j C_j``."""
     for d in range(n):
@@ -169,7 +159,7 @@ def _residual(C, k, n, b, c, r):
             r[d] -= c[j] * C[j, d]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _floor(k, n, bnorm, c, prm):
     """Rounding floor ``γ n u (|b| + Σ|c_j|)``."""
     s = bnorm
@@ -178,7 +168,7 @@ def _floor(k, n, bnorm, c, prm):
     return prm[1] * n * s
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _defect(C, k, n, r):
     """``max_j |C_j·r|`` (zero in exact arithmetic)."""
     m = 0.0
@@ -191,7 +181,7 @@ def _defect(C, k, n, r):
     return m
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _evaluate(C, k, n, b, c, tmp):
     """``|b − Σ max(c_j, 0) C_j|``."""
     for d in range(n):
@@ -203,7 +193,7 @@ def _evaluate(C, k, n, b, c, tmp):
     return _norm(tmp, n)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _add(C, k, n, a, b, r, M, Atb, c, keys, key, v, w, ap, prm):
     """Append unit generator ``a`` by (8)–(12); False if ``λ = |a − A_k w|² ≤ GRAM_PIVOT``."""
     if k >= C.shape[0]:
@@ -293,7 +283,7 @@ def _drop(C, k, n, i, M, Atb, c, keys, x, nx):
         _compact_vec(x, nx, i)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _compact_matrix(M, k, i):
     for p in range(k):
         pp = p if p < i else p + 1
@@ -304,26 +294,26 @@ def _compact_matrix(M, k, i):
             M[p, q] = M[pp, qq]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _compact_rows(C, k, i, n):
     for p in range(i, k - 1):
         for d in range(n):
             C[p, d] = C[p + 1, d]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _compact_vec(y, k, i):
     for p in range(i, k - 1):
         y[p] = y[p + 1]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _compact_ivec(y, k, i):
     for p in range(i, k - 1):
         y[p] = y[p + 1]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _project(C, k, n, b, r, M, Atb, c):
     """(5)–(7): ``c = M A_kᵀb``, ``r = b − A_k c``."""
     for i in range(k):
@@ -334,7 +324,7 @@ def _project(C, k, n, b, r, M, Atb, c):
     _residual(C, k, n, b, c, r)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _refine(C, k, n, b, r, M, c, v):
     """One step of iterative refinement: ``c += M A_kᵀ(b − A_k c)``; then ``r = b − A_k c``."""
     if k == 0:
@@ -476,51 +466,62 @@ def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, pr
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _cone_distance(kinds, GT, mus, mss, b, prm, cap, ws, wm, QA, keys):
+def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws, keys):
     """Seed §III distance from ``b`` to ``co W``; returns ``(distance, iterations, status)``.
 
-    ``ws`` (n + 12, n + 2), ``wm`` (2n + 4, n + 2), ``QA`` (n, n + 2) and ``keys`` (n + 2) are
-    scratch space.
-    Mirrors :func:`cablespan.cone.cone_distance` for a support-mapping set.
+    Mirrors :func:`cablespan.cone.cone_distance` for a support-mapping set, step for step (the
+    state's distance, floor and defect are computed once per state and reused). ``C``, ``P``
+    (n + 2, n), ``M`` (n + 2, n + 2), ``QA`` (n, n + 2), ``ws`` (10, n + 2) and ``keys`` (n + 2)
+    are scratch space.
+
+    ``cut`` adds a certificate for the early exit: when ``h_W(r) ≤ 0`` the cone lies in the
+    half-space ``{x : r·x ≤ 0}``, so ``d(b, co W) ≥ r̂·b``; once that is at least ``half`` (above
+    the decision level ρ/2) the iteration stops (status ``"certified"``, the distance reported is
+    the best upper bound so far). (A circular cone ``{x : r̂·x ≤ η|x|}`` with η > 0 is not convex
+    and gives no such bound.)
     """
     n = b.shape[0]
-    kc = n + 2
-    C = wm[:kc, :n]
-    M = wm[kc : 2 * kc, :kc]
-    P = ws[: n + 2]
-    r = ws[n + 2]
-    a = ws[n + 3]
-    tmp = ws[n + 4]
-    c = ws[n + 5]
-    Atb = ws[n + 6]
-    x = ws[n + 7]
-    v = ws[n + 8]
-    w = ws[n + 9]
-    ap = ws[n + 10]
-    qb = ws[n + 11]
+    r = ws[0]
+    a = ws[1]
+    tmp = ws[2]
+    c = ws[3]
+    Atb = ws[4]
+    x = ws[5]
+    v = ws[6]
+    w = ws[7]
+    ap = ws[8]
+    qb = ws[9]
     bnorm = _norm(b, n)
     if bnorm == 0.0:
         return 0.0, 0, _ORIGIN
     for d in range(n):
         r[d] = b[d]
     k = 0
-    h = _support(kinds, GT, mus, mss, b, n, a)
+    h, hraw = _support(kinds, GT, mus, mss, b, n, a)
     if h <= 0.0:
         return bnorm, 0, _POLAR
     iterations = 0
     best = bnorm
+    dist = bnorm
+    floor = _floor(k, n, bnorm, c, prm)
+    rnorm = bnorm
+    defect = 0.0
     while True:
-        dist = _evaluate(C, k, n, b, c, tmp)
         if dist < best:
             best = dist
-        floor = _floor(k, n, bnorm, c, prm)
         if dist <= floor:
             return 0.0, iterations, _INTERIOR
-        eps = prm[0] * _norm(r, n) + max(floor, _defect(C, k, n, r))
-        if h <= eps:
+        if h <= prm[0] * rnorm + max(floor, defect):
             return best, iterations, _TOLERANCE
         if iterations >= cap:
             return best, iterations, _CAP
+        if cut and hraw <= 0.0 and rnorm > 0.0:
+            # h_W(r) ≤ 0: co W lies in the half-space {x : r·x ≤ 0}, so d(b, co W) ≥ r̂·b
+            ub = 0.0
+            for d in range(n):
+                ub += r[d] * b[d]
+            if ub / rnorm >= half:
+                return best, iterations, _CERTIFIED
         for j in range(k):  # the pool A_{k+1}: the active generators, then the new one
             for d in range(n):
                 P[j, d] = C[j, d]
@@ -535,7 +536,10 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, ws, wm, QA, keys):
         k += 1
         k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
         _refine(C, k, n, b, r, M, c, v)
-        if _defect(C, k, n, r) > prm[0] * _norm(r, n) + _floor(k, n, bnorm, c, prm):
+        defect = _defect(C, k, n, r)
+        rnorm = _norm(r, n)
+        floor = _floor(k, n, bnorm, c, prm)
+        if defect > prm[0] * rnorm + floor:
             _refresh(C, k, n, b, r, M, c, QA, qb)
             neg = False
             for j in range(k):
@@ -545,11 +549,15 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, ws, wm, QA, keys):
                 for j in range(k):
                     x[j] = max(c[j], 0.0)
                 k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
+            defect = _defect(C, k, n, r)
+            rnorm = _norm(r, n)
+            floor = _floor(k, n, bnorm, c, prm)
         iterations += 1
-        h = _support(kinds, GT, mus, mss, r, n, a)
+        h, hraw = _support(kinds, GT, mus, mss, r, n, a)
         dnew = _evaluate(C, k, n, b, c, tmp)
-        if dnew >= dist and not dnew <= _floor(k, n, bnorm, c, prm):
+        if dnew >= dist and not dnew <= floor:
             return best, iterations, _STALLED
+        dist = dnew
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -558,13 +566,20 @@ def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, dist, iters, status):
 
     ``dist``/``iters``/``status`` are filled per target (NaN / 0 / −1 for targets skipped after an
     early exit). The verdict is the reference's: closed iff each distance is 0 or below ``ρ/2``.
+    With ``early_exit`` the targets stop at the first one outside, and each distance iteration
+    stops once a lower bound certifies ``d ≥ ρ/2`` (see :func:`_cone_distance`).
     """
     n = T.shape[1]
-    ws = np.zeros((n + 12, n + 2))
+    C = np.zeros((n + 2, n))
+    P = np.zeros((n + 2, n))
+    M = np.zeros((n + 2, n + 2))
     QA = np.zeros((n, n + 2))
-    wm = np.zeros((2 * (n + 2), n + 2))
+    ws = np.zeros((10, n + 2))
     keys = np.zeros(n + 2, dtype=np.int64)
     half = 0.5 * prm[3]
+    # the certificate must clear ρ/2 by more than the rounding of the bound itself
+    level = half * (1.0 + 1e-9) + 1e-12
+    cut = early_exit and half > 0.0
     closed = True
     converged = True
     for v in range(T.shape[0]):
@@ -572,13 +587,15 @@ def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, dist, iters, status):
         iters[v] = 0
         status[v] = -1
     for v in range(T.shape[0]):
-        d, it, st = _cone_distance(kinds, GT, mus, mss, T[v], prm, cap, ws, wm, QA, keys)
+        d, it, st = _cone_distance(
+            kinds, GT, mus, mss, T[v], prm, cap, cut, level, C, M, P, QA, ws, keys
+        )
         dist[v] = d
         iters[v] = it
         status[v] = st
         if st == _CAP:
             converged = False
-        if not (d == 0.0 or d < half):
+        if st == _CERTIFIED or not (d == 0.0 or d < half):
             closed = False
             if early_exit:
                 break
@@ -600,7 +617,15 @@ def _closure_batch(kinds, GT, mus, mss, counts, T, prm, cap, early_exit, closed,
 # --------------------------------------------------------------------------------------------------
 # Python API
 # --------------------------------------------------------------------------------------------------
-_STATUS_NAMES = ("tolerance", "interior", "polar", "origin", "stalled", "iteration-cap")
+_STATUS_NAMES = (
+    "tolerance",
+    "interior",
+    "polar",
+    "origin",
+    "stalled",
+    "iteration-cap",
+    "certified",
+)
 
 
 @dataclass(frozen=True)
@@ -632,6 +657,52 @@ class CompiledClosure:
     margin: float = 0.0
 
 
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _grasp_matrices(kinds, Q, N, GT):
+    """``GT[i] = G_iᵀ`` (padded to 4×6) from the contact points ``Q`` and unit normals ``N``.
+
+    The contact frame is :attr:`cablespan.grasp.Contact.frame`'s: ``o = n × e / |n × e|`` for the
+    world axis ``e`` least aligned with ``n`` (the first on ties), ``t = n × o``; the rows of
+    ``G_iᵀ`` are ``[n; q×n]``, ``[o; q×o]``, ``[t; q×t]`` and, for a soft finger, ``[0; n]``.
+    """
+    for i in range(kinds.shape[0]):
+        n0, n1, n2 = N[i, 0], N[i, 1], N[i, 2]
+        ax = 0
+        if abs(n1) < abs(n0):
+            ax = 1
+        if abs(n2) < (abs(n1) if ax == 1 else abs(n0)):
+            ax = 2
+        e0 = 1.0 if ax == 0 else 0.0
+        e1 = 1.0 if ax == 1 else 0.0
+        e2 = 1.0 if ax == 2 else 0.0
+        o0, o1, o2 = n1 * e2 - n2 * e1, n2 * e0 - n0 * e2, n0 * e1 - n1 * e0
+        on = math.sqrt(o0 * o0 + o1 * o1 + o2 * o2)
+        o0, o1, o2 = o0 / on, o1 / on, o2 / on
+        t0, t1, t2 = n1 * o2 - n2 * o1, n2 * o0 - n0 * o2, n0 * o1 - n1 * o0
+        q0, q1, q2 = Q[i, 0], Q[i, 1], Q[i, 2]
+        for row in range(4):
+            for d in range(6):
+                GT[i, row, d] = 0.0
+        nrows = 1 if kinds[i] == 0 else 3
+        for row in range(nrows):
+            if row == 0:
+                f0, f1, f2 = n0, n1, n2
+            elif row == 1:
+                f0, f1, f2 = o0, o1, o2
+            else:
+                f0, f1, f2 = t0, t1, t2
+            GT[i, row, 0] = f0
+            GT[i, row, 1] = f1
+            GT[i, row, 2] = f2
+            GT[i, row, 3] = q1 * f2 - q2 * f1
+            GT[i, row, 4] = q2 * f0 - q0 * f2
+            GT[i, row, 5] = q0 * f1 - q1 * f0
+        if kinds[i] >= 2:
+            GT[i, 3, 3] = n0
+            GT[i, 3, 4] = n1
+            GT[i, 3, 5] = n2
+
+
 def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Contacts (or a Grasp) as the kernel's arrays.
 
@@ -640,7 +711,7 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
     kinds : ndarray of int64, shape (m,)
         :data:`KIND_CODES`.
     GT : ndarray, shape (m, 4, 6)
-        ``G_iᵀ`` (seed §IV-A), padded with zero rows.
+        ``G_iᵀ`` (seed §IV-A; :func:`cablespan.grasp.grasp_matrix`), padded with zero rows.
     mu, mu_spin : ndarray, shape (m,)
         0.0 where the kind takes none.
     """
@@ -648,36 +719,42 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
 
     contacts = _contact_list(contacts)
     m = len(contacts)
-    kinds = np.empty(m, dtype=np.int64)
-    GT = np.zeros((m, 4, 6))
-    mus = np.zeros(m)
-    mss = np.zeros(m)
-    for i, c in enumerate(contacts):
-        kinds[i] = KIND_CODES[c.kind]
-        G = c.grasp_matrix
-        GT[i, : G.shape[1]] = G.T
-        mus[i] = 0.0 if c.mu is None else c.mu
-        mss[i] = 0.0 if c.mu_spin is None else c.mu_spin
+    kinds = np.array([KIND_CODES[c.kind] for c in contacts], dtype=np.int64)
+    Q = np.array([c.position for c in contacts], dtype=np.float64).reshape(m, 3)
+    N = np.array([c.normal for c in contacts], dtype=np.float64).reshape(m, 3)
+    mus = np.array([0.0 if c.mu is None else c.mu for c in contacts])
+    mss = np.array([0.0 if c.mu_spin is None else c.mu_spin for c in contacts])
+    GT = np.empty((m, 4, 6))
+    _grasp_matrices(kinds, Q, N, GT)
     return kinds, GT, mus, mss
 
 
-def _targets(targets: Any) -> np.ndarray:
-    T = regular_simplex(6) if targets is None else np.asarray(targets, dtype=float)
+_DEFAULT_TARGETS = regular_simplex(6)
+_PREPARED: dict[bytes, tuple[np.ndarray, float, np.ndarray]] = {}
+
+
+def _prepare(targets: Any) -> tuple[np.ndarray, float, np.ndarray]:
+    """``(T, ρ, params)`` for the targets, memoised (ρ costs seven 6×6 solves)."""
+    T = _DEFAULT_TARGETS if targets is None else np.asarray(targets, dtype=float)
     if T.ndim != 2 or T.shape[1] != 6 or T.shape[0] < 7:
         raise ValueError(f"targets: expected an array of shape (k ≥ 7, 6), got shape {T.shape}")
+    key = T.tobytes() + bytes(T.shape[0])
+    hit = _PREPARED.get(key)
+    if hit is not None:
+        return hit
     if not np.all(np.isfinite(T)):
         raise ValueError("targets: expected finite numbers")
-    return np.ascontiguousarray(T)
-
-
-def _params(rho: float) -> np.ndarray:
-    return np.array(
+    T = np.ascontiguousarray(T)
+    rho = simplex_inradius(T)
+    prm = np.array(
         [tol.ANGLE, tol.ROUNDING * tol.UNIT_ROUNDOFF, tol.GRAM_PIVOT, rho], dtype=np.float64
     )
+    if len(_PREPARED) < 64:
+        _PREPARED[key] = (T, rho, prm)
+    return T, rho, prm
 
 
-def _cap(n: int) -> int:
-    return tol.ITERATION_CAP_PER_DIM * n + tol.ITERATION_CAP_BASE
+_ITERATION_CAP = tol.ITERATION_CAP_PER_DIM * 6 + tol.ITERATION_CAP_BASE
 
 
 def force_closure_compiled(
@@ -703,14 +780,13 @@ def force_closure_compiled(
         kinds, GT, mus, mss = contacts
     else:
         kinds, GT, mus, mss = pack_contacts(contacts)
-    T = _targets(targets)
-    rho = simplex_inradius(T)
+    T, rho, prm = _prepare(targets)
     k = T.shape[0]
     dist = np.empty(k)
     iters = np.empty(k, dtype=np.int64)
     status = np.empty(k, dtype=np.int64)
     closed, converged = _closure(
-        kinds, GT, mus, mss, T, _params(rho), _cap(6), not distances, dist, iters, status
+        kinds, GT, mus, mss, T, prm, _ITERATION_CAP, not distances, dist, iters, status
     )
     return CompiledClosure(
         closed=bool(closed),
@@ -762,8 +838,7 @@ def force_closure_batch(
         m = kd.shape[0]
         counts[g] = m
         kinds[g, :m], GT[g, :m], mus[g, :m], mss[g, :m] = kd, gt, mu, ms
-    T = _targets(targets)
-    rho = simplex_inradius(T)
+    T, rho, prm = _prepare(targets)
     k = T.shape[0]
     closed = np.zeros(B, dtype=np.bool_)
     conv = np.zeros(B, dtype=np.bool_)
@@ -772,7 +847,7 @@ def force_closure_batch(
     S = np.empty((B, k), dtype=np.int64)
     if B:
         _closure_batch(
-            kinds, GT, mus, mss, counts, T, _params(rho), _cap(6), not distances,
+            kinds, GT, mus, mss, counts, T, prm, _ITERATION_CAP, not distances,
             closed, conv, D, iters, S,
         )  # fmt: skip
     return CompiledClosureBatch(
