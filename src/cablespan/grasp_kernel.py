@@ -241,7 +241,7 @@ def _add(C, k, n, a, b, r, M, Atb, c, keys, key, v, w, ap, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _drop(C, k, n, i, M, Atb, c, keys, x, nx):
+def _drop(C, k, n, i, M, Atb, c, keys, x, nx, b, r, QA, qb):
     """Remove generator ``i`` of ``k``: the reduced Gram inverse by (17), ``C11 − C12 C21/C22``.
 
     ``x`` (length ``nx``, the Lawson–Hanson iterate) loses its entry ``i`` too when ``nx > 0``.
@@ -256,8 +256,22 @@ def _drop(C, k, n, i, M, Atb, c, keys, x, nx):
                     continue
                 M[p, q] -= M[p, i] * M[i, q] / C22
         _compact_matrix(M, k, i)
-    else:  # rounding destroyed positive definiteness: rebuild from the Gram matrix
+    else:  # rounding destroyed positive definiteness: rebuild M = (A_iᵀA_i)⁻¹
+        # The reference takes pinv(A_iᵀA_i); for independent columns that is R⁻¹R⁻ᵀ from A_i = QR
+        # (Householder, no allocation beyond R⁻¹), used here; pinv only if R is singular.
         _compact_rows(C, k, i, n)
+        _compact_vec(Atb, k, i)
+        _compact_vec(c, k, i)
+        _compact_ivec(keys, k, i)
+        if nx > 0:
+            _compact_vec(x, nx, i)
+        _refresh(C, k - 1, n, b, r, M, c, QA, qb)  # c, r are re-projected by the caller
+        ok = True
+        for p in range(k - 1):
+            if not (math.isfinite(M[p, p]) and M[p, p] > 0.0):
+                ok = False
+        if ok:
+            return
         G = np.empty((k - 1, k - 1))
         for p in range(k - 1):
             for q in range(k - 1):
@@ -269,11 +283,6 @@ def _drop(C, k, n, i, M, Atb, c, keys, x, nx):
         for p in range(k - 1):
             for q in range(k - 1):
                 M[p, q] = P[p, q]
-        _compact_vec(Atb, k, i)
-        _compact_vec(c, k, i)
-        _compact_ivec(keys, k, i)
-        if nx > 0:
-            _compact_vec(x, nx, i)
         return
     _compact_rows(C, k, i, n)
     _compact_vec(Atb, k, i)
@@ -412,7 +421,7 @@ def _refresh(C, k, n, b, r, M, c, A, qb):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm):
+def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm, QA, qb):
     """Lawson–Hanson over the pool ``P[:npool]`` (A_{k+1}) from the feasible ``x``; returns k.
 
     Mirrors :meth:`cablespan.cone._ActiveCone.solve_subproblem`: drop the first coefficient to
@@ -434,7 +443,7 @@ def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, pr
             alpha = min(max(amin, 0.0), 1.0)
             for j in range(k):
                 x[j] = max(x[j] + alpha * (c[j] - x[j]), 0.0)
-            _drop(C, k, n, kmin, M, Atb, c, keys, x, k)
+            _drop(C, k, n, kmin, M, Atb, c, keys, x, k, b, r, QA, qb)
             k -= 1
             _project(C, k, n, b, r, M, Atb, c)
             continue
@@ -534,7 +543,7 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws,
         if not _add(C, k, n, a, b, r, M, Atb, c, keys, k, v, w, ap, prm):
             return best, iterations, _STALLED
         k += 1
-        k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
+        k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm, QA, qb)
         _refine(C, k, n, b, r, M, c, v)
         defect = _defect(C, k, n, r)
         rnorm = _norm(r, n)
@@ -548,7 +557,9 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws,
             if neg:
                 for j in range(k):
                     x[j] = max(c[j], 0.0)
-                k = _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm)
+                k = _subproblem(
+                    C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm, QA, qb
+                )
             defect = _defect(C, k, n, r)
             rnorm = _norm(r, n)
             floor = _floor(k, n, bnorm, c, prm)
