@@ -7,7 +7,8 @@ own), this prints the median time per force-closure test, in µs, of
 * ``reference``: ``grasp.force_closure(grasp, T)`` (numpy/Python, all seven distances);
 * ``compiled``: ``grasp_kernel.force_closure_compiled(grasp, T)`` from Contact objects (includes
   packing the grasp matrices in Python);
-* ``packed``: the same from the packed arrays (:func:`grasp_kernel.pack_contacts`, done once);
+* ``packed``: the same from the packed arrays (:func:`grasp_kernel.pack_contacts`, done once),
+  with its minimum ``(min)``;
 * ``verdict``: packed, ``distances=False`` (stop at the first target outside the cone);
 
 with the verdicts, and the total outer iterations of each. Target: < 20 µs per grasp.
@@ -35,13 +36,17 @@ CASES = (
 )
 
 
-def median_us(fn, repeat: int) -> float:
+def median_us(fn, repeat: int, best: list | None = None) -> float:
+    """Median µs per call over ``repeat`` calls (after one warm-up); appends the minimum to
+    ``best`` (a steadier figure on a loaded machine)."""
     fn()
     times = np.empty(repeat)
     for i in range(repeat):
         t0 = time.perf_counter()
         fn()
         times[i] = time.perf_counter() - t0
+    if best is not None:
+        best.append(1e6 * float(times.min()))
     return 1e6 * float(np.median(times))
 
 
@@ -55,7 +60,8 @@ def main(argv: list[str] | None = None) -> int:
 
     print(
         f"{'grasp':11s} {'targets':8s} {'verdict':>8s} {'reference':>10s} {'compiled':>9s} "
-        f"{'packed':>8s} {'verdict':>8s}   iterations ref/compiled/verdict   (µs, median)"
+        f"{'packed':>8s} {'(min)':>6s} {'verdict':>8s}   iterations ref/compiled/verdict"
+        "   (µs, median)"
     )
     for label, filename, model in CASES:
         grasp = load_grasp(ROBOTS / filename, soft_finger_model=model)
@@ -67,15 +73,16 @@ def main(argv: list[str] | None = None) -> int:
             assert kern.closed == ref.closed == quick.closed
             t_ref = median_us(lambda g=grasp, T=T: force_closure(g, T), ref_repeat)
             t_api = median_us(lambda g=grasp, T=T: force_closure_compiled(g, T), args.repeat)
-            t_pk = median_us(lambda p=packed, T=T: force_closure_compiled(p, T), args.repeat)
+            best: list[float] = []
+            t_pk = median_us(lambda p=packed, T=T: force_closure_compiled(p, T), args.repeat, best)
             t_q = median_us(
                 lambda p=packed, T=T: force_closure_compiled(p, T, distances=False), args.repeat
             )
             verdict = "closed" if ref.closed else "open"
             print(
                 f"{label:11s} {tname:8s} {verdict:>8s} {t_ref:10.1f} {t_api:9.1f} {t_pk:8.1f} "
-                f"{t_q:8.1f}   {ref.iterations.sum():4d} / {kern.iterations.sum():4d} / "
-                f"{quick.iterations.sum():4d}"
+                f"{best[0]:6.1f} {t_q:8.1f}   {ref.iterations.sum():4d} / "
+                f"{kern.iterations.sum():4d} / {quick.iterations.sum():4d}"
             )
     return 0
 
