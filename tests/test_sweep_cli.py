@@ -104,8 +104,8 @@ def test_sweep_writes_recording_and_figures_beside_the_store(tmp_path, capsys):
         capsys, ROBOTS / "point_xz_4cables.toml", "--out", store, "--resolution", "0.05"
     )
     assert code == 0, err
-    rrd = tmp_path / "run" / "point_xz_4cables.rrd"
-    fig = tmp_path / "run" / "point_xz_4cables_workspace.png"
+    rrd = tmp_path / "run" / "point.rrd"  # named after the store
+    fig = tmp_path / "run" / "point_workspace.png"
     assert f"recording  {rrd}" in out and f"figure     {fig}" in out
     ds = xr.open_zarr(store)
     # The recording holds one workspace point per swept position, read with rerun's reader.
@@ -149,3 +149,30 @@ def test_resume_adopts_the_stores_chunk_size(tmp_path, capsys):
     assert code == 0, err
     assert "resumed:" in err
     assert json.loads(xr.open_zarr(store).attrs["sweep"])["chunk_size"] == 97
+
+
+def test_two_stores_in_one_directory_keep_their_own_outputs(tmp_path, capsys):
+    robot = ROBOTS / "point_xz_4cables.toml"
+    assert _sweep(capsys, robot, "--out", tmp_path / "a.zarr", "--resolution", "0.1")[0] == 0
+    before = (tmp_path / "a.rrd").read_bytes()
+    assert _sweep(capsys, robot, "--out", tmp_path / "b.zarr", "--resolution", "0.05")[0] == 0
+    assert (tmp_path / "a.rrd").read_bytes() == before
+    assert {p.name for p in tmp_path.glob("*.png")} == {"a_workspace.png", "b_workspace.png"}
+
+
+@pytest.mark.parametrize(
+    ("flag", "where", "message"),
+    [
+        ("--plots", "/proc/plots", "/proc/plots: cannot write here (/proc: "),
+        ("--rrd", "/proc/x.rrd", "/proc/x.rrd: cannot write here (/proc: "),
+        ("--rrd", "DIR", "expected a file path, found an existing directory"),
+    ],
+)
+def test_artefact_paths_are_probed_before_any_work(tmp_path, capsys, flag, where, message):
+    where = str(tmp_path) if where == "DIR" else where
+    store = tmp_path / "s.zarr"
+    args = [ROBOTS / "point_xz_4cables.toml", "--out", store, flag, where, "--resolution", "0.1"]
+    code, out, err = _sweep(capsys, *args)
+    assert code == 1
+    assert message in err.strip().splitlines()[-1]
+    assert not store.exists() and "robot " not in out

@@ -356,7 +356,7 @@ def _attrs(robot, spec: SweepSpec) -> dict[str, Any]:
     path = getattr(robot, "path", None)
     return {
         "robot_name": str(robot.name),
-        "robot_file": "" if path is None else str(Path(path)),
+        "robot_file": "" if path is None else str(Path(path).resolve()),
         "robot_hash": str(robot.source_hash),
         "motion": spec.motion,
         "n": int(spec.n),

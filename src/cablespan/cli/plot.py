@@ -2,7 +2,9 @@
 
 The figures are drawn from the saved results store (``xarray.open_zarr``) without recomputing
 anything; the robot is loaded from the file the store names (``robot_file``), or from ``--robot``.
-A robot file whose hash differs from the store's ``robot_hash`` is reported, and drawn anyway.
+A robot file whose hash differs from the store's ``robot_hash`` (the file was edited) is reported
+and drawn anyway; a robot of another name or motion class is refused, and so is a store whose
+sweep is not complete (resume it first) or whose data variables are missing.
 """
 
 from __future__ import annotations
@@ -26,6 +28,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def store_stem(store: str | Path) -> str:
+    """The name outputs of a store are given: its file name without ``.zarr``."""
+    name = Path(str(store).rstrip("/")).name
+    return name[: -len(".zarr")] if name.endswith(".zarr") else name
+
+
 def open_store(path: str | Path):
     """The sweep Dataset of a results store (lazy, ``xarray.open_zarr``)."""
     path = Path(path)
@@ -46,18 +54,38 @@ def run(args: argparse.Namespace) -> int:
     store = Path(args.store)
     if not store.exists():
         raise CablespanError(f"{store}: no such results store")
-    ds = open_store(store)
+    try:
+        ds = open_store(store)
+    except CablespanError:
+        raise
+    except Exception as exc:  # a damaged store: unreadable metadata
+        raise CablespanError(f"{store}: not a readable results store ({exc})") from None
+    missing = [v for v in ("closure", "valid", "iterations") if v not in ds.data_vars]
+    if missing:
+        raise CablespanError(f"{store}: damaged results store, missing {', '.join(missing)}")
+    if not ds.attrs.get("complete", False):
+        raise CablespanError(
+            f"{store}: the sweep is not complete; run the same cablespan sweep command to resume "
+            "it, then plot"
+        )
     robot_file = args.robot or ds.attrs.get("robot_file")
     if not robot_file:
         raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
     if not Path(robot_file).is_file():
         raise CablespanError(f"{store}: robot file {robot_file} not found; pass --robot FILE")
     robot, _ = load_quietly(robot_file)
+    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
+        want = ds.attrs.get(attr)
+        if want is not None and want != have:
+            raise CablespanError(
+                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with "
+                f"{want!r}; pass the robot file the sweep used"
+            )
     want = ds.attrs.get("robot_hash")
     if want and getattr(robot, "source_hash", want) != want:
         print(f"note: {robot_file} has changed since the sweep (hash differs); drawing anyway")
     out = Path(args.out) if args.out else store.parent
-    paths = write_sweep_figures(robot, ds, out, fmt=args.format)
+    paths = write_sweep_figures(robot, ds, out, fmt=args.format, prefix=store_stem(store))
     for p in paths:
         print(p)
     return 0

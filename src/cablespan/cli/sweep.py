@@ -37,6 +37,7 @@ from ..store import is_url
 from ..sweep import DEFAULT_CHUNK_SIZE, KINDS, SweepInterrupted, make_spec
 from ..sweep import run as run_in_process
 from .info import load_quietly
+from .plot import store_stem
 
 HELP = "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store."
 
@@ -239,6 +240,12 @@ def _orientations(args, robot):
         return Orientations.so3(args.so3)
     if opt == "--tilt-deg":
         count = 50 if args.tilt_count is None else args.tilt_count
+        if not 0.0 <= args.tilt_deg <= 180.0:
+            raise CablespanError(
+                f"--tilt-deg: expected a tilt in [0, 180] deg, got {args.tilt_deg:g}"
+            )
+        if count < 1:
+            raise CablespanError(f"--tilt-count: expected N ≥ 1, got {count}")
         return Orientations.tilt_cone(rad(args.tilt_deg), count, nominal)
     ranges = []
     for name, r, nom in zip(("roll", "pitch", "yaw"), rpy_ranges, nominal, strict=True):
@@ -293,9 +300,13 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
-    for explicit in (args.rrd, args.plots):  # beside-the-store paths are checked with the store
-        if explicit:
-            _check_writable(Path(explicit))
+    rrd_path, plots_dir = _artefact_paths(args, robot)
+    # Explicit artefact paths are probed now; those beside the store share its directory, which
+    # the store itself checks (with its own message) before the first chunk.
+    if rrd_path is not None and args.rrd:
+        _check_writable(rrd_path, directory=False)
+    if plots_dir is not None and args.plots:
+        _check_writable(plots_dir, directory=True)
     try:
         outcome = run_sweep(robot, spec, args)
     except SweepInterrupted as exc:
@@ -316,7 +327,7 @@ def run(args: argparse.Namespace) -> int:
     print(outcome.summary)
     if args.out:
         print(f"store      {args.out}  (xarray.open_zarr)")
-    rrd, plots = _artefact_paths(args, robot)
+    rrd, plots = rrd_path, plots_dir
     if rrd is not None:
         from ..record import write_sweep_recording
 
@@ -326,7 +337,10 @@ def run(args: argparse.Namespace) -> int:
     if plots is not None:
         from ..plot import write_sweep_figures
 
-        for fig in write_sweep_figures(robot, outcome.dataset, plots, fmt=args.format):
+        prefix = store_stem(args.out) if args.out else None
+        for fig in write_sweep_figures(
+            robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
+        ):
             print(f"figure     {fig}")
     return 0
 
@@ -343,28 +357,49 @@ def _stored_chunk_size(out: str) -> int | None:
         return None
 
 
-def _check_writable(path: Path) -> None:
-    """Refuse, before any work, an artefact path whose nearest existing ancestor is unwritable."""
-    probe = path.resolve()
+def _check_writable(path: Path, *, directory: bool) -> None:
+    """Refuse, before any work, an artefact path that cannot be written.
+
+    The nearest existing ancestor must be a directory in which a file can really be created (a
+    probe file is made and removed there: permission bits say nothing for root or for /proc).
+    """
+    import tempfile
+
+    target = path.resolve()
+    if target.exists() and target.is_dir() != directory:
+        want = "a directory" if directory else "a file path"
+        raise CablespanError(f"{path}: expected {want}, found an existing {_kind(target)}")
+    probe = target if directory and target.exists() else target.parent
     while not probe.exists():
         probe = probe.parent
-    if (probe == path.resolve() and probe.is_dir() and path.suffix == ".rrd") or (
-        probe != path.resolve() and not probe.is_dir()
-    ):
-        raise CablespanError(f"{path}: expected a writable file path, found {probe} in the way")
-    if not os.access(probe if probe.is_dir() else probe.parent, os.W_OK):
-        raise CablespanError(f"{path}: cannot write here ({probe} is not writable)")
+    if not probe.is_dir():
+        raise CablespanError(
+            f"{path}: expected a writable {'directory' if directory else 'file path'}, found "
+            f"{probe} in the way"
+        )
+    try:
+        with tempfile.TemporaryFile(dir=probe):
+            pass
+    except OSError as exc:
+        raise CablespanError(f"{path}: cannot write here ({probe}: {exc.strerror})") from None
+
+
+def _kind(p: Path) -> str:
+    return "directory" if p.is_dir() else "file"
 
 
 def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path | None]:
-    """Where the recording and the figures go: explicit flags, else beside the store."""
+    """Where the recording and the figures go: explicit flags, else beside the store, named
+    after it (``out/run.zarr`` → ``out/run.rrd``, ``out/run_workspace.png``), so two stores in
+    one directory never overwrite each other's outputs."""
     beside = None
     if args.out and not is_url(args.out):
         beside = Path(args.out).resolve().parent
     elif args.out and args.out.startswith("file://"):
         beside = Path(args.out[len("file://") :]).resolve().parent
     # other URLs (s3://…): no local directory beside the store; only explicit --rrd / --plots
-    rrd = None if args.no_rrd else args.rrd or (beside / f"{robot.name}.rrd" if beside else None)
+    stem = store_stem(args.out) if args.out else robot.name  # outputs named after the store
+    rrd = None if args.no_rrd else args.rrd or (beside / f"{stem}.rrd" if beside else None)
     plots = None if args.no_plots else args.plots or beside
     return (None if rrd is None else Path(rrd)), (None if plots is None else Path(plots))
 
