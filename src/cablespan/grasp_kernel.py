@@ -420,7 +420,7 @@ def _refresh(C, k, n, b, r, M, c, A, qb):
     _residual(C, k, n, b, c, r)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, prm, QA, qb):
     """Lawson–Hanson over the pool ``P[:npool]`` (A_{k+1}) from the feasible ``x``; returns k.
 
