@@ -364,7 +364,10 @@ def _new_stream(path: Path, blueprint: rrb.Blueprint, recording_id: str | None =
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
     rec.set_log_time_enabled(False)
     rec.set_log_tick_enabled(False)
-    rec.save(path, default_blueprint=blueprint)
+    try:
+        rec.save(path, default_blueprint=blueprint)
+    except RuntimeError as exc:  # rerun reports an unwritable sink as a RuntimeError
+        raise OutputError(f"{path}: cannot write the recording: {exc}") from None
     return rec
 
 

@@ -777,6 +777,8 @@ def load_robot(path: str | Path) -> CableRobot:
         raise ConfigError(path, None, f"expected UTF-8 text, got {exc.reason}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(path, None, f"TOML syntax error: {exc}") from None
+    if "contacts" in raw and "cables" not in raw:
+        raise ConfigError(path, None, "a grasp (contacts), not a cable robot: use cablespan grasp")
     try:
         cfg = _Config.model_validate(raw)
     except ValidationError as exc:

@@ -45,6 +45,13 @@ def main(argv: list[str] | None = None) -> int:
     except CablespanError as exc:
         print(f"cablespan {args.command}: error: {exc}", file=sys.stderr)
         return 1
+    except MemoryError:
+        print(
+            f"cablespan {args.command}: error: out of memory; for large sweeps write a results "
+            "store with --out (it is computed chunk by chunk)",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import CablespanError, ConfigError
 from ..orientation import from_rpy, rotation_about_z
 from ..record import write_trajectory_recording
 from ..workspace import wrench_closure
@@ -63,7 +63,7 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     pos_cols = ("x", "y") if planar else ("x", "y", "z")
     allowed = set(pos_cols) | set(ORIENTATION_COLUMNS[motion]) | {"t"}
     try:
-        with open(path, newline="") as f:
+        with open(path, newline="", encoding="utf-8-sig") as f:  # a BOM (Excel) is dropped
             lines = [
                 (n, row)
                 for n, row in enumerate(csv.reader(f), start=1)
@@ -71,6 +71,8 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
             ]
     except OSError as exc:
         raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(path, None, "expected a UTF-8 text CSV, got undecodable bytes") from None
     if not lines:
         raise ConfigError(path, None, "empty: expected a header line and at least one pose")
     header = [c.strip().lower() for c in lines[0][1]]
@@ -138,9 +140,13 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
 
 def run(args: argparse.Namespace) -> int:
     robot, notes = load_quietly(args.file)
+    out = Path(args.out) if args.out else Path(args.poses).with_suffix(".rrd")
+    if out.resolve() == Path(args.poses).resolve():
+        raise CablespanError(f"{out}: the recording would overwrite the poses file; pick --out")
+    if out.is_dir():
+        raise CablespanError(f"{out}: expected a file path for the recording, found a directory")
     poses = read_poses(args.poses, robot.motion)
     result = wrench_closure(robot, poses["positions"], poses["orientations"], distances=True)
-    out = Path(args.out) if args.out else Path(args.poses).with_suffix(".rrd")
     write_trajectory_recording(
         robot,
         poses["positions"],
