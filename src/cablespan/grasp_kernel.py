@@ -654,8 +654,8 @@ class CompiledClosure:
         Outer iterations per target (0 for skipped targets).
     converged : bool
         False if any computed target stopped at the iteration cap.
-    statuses : tuple of str
-        The stop reason per target (``"skipped"`` after an early exit), as ``ConeDistance.status``.
+    status_codes : ndarray of int, shape (k,)
+        The stop reason per target as a code (−1 for a skipped target); see :attr:`statuses`.
     margin : float
         ρ, the inradius of the targets' simplex.
     """
@@ -664,8 +664,14 @@ class CompiledClosure:
     distances: np.ndarray
     iterations: np.ndarray
     converged: bool
-    statuses: tuple[str, ...]
+    status_codes: np.ndarray
     margin: float = 0.0
+
+    @property
+    def statuses(self) -> tuple[str, ...]:
+        """The stop reason per target, as ``ConeDistance.status`` (``"skipped"`` after an early
+        exit; ``"certified"`` when the early exit's half-space bound decided it)."""
+        return tuple("skipped" if s < 0 else _STATUS_NAMES[s] for s in self.status_codes)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -804,7 +810,7 @@ def force_closure_compiled(
         distances=dist,
         iterations=iters,
         converged=bool(converged),
-        statuses=tuple("skipped" if s < 0 else _STATUS_NAMES[s] for s in status),
+        status_codes=status,
         margin=rho,
     )
 
