@@ -9,15 +9,19 @@ internally: ``co A`` does not change when a generator is scaled by a positive nu
 test below is independent of the generators' lengths.
 
 ``ANGLE`` (τ)
-    The seed's termination tolerance ε on ``h_A(r_k)`` is taken as ``ε_k = τ·|r_k| + floor_k``
-    (with unit generators). When ``h(r_k) ≤ τ|r_k|`` every generator makes an angle of at least
-    ``90° − asin τ`` with the residual ``r_k``, and then
+    The seed's termination tolerance ε on ``h_A(r_k)`` is taken as ``ε_k = τ·|r_k| + noise_k``
+    (with unit generators). When ``h(r_k) ≤ τ|r_k|`` every generator has ``r̂_k·a ≤ τ``. For any
+    point ``q = Σ c_i a_i`` of the cone, ``r_k·(b − q) = |r_k|² − Σ c_i r_k·a_i ≥ |r_k|² −
+    τ|r_k| Σ c_i`` (``r_k·b = |r_k|²`` because ``r_k ⊥ p_k``), hence
 
-        d_k − τ·|b|  ≤  d(b, co A)  ≤  d_k ,
+        d_k − τ·‖c*‖₁  ≤  d(b, co A)  ≤  d_k ,
 
-    because ``co A`` lies inside the circular cone ``{x : r̂·x ≤ τ|x|}`` whose distance from ``b``
-    (with ``r_k ⊥ p_k``, ``|r_k| = |b|·sin β``) is ``|b|·sin(β − asin τ) ≥ |r_k| − τ|b|``.
-    So τ is the relative accuracy of the distance.
+    with ``c*`` the coefficients (unit generators) of the closest point. τ is therefore the
+    relative accuracy of the distance whenever the closest point is reached with coefficients of
+    the order of |b| (for a cone whose combinations satisfy ``|Σ c_i a_i| ≥ κ Σ c_i``,
+    ``‖c*‖₁ ≤ |b|/κ``). For the closure verdict (decided at ρ/2, see :mod:`cablespan.closure`) a
+    closed system can only be called open if some target needs ``‖c‖₁ ≥ ρ/(2τ)`` (about 1e11
+    for n = 6), i.e. a tension factor of order 1e-11 or below; the tests exercise 1e-6…1e-3.
 
 ``ROUNDING`` (γ)
     The residual ``r_k = b − Σ c_i a_i`` is computed with an absolute rounding error of about
