@@ -23,33 +23,15 @@ from cablespan.poses import Orientations, PositionGrid
 from cablespan.robot import load_robot
 from cablespan.store import DONE_DIR
 from cablespan.sweep import make_spec, run, sweep
+from store_helpers import CLI, markers, tree
 
 distributed = pytest.importorskip("distributed")
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
-CLI = [
-    sys.executable,
-    "-c",
-    "import sys; from cablespan.cli import main; sys.exit(main(sys.argv[1:]))",
-]
 # 30 × 30 positions in chunks of 10 poses: 90 tasks of ~20 ms, so a kill lands mid-way
 ARGS = ["sweep", KNTU, "--count", "30", "--chunk-size", "10", "--progress", "log"]
 ARGS += ["--no-rrd", "--no-plots"]
-
-
-def _tree(path: Path) -> dict[str, bytes]:
-    out = {}
-    for root, _dirs, files in os.walk(path):
-        for f in files:
-            p = Path(root) / f
-            out[str(p.relative_to(path))] = p.read_bytes()
-    return out
-
-
-def _markers(path: Path) -> int:
-    d = path / DONE_DIR
-    return len(os.listdir(d)) if d.is_dir() else 0
 
 
 @pytest.fixture(scope="module")
@@ -90,14 +72,14 @@ def test_cluster_sweep_equals_local_sweep(cluster, reference, tmp_path):
     out = tmp_path / "d.zarr"
     outcome = run(robot, spec, out=out, scheduler=client)
     assert outcome.computed_chunks == spec.n_chunks and outcome.reused_chunks == 0
-    assert _markers(out) == spec.n_chunks
-    assert _tree(out) == _tree(ref)  # byte for byte, attrs included
+    assert markers(out) == spec.n_chunks
+    assert tree(out) == tree(ref)  # byte for byte, attrs included
     xr.testing.assert_identical(outcome.dataset.load(), xr.open_zarr(ref).load())
     # the same through an fsspec URL (file://) and the scheduler's address
     url = f"file://{tmp_path / 'u.zarr'}"
     by_url = run(robot, spec, out=url, scheduler=cl.scheduler_address)
     assert by_url.path == url
-    assert _tree(tmp_path / "u.zarr") == _tree(ref)
+    assert tree(tmp_path / "u.zarr") == tree(ref)
     # in memory: the arrays come back to the client
     mem = run(robot, spec, scheduler=client)
     xr.testing.assert_identical(mem.dataset, xr.open_zarr(ref).load())
@@ -116,7 +98,7 @@ def test_api_orientation_set_with_distances(cluster, tmp_path):
     local = sweep(robot, grid, o, **kw, out=tmp_path / "l.zarr")
     remote = sweep(robot, grid, o, **kw, out=tmp_path / "r.zarr", scheduler=client)
     xr.testing.assert_identical(local.load(), remote.load())
-    assert _tree(tmp_path / "l.zarr") == _tree(tmp_path / "r.zarr")
+    assert tree(tmp_path / "l.zarr") == tree(tmp_path / "r.zarr")
 
 
 def test_cli_on_the_cluster(cluster, reference, tmp_path, capsys):
@@ -130,7 +112,7 @@ def test_cli_on_the_cluster(cluster, reference, tmp_path, capsys):
     assert f"on {cl.scheduler_address}" in captured.err
     assert f"chunk {spec.n_chunks}/{spec.n_chunks}" in captured.err  # the log lines
     assert "closed     840 of 900 positions" in captured.out  # the summary
-    assert _tree(out) == _tree(ref)
+    assert tree(out) == tree(ref)
 
 
 # ---- faults ----
@@ -144,9 +126,9 @@ def test_worker_killed_mid_sweep(cluster, reference, tmp_path):
 
     def killer():
         t0 = time.monotonic()
-        while _markers(out) < 5 and time.monotonic() - t0 < 120:
+        while markers(out) < 5 and time.monotonic() - t0 < 120:
             time.sleep(0.002)
-        at_kill.append(_markers(out))
+        at_kill.append(markers(out))
         os.kill(victim, signal.SIGKILL)
 
     thread = threading.Thread(target=killer)
@@ -156,7 +138,7 @@ def test_worker_killed_mid_sweep(cluster, reference, tmp_path):
     assert 5 <= at_kill[0] < spec.n_chunks  # the kill landed mid-sweep
     assert outcome.computed_chunks == spec.n_chunks
     assert sorted(os.listdir(out / DONE_DIR), key=int) == [str(i) for i in range(spec.n_chunks)]
-    assert _tree(out) == _tree(ref)  # nothing lost, nothing duplicated or torn
+    assert tree(out) == tree(ref)  # nothing lost, nothing duplicated or torn
     after = _ready(client)  # the nanny restarted the killed worker
     assert victim not in after.values()
 
@@ -177,7 +159,7 @@ def test_client_killed_then_resumed(cluster, reference, tmp_path):
     out = tmp_path / "c.zarr"
     proc = _start(out, cl.scheduler_address)
     t0 = time.monotonic()
-    while _markers(out) < 3:
+    while markers(out) < 3:
         assert proc.poll() is None, proc.communicate()[1]
         assert time.monotonic() - t0 < 120
         time.sleep(0.002)
@@ -186,11 +168,11 @@ def test_client_killed_then_resumed(cluster, reference, tmp_path):
     # the scheduler drops the dead client's tasks; the ones already running may still finish
     last, stable_since = -1, time.monotonic()
     while time.monotonic() - stable_since < 1.5:
-        now = _markers(out)
+        now = markers(out)
         if now != last:
             last, stable_since = now, time.monotonic()
         time.sleep(0.05)
-    done = _markers(out)
+    done = markers(out)
     assert 3 <= done < spec.n_chunks
     assert bool(xr.open_zarr(out).attrs["complete"]) is False
     again = subprocess.run(
@@ -201,8 +183,8 @@ def test_client_killed_then_resumed(cluster, reference, tmp_path):
     )
     assert again.returncode == 0, again.stderr
     assert f"resumed: {done} chunks were already in the store" in again.stderr
-    assert _markers(out) == spec.n_chunks
-    assert _tree(out) == _tree(ref)
+    assert markers(out) == spec.n_chunks
+    assert tree(out) == tree(ref)
 
 
 # ---- errors ----
@@ -243,7 +225,7 @@ def test_url_store_resume_refusal_and_bad_protocol(tmp_path, reference):
     url = f"file://{tmp_path}/deep/er/s.zarr"  # parents are created
     first = run(robot, spec, out=url)
     assert first.computed_chunks == spec.n_chunks
-    assert _tree(tmp_path / "deep/er/s.zarr") == _tree(ref)
+    assert tree(tmp_path / "deep/er/s.zarr") == tree(ref)
     again = run(robot, spec, out=url)
     assert again.computed_chunks == 0
     other = make_spec(robot, PositionGrid.from_count(robot.default_sweep.bounds, 9))

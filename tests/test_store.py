@@ -9,7 +9,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -24,32 +23,14 @@ from cablespan.poses import Orientations, PositionGrid, PositionList
 from cablespan.robot import load_robot
 from cablespan.store import DONE_DIR
 from cablespan.sweep import make_spec, run, sweep
+from store_helpers import CLI, markers, tree
 
 sweep_module = importlib.import_module("cablespan.sweep")
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
-CLI = [
-    sys.executable,
-    "-c",
-    "import sys; from cablespan.cli import main; sys.exit(main(sys.argv[1:]))",
-]
 # 30 × 30 positions in chunks of 10 poses: 90 chunks, a few seconds, so a kill lands mid-way
 RESUME_ARGS = ["sweep", KNTU, "--count", "30", "--chunk-size", "10", "--progress", "log"]
-
-
-def _tree(path: Path) -> dict[str, bytes]:
-    out = {}
-    for root, _dirs, files in os.walk(path):
-        for f in files:
-            p = Path(root) / f
-            out[str(p.relative_to(path))] = p.read_bytes()
-    return out
-
-
-def _markers(path: Path) -> int:
-    d = path / DONE_DIR
-    return len(os.listdir(d)) if d.is_dir() else 0
 
 
 @pytest.fixture(scope="module")
@@ -130,7 +111,7 @@ def test_complete_store_is_reused_and_mismatch_refused(tmp_path):
     first = run(robot, spec, out=out)
     again = run(robot, spec, out=out)
     assert again.computed_chunks == 0 and again.reused_chunks == first.computed_chunks
-    before = _tree(out)
+    before = tree(out)
     other = make_spec(robot, PositionGrid.from_count(robot.default_sweep.bounds, 9))
     with pytest.raises(OutputError, match=r"other parameters .*--force") as e:
         run(robot, other, out=out)
@@ -138,7 +119,7 @@ def test_complete_store_is_reused_and_mismatch_refused(tmp_path):
     other_robot = load_robot(ROBOTS / "planar_basic_cross.toml")
     with pytest.raises(OutputError, match="another robot"):
         run(other_robot, make_spec(other_robot, spec.positions, chunk_size=10), out=out)
-    assert _tree(out) == before  # refused: untouched
+    assert tree(out) == before  # refused: untouched
     # the CLI: one line, exit 1
     err = _cli_fails(str(out), tmp_path, count="9", in_process=True)
     assert "--force" in err
@@ -219,7 +200,7 @@ def _start(out: Path) -> subprocess.Popen:
 
 def _wait_markers(proc: subprocess.Popen, out: Path, k: int, timeout: float = 120.0) -> None:
     t0 = time.monotonic()
-    while _markers(out) < k:
+    while markers(out) < k:
         assert proc.poll() is None, "the sweep ended before it could be interrupted"
         assert time.monotonic() - t0 < timeout
         time.sleep(0.005)
@@ -244,7 +225,7 @@ def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path, reference_store)
     _wait_markers(proc, out, 3)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    done = _markers(out)
+    done = markers(out)
     assert 3 <= done < spec.n_chunks
     assert bool(xr.open_zarr(out).attrs["complete"]) is False
     kept = _marked_chunk_mtimes(out, spec)
@@ -255,12 +236,12 @@ def test_sigkill_then_resume_equals_uninterrupted_run(tmp_path, reference_store)
     )
     assert proc2.returncode == 0, proc2.stderr
     assert f"resumed: {done} chunks were already in the store" in proc2.stderr
-    assert _markers(out) == spec.n_chunks
+    assert markers(out) == spec.n_chunks
     # the chunks done before the kill were not recomputed: their files were not rewritten
     after = _marked_chunk_mtimes(out, spec)
     assert {k: after[k] for k in kept} == kept
     # chunk for chunk, byte for byte: the store equals the uninterrupted one
-    assert _tree(out) == _tree(ref)
+    assert tree(out) == tree(ref)
 
 
 @pytest.mark.parametrize(("sig", "code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
@@ -273,9 +254,9 @@ def test_sigterm_sigint_leave_a_resumable_store(tmp_path, reference_store, sig, 
     _, stderr = proc.communicate(timeout=60)
     assert proc.returncode == code, stderr
     assert "run the same command to resume" in stderr and "Traceback" not in stderr
-    done = _markers(out)
+    done = markers(out)
     assert 2 <= done < spec.n_chunks
     outcome = run(robot, spec, out=out)
     assert outcome.reused_chunks == done
     assert outcome.computed_chunks == spec.n_chunks - done
-    assert _tree(out) == _tree(ref)
+    assert tree(out) == tree(ref)

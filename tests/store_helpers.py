@@ -1,0 +1,28 @@
+"""Helpers shared by the store, resume and distributed tests."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+from cablespan.store import DONE_DIR
+
+#: The cablespan command, run in a real subprocess of this interpreter.
+CLI = [sys.executable, "-m", "cablespan"]
+
+
+def tree(path: Path) -> dict[str, bytes]:
+    """Every file of a store, relative path -> bytes (for byte-for-byte comparisons)."""
+    out = {}
+    for root, _dirs, files in os.walk(path):
+        for f in files:
+            p = Path(root) / f
+            out[str(p.relative_to(path))] = p.read_bytes()
+    return out
+
+
+def markers(path: Path) -> int:
+    """How many chunks of a store are marked done."""
+    d = path / DONE_DIR
+    return len(os.listdir(d)) if d.is_dir() else 0
