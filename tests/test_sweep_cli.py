@@ -176,3 +176,11 @@ def test_artefact_paths_are_probed_before_any_work(tmp_path, capsys, flag, where
     assert code == 1
     assert message in err.strip().splitlines()[-1]
     assert not store.exists() and "robot " not in out
+
+
+@pytest.mark.parametrize(("on", "off"), [("--rrd", "--no-rrd"), ("--plots", "--no-plots")])
+def test_artefact_flag_and_its_negation_conflict(tmp_path, capsys, on, off):
+    args = [ROBOTS / "point_xz_4cables.toml", on, tmp_path / "x", off, "--resolution", "0.1"]
+    code, _, err = _sweep(capsys, *args)
+    assert code == 1
+    assert err.strip().splitlines()[-1].endswith(f"{on} and {off}: expected at most one of them")

@@ -300,6 +300,10 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
+    if args.rrd and args.no_rrd:
+        raise CablespanError("--rrd and --no-rrd: expected at most one of them")
+    if args.plots and args.no_plots:
+        raise CablespanError("--plots and --no-plots: expected at most one of them")
     rrd_path, plots_dir = _artefact_paths(args, robot)
     # Explicit artefact paths are probed now; those beside the store share its directory, which
     # the store itself checks (with its own message) before the first chunk.
