@@ -6,10 +6,10 @@ import itertools
 
 import numpy as np
 import pytest
-from scipy.optimize import linprog
 
 from cablespan import closure_test, regular_simplex, seed_simplex
 from cablespan.closure import simplex_inradius
+from lp_reference import lp_closed
 
 
 @pytest.mark.parametrize("n", range(1, 13))
@@ -37,15 +37,6 @@ def test_seed_simplex_is_regular_and_centred():
     for u, v in itertools.combinations(range(7), 2):
         assert np.linalg.norm(S[u] - S[v]) == pytest.approx(2 * np.sqrt(2), rel=1e-14)
     np.testing.assert_allclose(np.linalg.norm(S, axis=1), np.sqrt(24 / 7), rtol=1e-14)
-
-
-def lp_closed(W: np.ndarray) -> bool:
-    """Independent truth: rank n and {W t = 0, t ≥ 1} feasible (HiGHS)."""
-    n, m = W.shape
-    if np.linalg.matrix_rank(W) < n:
-        return False
-    res = linprog(np.zeros(m), A_eq=W, b_eq=np.zeros(n), bounds=(1, None), method="highs")
-    return res.status == 0
 
 
 def test_closure_matches_lp_on_random_systems():

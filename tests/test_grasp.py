@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linprog, nnls
+from scipy.optimize import nnls
 
 from cablespan.closure import regular_simplex, seed_simplex
 from cablespan.grasp import (
@@ -22,6 +22,7 @@ from cablespan.grasp import (
     load_grasp,
     wrench_set,
 )
+from lp_reference import lp_closed
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 TAN30 = math.tan(math.pi / 6)
@@ -199,16 +200,6 @@ def polyhedral_generators(contacts, k=64, outer=False):
             )
         cols.extend((G @ U.T).T)
     return np.array(cols).T
-
-
-def lp_closed(A):
-    """Finite force closure: rank n and A t = 0 for some t ≥ 1 (HiGHS)."""
-    n, m = A.shape
-    if np.linalg.matrix_rank(A) < n:
-        return False
-    res = linprog(np.zeros(m), A_eq=A, b_eq=np.zeros(n), bounds=[(1, None)] * m, method="highs")
-    assert res.status in (0, 2), res.message
-    return res.status == 0
 
 
 def with_mu(contacts, mu):

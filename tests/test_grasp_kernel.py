@@ -27,7 +27,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import linprog
 
 from cablespan.closure import regular_simplex, seed_simplex
 from cablespan.grasp import Contact, force_closure, load_grasp
@@ -37,6 +36,7 @@ from cablespan.grasp_kernel import (
     force_closure_compiled,
     pack_contacts,
 )
+from lp_reference import lp_closed
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 TAN30 = 1.0 / math.sqrt(3.0)
@@ -90,16 +90,6 @@ def inscribed_generators(contacts, k=32):
                 U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
         cols.extend((G @ U.T).T)
     return np.array(cols).T
-
-
-def lp_closed(A):
-    """Finite force closure: rank 6 and A t = 0 for some t ≥ 1 (HiGHS)."""
-    n, m = A.shape
-    if np.linalg.matrix_rank(A) < n:
-        return False
-    res = linprog(np.zeros(m), A_eq=A, b_eq=np.zeros(n), bounds=[(1, None)] * m, method="highs")
-    assert res.status in (0, 2), res.message
-    return res.status == 0
 
 
 def assert_same(ref, kern, stall=1e-4):

@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import linprog
 
 from cablespan.batch import closure_batch_reference
 from cablespan.closure import regular_simplex
 from cablespan.kernel import closure_batch, closure_poses
+from lp_reference import lp_closed, tension_factor
 
 ROBOTS_JSON = Path("/work/shared/reference/robots.json")
 
@@ -29,27 +29,6 @@ CONFIGS = [
     *({**ALL_OFF, k: True} for k in ALL_OFF),
     {},
 ]
-
-
-def lp_closed(W: np.ndarray) -> bool:
-    """Independent truth (HiGHS): rank n and {W t = 0, t ≥ 1} feasible."""
-    n, m = W.shape
-    if np.linalg.matrix_rank(W) < n:
-        return False
-    res = linprog(np.zeros(m), A_eq=W, b_eq=np.zeros(n), bounds=(1, None), method="highs")
-    return res.status == 0
-
-
-def tension_factor(W: np.ndarray) -> float:
-    """max over t ≥ 0, W t = 0, |t|_∞ ≤ 1 of min t_i (HiGHS); 0 when there is none."""
-    n, m = W.shape
-    c = np.zeros(m + 1)
-    c[-1] = -1.0  # maximise s
-    A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])  # s − t_i ≤ 0
-    A_eq = np.hstack([W, np.zeros((n, 1))])
-    bounds = [(0, 1)] * m + [(0, 1)]
-    res = linprog(c, A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=np.zeros(n), bounds=bounds)
-    return float(res.x[-1]) if res.status == 0 else 0.0
 
 
 def random_batch(rng, n: int, N: int) -> np.ndarray:

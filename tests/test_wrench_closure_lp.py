@@ -24,38 +24,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.optimize import linprog
 
 import cablespan
 from cablespan import orientation as ori
 from cablespan.structure import structure_matrices
+from lp_reference import separation_depth, tension_factor
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 SHIPPED = sorted(p for p in ROBOTS.glob("*.toml") if not p.name.startswith("gold_ingot"))
 BAND = 1e-6
-
-
-def tension_factor(W: np.ndarray) -> float:
-    n, m = W.shape
-    c = np.zeros(m + 1)
-    c[-1] = -1.0  # maximise s
-    A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])  # s − t_i ≤ 0
-    A_eq = np.hstack([W, np.zeros((n, 1))])
-    bounds = [(0.0, 1.0)] * m + [(0.0, 1.0)]
-    res = linprog(
-        c, A_ub=A_ub, b_ub=np.zeros(m), A_eq=A_eq, b_eq=np.zeros(n), bounds=bounds, method="highs"
-    )
-    return float(-res.fun) if res.status == 0 else 0.0
-
-
-def separation_depth(W: np.ndarray) -> float:
-    n, m = W.shape
-    c = np.zeros(n + 1)
-    c[-1] = -1.0  # maximise δ
-    A_ub = np.hstack([-W.T, np.ones((m, 1))])  # δ − w_iᵀc ≤ 0
-    bounds = [(-1.0, 1.0)] * n + [(0.0, 10.0)]
-    res = linprog(c, A_ub=A_ub, b_ub=np.zeros(m), bounds=bounds, method="highs")
-    return float(-res.fun) if res.status == 0 else 0.0
 
 
 def lp_verdict(W: np.ndarray) -> tuple[bool | None, float]:
