@@ -86,18 +86,9 @@ def _rotations(robot: CableRobot, N: int, orientations: Any) -> np.ndarray:
     planar = robot.motion in ("planar", "planar-point")
     if orientations is None:
         return np.broadcast_to(np.eye(3), (N, 3, 3))
-    ori = np.asarray(orientations, dtype=float)
     if planar:
-        if ori.ndim == 0:
-            ori = np.full(N, float(ori))
-        if ori.shape != (N,):
-            raise ValueError(
-                f"orientations: expected θ as a number or an array of shape ({N},) for a planar "
-                f"robot, got shape {ori.shape}"
-            )
-        if not np.all(np.isfinite(ori)):
-            raise ValueError("orientations: expected finite angles, got NaN or infinity")
-        return rotation_about_z(ori)
+        return rotation_about_z(_thetas(N, orientations))
+    ori = np.asarray(orientations, dtype=float)
     if ori.shape == (3, 3):
         ori = np.broadcast_to(ori, (N, 3, 3))
     if ori.shape != (N, 3, 3):
@@ -115,6 +106,23 @@ def _rotations(robot: CableRobot, N: int, orientations: Any) -> np.ndarray:
             f"orientations: expected rotation matrices (orthonormal, det +1), "
             f"pose {bad[0]} has max|RᵀR − I| = {err[bad[0]]:.3g}, det = {det[bad[0]]:.6g}"
         )
+    return ori
+
+
+def _thetas(N: int, orientations: Any) -> np.ndarray:
+    """Planar angles broadcast to shape (N,), checked; see :func:`structure_matrices`."""
+    if orientations is None:
+        return np.zeros(N)
+    ori = np.asarray(orientations, dtype=float)
+    if ori.ndim == 0:
+        ori = np.full(N, float(ori))
+    if ori.shape != (N,):
+        raise ValueError(
+            f"orientations: expected θ as a number or an array of shape ({N},) for a planar "
+            f"robot, got shape {ori.shape}"
+        )
+    if not np.all(np.isfinite(ori)):
+        raise ValueError("orientations: expected finite angles, got NaN or infinity")
     return ori
 
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import batch, kernel
-from .structure import CABLE_LENGTH_REL, _positions, _rotations, structure_matrices
+from .structure import CABLE_LENGTH_REL, _positions, _rotations, _thetas, structure_matrices
 
 if TYPE_CHECKING:
     from .robot import CableRobot
@@ -98,21 +98,19 @@ def wrench_closure(
     elif method == "kernel":
         P = _positions(robot, positions)  # validates shapes and values
         N = P.shape[0]
-        R = _rotations(robot, N, orientations)  # validates (planar: θ), identity when None
-        thetas = None
-        if robot.motion == "planar":
-            thetas = (
-                np.zeros(N)
-                if orientations is None
-                else np.broadcast_to(np.asarray(orientations, dtype=float), (N,))
-            )
+        # Orientations are checked as on the reference path (point masses ignore them after the
+        # check); planar angles go to the kernel as they are, no matrices built.
+        if robot.motion in ("planar", "planar-point"):
+            thetas, R = _thetas(N, orientations), None
+        else:
+            thetas, R = None, np.ascontiguousarray(_rotations(robot, N, orientations))
         res = kernel.closure_poses(
             _KERNEL_MOTION[robot.motion],
             robot.anchors,
             robot.attachments,
             P,
-            rotations=np.ascontiguousarray(R) if robot.motion == "spatial" else None,
-            thetas=thetas,
+            rotations=R if robot.motion == "spatial" else None,
+            thetas=thetas if robot.motion == "planar" else None,
             distances=distances,
             min_length=CABLE_LENGTH_REL * robot.scale,
         )
