@@ -9,7 +9,10 @@ own), this prints the median time per force-closure test, in µs, of
   packing the grasp matrices in Python);
 * ``packed``: the same from the packed arrays (:func:`grasp_kernel.pack_contacts`, done once),
   with its minimum ``(min)``;
-* ``verdict``: packed, ``distances=False`` (stop at the first target outside the cone);
+* ``simplex``: packed, ``distances=False, one_query=False``: Proposition 2 over the targets with
+  the margin cut, the separation probe and the stop at the first target outside the cone;
+* ``verdict``: packed, ``distances=False`` (the default for a verdict): the one-query test, which
+  hands over to the targets when it cannot decide (``by`` says which decided);
 
 with the verdicts, and the total outer iterations of each. Target: < 20 µs per grasp.
 
@@ -60,8 +63,8 @@ def main(argv: list[str] | None = None) -> int:
 
     print(
         f"{'grasp':11s} {'targets':8s} {'verdict':>8s} {'reference':>10s} {'compiled':>9s} "
-        f"{'packed':>8s} {'(min)':>6s} {'verdict':>8s}   iterations ref/compiled/verdict"
-        "   (µs, median)"
+        f"{'packed':>8s} {'(min)':>6s} {'simplex':>8s} {'verdict':>8s} {'by':>9s}   "
+        "iterations ref/compiled/simplex/verdict   (µs, median)"
     )
     for label, filename, model in CASES:
         grasp = load_grasp(ROBOTS / filename, soft_finger_model=model)
@@ -69,20 +72,27 @@ def main(argv: list[str] | None = None) -> int:
         for tname, T in (("regular", regular_simplex(6)), ("seed", seed_simplex())):
             ref = force_closure(grasp, T)
             kern = force_closure_compiled(packed, T)
+            simplex = force_closure_compiled(packed, T, distances=False, one_query=False)
             quick = force_closure_compiled(packed, T, distances=False)
-            assert kern.closed == ref.closed == quick.closed
+            assert kern.closed == ref.closed == quick.closed == simplex.closed
             t_ref = median_us(lambda g=grasp, T=T: force_closure(g, T), ref_repeat)
             t_api = median_us(lambda g=grasp, T=T: force_closure_compiled(g, T), args.repeat)
             best: list[float] = []
             t_pk = median_us(lambda p=packed, T=T: force_closure_compiled(p, T), args.repeat, best)
+            t_s = median_us(
+                lambda p=packed, T=T: force_closure_compiled(p, T, False, one_query=False),
+                args.repeat,
+            )
             t_q = median_us(
                 lambda p=packed, T=T: force_closure_compiled(p, T, distances=False), args.repeat
             )
             verdict = "closed" if ref.closed else "open"
+            q_it = int(quick.query[2]) if quick.query[2] == quick.query[2] else 0
             print(
                 f"{label:11s} {tname:8s} {verdict:>8s} {t_ref:10.1f} {t_api:9.1f} {t_pk:8.1f} "
-                f"{best[0]:6.1f} {t_q:8.1f}   {ref.iterations.sum():4d} / "
-                f"{kern.iterations.sum():4d} / {quick.iterations.sum():4d}"
+                f"{best[0]:6.1f} {t_s:8.1f} {t_q:8.1f} {quick.decided_by:>9s}   "
+                f"{ref.iterations.sum():4d} / {kern.iterations.sum():4d} / "
+                f"{simplex.iterations.sum():4d} / {quick.iterations.sum() + q_it:4d}"
             )
     return 0
 

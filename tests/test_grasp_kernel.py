@@ -189,26 +189,143 @@ def test_random_grasps_against_inscribed_lp():
 
 
 def test_early_exit_keeps_the_verdict():
-    """distances=False: stop at the first target outside, certified by a lower bound ≥ ρ/2."""
+    """distances=False, one_query=False: Proposition 2 with the margin cut (a target stops once its
+    distance bound is below ρ/2) and the early exit (the targets stop at the first one found
+    outside, certified by a lower bound ≥ ρ/2, a separating direction, or the full iteration)."""
     rng = np.random.default_rng(3)
-    certified = 0
-    grasps = [random_grasp(rng) for _ in range(60)] + [_grasp("a").contacts]
+    statuses = set()
+    grasps = [random_grasp(rng) for _ in range(60)] + [_grasp("a").contacts, _grasp("b").contacts]
     for contacts in grasps:
         full = force_closure_compiled(contacts)
-        quick = force_closure_compiled(contacts, distances=False)
+        quick = force_closure_compiled(contacts, distances=False, one_query=False)
         assert quick.closed == full.closed
-        if full.closed:  # every target must be checked, exactly as without the early exit
-            assert np.array_equal(quick.distances, full.distances)
+        assert quick.decided_by == "simplex" and np.isnan(quick.query[0])
+        half = 0.5 * full.margin
+        computed = np.flatnonzero(quick.status_codes >= 0)
+        last = int(computed[-1])
+        assert np.array_equal(computed, np.arange(last + 1))  # targets in order, no gaps
+        statuses.update(quick.statuses[: last + 1])
+        # every target before the last one passed: an upper bound below ρ/2, as in the full run
+        for v in range(last if not quick.closed else last + 1):
+            assert quick.distances[v] == 0.0 or quick.distances[v] < half
+            assert full.distances[v] == 0.0 or full.distances[v] < half
+            assert full.distances[v] <= quick.distances[v] * (1 + 1e-9) + 1e-12
+            assert quick.iterations[v] <= full.iterations[v]
+        if full.closed:
             continue
-        outside = ~((full.distances == 0.0) | (full.distances < 0.5 * full.margin))
-        first = int(np.flatnonzero(outside)[0])
-        assert np.array_equal(quick.distances[:first], full.distances[:first])
-        assert quick.distances[first] >= 0.5 * quick.margin  # an upper bound, above the level
-        assert quick.iterations[first] <= full.iterations[first]
-        assert np.all(np.isnan(quick.distances[first + 1 :]))
-        assert set(quick.statuses[first + 1 :]) <= {"skipped"}
-        certified += quick.statuses[first] == "certified"
-    assert certified >= 0  # reported for information: the half-space certificate is rare
+        assert np.all(np.isnan(quick.distances[last + 1 :]))
+        assert set(quick.statuses[last + 1 :]) <= {"skipped"}
+        if quick.statuses[last] != "separated":  # else the target's distance is not needed
+            assert quick.distances[last] >= half  # an upper bound, above the level
+    assert "passed" in statuses and "separated" in statuses
+
+
+def circumscribed_generators(contacts, k=64):
+    """A polyhedral cone *containing* co W (FPC, PCwF and SFCl only): the friction circle's
+    circumscribed k-gon (vertices at radius μ / cos(π/k)) and the spin vertices. LP-open ⇒ open."""
+    th = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
+    ring = np.column_stack([np.cos(th), np.sin(th)]) / np.cos(np.pi / k)
+    cols = []
+    for c in contacts:
+        G = c.grasp_matrix
+        if c.kind == "FPC":
+            cols.append(G[:, 0])
+            continue
+        assert c.kind in ("PCwF", "SFCl")
+        U = np.column_stack([np.ones(k), c.mu * ring])
+        if c.kind == "SFCl":
+            U = np.column_stack([U, np.zeros(k)])
+            U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
+        cols.extend((G @ U.T).T)
+    return np.array(cols).T
+
+
+def test_one_query_verdicts_match_the_reference():
+    """The one-query test (distances=False, the default one_query=True) gives the reference's
+    verdict; where it decides, it decides with one cone distance and skips every target."""
+    rng = np.random.default_rng(20261214)
+    by = {("one-query", True): 0, ("one-query", False): 0, ("simplex", True): 0}
+    by[("simplex", False)] = 0
+    separated = 0
+    for _ in range(160):
+        contacts = random_grasp(rng)
+        ref = force_closure(contacts)
+        quick = force_closure_compiled(contacts, distances=False)
+        assert quick.closed == ref.closed, contacts
+        by[(quick.decided_by, quick.closed)] += 1
+        if quick.decided_by == "one-query":
+            assert set(quick.statuses) == {"skipped"}
+            d, sigma, _, _ = quick.query
+            assert sigma > 0.25 * ref.margin or (sigma == 0.0 and not quick.closed)
+            if quick.closed:
+                assert d == 0.0 or d < 0.5 * sigma
+            separated += quick.query[3] == 8
+    assert by[("one-query", True)] >= 20 and by[("one-query", False)] >= 20, by
+    assert separated >= 5, separated
+
+
+@pytest.mark.parametrize("delta", [-1e-3, -1e-5, -1e-7, 1e-7, 1e-5, 1e-3])
+def test_one_query_at_grasp_a_threshold(delta):
+    """Grasp (a) flips at μ* = 1/√3 exactly; the one-query verdict follows it to 1e-7."""
+    contacts = with_mu(_grasp("a").contacts, TAN30 + delta)
+    quick = force_closure_compiled(contacts, distances=False)
+    assert quick.closed == (delta > 0)
+    assert quick.closed == force_closure_compiled(contacts, distances=False, one_query=False).closed
+    if delta <= -1e-5:  # independent truth: circumscribed 4096-gons (μ/cos(π/4096)) are open
+        assert not lp_closed(circumscribed_generators(contacts, k=4096))
+
+
+def test_one_query_verdicts_against_polyhedral_lps():
+    """One-query verdicts on FPC/PCwF/SFCl grasps against HiGHS on polyhedral cones inside and
+    around co W: closed ⇒ the circumscribed cone is LP-closed and open ⇒ the inscribed one is
+    LP-open (necessary conditions); and the circumscribed LP proves most open verdicts exactly."""
+    rng = np.random.default_rng(8)
+    closed = proven_open = unproven_open = 0
+    for _ in range(400):
+        contacts = [c for c in random_grasp(rng) if c.kind != "SFCe"]
+        if not contacts:
+            continue
+        quick = force_closure_compiled(contacts, distances=False)
+        if quick.decided_by != "one-query":
+            continue
+        if quick.closed:
+            assert lp_closed(circumscribed_generators(contacts, k=64)), contacts
+            closed += 1
+        else:
+            assert not lp_closed(inscribed_generators(contacts, k=24)), contacts
+            if lp_closed(circumscribed_generators(contacts, k=256)):
+                unproven_open += 1  # within 1/cos(π/256) − 1 ≈ 7.5e-5 of closing
+            else:
+                proven_open += 1
+    assert closed >= 10 and proven_open >= 40, (closed, proven_open)
+    assert unproven_open <= 0.05 * proven_open
+
+
+def test_one_query_basis_margin_is_a_lower_bound():
+    """σ = 1/|R⁻¹|_F of the chosen basis is at most its smallest singular value (numpy SVD), the
+    basis is n of the unit candidates, and q = −Σ â_i."""
+    from cablespan.grasp_kernel import _basis, _prepare
+
+    _, _, prm = _prepare(None)
+    rng = np.random.default_rng(9)
+    seen = 0
+    for _ in range(100):
+        contacts = random_grasp(rng)
+        kinds, GT, mus, mss = pack_contacts(contacts)
+        E = np.empty((14 * len(kinds), 6))
+        Q, R, qv = np.empty((6, 6)), np.empty((6, 6)), np.empty(6)
+        piv = np.empty(6, dtype=np.int64)
+        sigma = _basis(kinds, GT, mus, mss, 6, prm, E, Q, R, piv, qv)
+        if sigma == 0.0:
+            continue
+        A = E[7 * len(kinds) + piv].T
+        assert np.allclose(np.linalg.norm(A, axis=0), 1.0, rtol=0, atol=1e-15)
+        smin = np.linalg.svd(A, compute_uv=False)[-1]
+        assert sigma <= smin * (1 + 1e-12)
+        assert sigma >= smin / np.sqrt(6) * (1 - 1e-12)  # |R⁻¹|_F ≤ √n |R⁻¹|_2
+        assert np.allclose(qv, -A.sum(axis=1), rtol=0, atol=1e-14)
+        seen += 1
+    assert seen >= 30
 
 
 def test_batch_matches_single():
@@ -225,6 +342,9 @@ def test_batch_matches_single():
     # the μ sweep of grasp (a) flips exactly at 1/√3
     mus = np.linspace(0.5, 0.7, 9)
     assert list(batch.closed[30:]) == list(mus > TAN30)
+    # verdicts only (the one-query test where it decides), in parallel: the same verdicts
+    quick = force_closure_batch(grasps, seed_simplex(), distances=False)
+    assert np.array_equal(quick.closed, batch.closed)
 
 
 def test_packed_grasp_matrices_are_the_contacts():

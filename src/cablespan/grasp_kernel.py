@@ -21,6 +21,13 @@ on the support-mapping set :func:`cablespan.grasp.wrench_set`, compiled with num
 * the verdict is Proposition 2 with the decision at half the simplex inradius ρ, as in
   :func:`cablespan.closure.closure_test`.
 
+For the verdict alone (``distances=False``) three shortcuts, each a proof that leaves the verdict
+unchanged: the **one-query test** (:func:`_one_query`: one cone distance, to ``−Σ â_i`` for a
+basis of points of W, decided at half its proven margin σ; the targets run only when it cannot
+decide), the **margin cut** (a target's iteration stops once its distance bound is below ρ/2) and
+the **separation probe** (:func:`_separation`: a direction with all of W strictly on its negative
+side proves the grasp open, whatever the distances). ``scripts/bench_grasp.py`` times them.
+
 Contacts are passed as arrays (see :func:`pack_contacts`): a kind code per contact (0 FPC, 1 PCwF,
 2 SFCl, 3 SFCe), ``G_iᵀ`` padded to 4×6, μ and μ_s. Only distances, iteration counts and the
 convergence flag are returned (no active sets or coefficients); use the reference path for those.
@@ -51,7 +58,7 @@ __all__ = [
 KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
 
 # Stop codes per target (the reference's ``status``).
-_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP, _CERTIFIED = 0, 1, 2, 3, 4, 5, 6
+_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP, _CERTIFIED, _PASSED, _SEPARATED = range(9)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -474,8 +481,57 @@ def _subproblem(C, k, n, b, bnorm, r, M, Atb, c, keys, x, P, npool, v, w, ap, pr
     return k
 
 
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _separation(kinds, GT, mus, mss, b, r, n, tilt, scale, y, out, prm):
+    """Is ``W`` strictly on the negative side of ``y = r − tilt (|r|/|p|) p``, ``p = b − r``?
+
+    ``r = b − p_k`` is the iteration's residual and ``p_k ∈ co W`` its point (``r ⊥ p_k``).
+    Near the limit ``r*`` lies on the boundary of the polar cone and ``p*`` is an outward normal
+    of it there, so tilting ``r`` away from ``p`` by a little more than the current angular gap
+    ``h_W(r̂)`` enters the polar's interior when ``co W`` is pointed. If
+    ``h_W(y) = max_{s ∈ W} y·s < 0`` then ``co W`` lies in the half-space ``{x : y·x ≤ 0}``, so it
+    is not R^n and the system is not closed — a proof that needs no distance. ``h_W(y)`` is
+    computed in closed form, (30)–(36); the test demands ``h_W(y) < −γ n u |y| scale``
+    (``scale`` bounds ``|G_i t|`` over ``t ∈ U_i``, :func:`_grasp_scale`), above its rounding.
+    """
+    pn = 0.0
+    rn = 0.0
+    for d in range(n):
+        pd = b[d] - r[d]
+        pn += pd * pd
+        rn += r[d] * r[d]
+    if not (pn > 0.0 and rn > 0.0):
+        return False
+    t = tilt * math.sqrt(rn / pn)
+    yn = 0.0
+    for d in range(n):
+        y[d] = r[d] - t * (b[d] - r[d])
+        yn += y[d] * y[d]
+    _, hraw = _support(kinds, GT, mus, mss, y, n, out)
+    return hraw < -prm[1] * n * math.sqrt(yn) * scale
+
+
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws, keys):
+def _grasp_scale(kinds, GT, mus, mss):
+    """``max_i Σ_rows |G_iᵀ row| · max(1, μ_i, μ_s,i)``: a bound of ``|G_i t|`` over ``t ∈ U_i``."""
+    best = 0.0
+    for i in range(kinds.shape[0]):
+        s = 0.0
+        for row in range(4):
+            q = 0.0
+            for d in range(GT.shape[2]):
+                q += GT[i, row, d] * GT[i, row, d]
+            s += math.sqrt(q)
+        s *= max(1.0, mus[i], mss[i])
+        if s > best:
+            best = s
+    return best
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _cone_distance(
+    kinds, GT, mus, mss, b, prm, cap, cut, half, below, probe, C, M, P, QA, ws, keys
+):
     """Seed §III distance from ``b`` to ``co W``; returns ``(distance, iterations, status)``.
 
     Mirrors :func:`cablespan.cone.cone_distance` for a support-mapping set, step for step (the
@@ -488,6 +544,15 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws,
     the decision level ρ/2) the iteration stops (status ``"certified"``, the distance reported is
     the best upper bound so far). (A circular cone ``{x : r̂·x ≤ η|x|}`` with η > 0 is not convex
     and gives no such bound.)
+
+    ``below`` (the margin cut; 0 disables it) stops the iteration as soon as the reported distance
+    ``|b − A_k c⁺|``, an upper bound of ``d(b, co W)``, is below it (status ``"passed"``): the
+    distance the full iteration reports is the smallest of these bounds, so it is below too.
+
+    ``probe`` (> 0 enables it: the scale of :func:`_separation`) tries, before each step, whether
+    ``W`` lies strictly on one side of a hyperplane (status ``"separated"``): then
+    ``co W ≠ R^n`` and the system is not closed, whatever the distance of ``b`` (reported as the
+    best upper bound so far). ``ws`` needs 12 rows then.
     """
     n = b.shape[0]
     r = ws[0]
@@ -520,10 +585,18 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws,
             best = dist
         if dist <= floor:
             return 0.0, iterations, _INTERIOR
+        if dist < below:
+            return best, iterations, _PASSED
         if h <= prm[0] * rnorm + max(floor, defect):
             return best, iterations, _TOLERANCE
         if iterations >= cap:
             return best, iterations, _CAP
+        if probe > 0.0 and k > 0:
+            tilt = 4.0 * h / rnorm
+            if tilt < 0.5 and _separation(
+                kinds, GT, mus, mss, b, r, n, tilt, probe, ws[10], ws[11], prm
+            ):
+                return best, iterations, _SEPARATED
         if cut and hraw <= 0.0 and rnorm > 0.0:
             # h_W(r) ≤ 0: co W lies in the half-space {x : r·x ≤ 0}, so d(b, co W) ≥ r̂·b
             ub = 0.0
@@ -572,41 +645,215 @@ def _cone_distance(kinds, GT, mus, mss, b, prm, cap, cut, half, C, M, P, QA, ws,
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, dist, iters, status):
+def _basis(kinds, GT, mus, mss, n, prm, E, Q, R, piv, qv):
+    """A well-conditioned basis of n unit points of ``W``, for the one-query test.
+
+    Candidates, per contact, are points of ``U_i`` mapped by ``G_i`` and normalised: the normal
+    force ``(1, 0, 0, 0)``; for friction the four edges ``(1, ±μ, 0, 0)``, ``(1, 0, ±μ, 0)``; for a
+    soft finger also ``(1, 0, 0, ±μ_s)`` (all in U_i for PCwF (34), SFCl (35) and SFCe (36)). They
+    span ``span W``: the edges span G_i's friction columns and, with the normal, the spin column.
+    The basis is chosen by pivoted modified Gram–Schmidt (largest residual first), which keeps
+    ``σ_min`` of the basis large; ``rank W < n`` is declared when the largest squared residual is
+    at most ``GRAM_PIVOT``, the iteration's own test for "in the span".
+
+    Writes ``q = −Σ â_i`` into ``qv`` and returns ``σ = 1/|R⁻¹|_F ≤ σ_min(A)`` (A = [â_1 … â_n]
+    = QR), or 0.0 if ``rank W < n``. ``E`` (≥ 7m, n), ``Q``, ``R`` (n, n), ``piv`` (n) are
+    scratch.
+    """
+    half = E.shape[0] // 2
+    m = 0
+    for i in range(kinds.shape[0]):
+        kind = kinds[i]
+        mu = mus[i]
+        ncand = 1 if kind == 0 else (5 if kind == 1 else 7)
+        for j in range(ncand):
+            t2 = 0.0
+            t3 = 0.0
+            t4 = 0.0
+            if j == 1:
+                t2 = mu
+            elif j == 2:
+                t2 = -mu
+            elif j == 3:
+                t3 = mu
+            elif j == 4:
+                t3 = -mu
+            elif j == 5:
+                t4 = mss[i]
+            elif j == 6:
+                t4 = -mss[i]
+            s = 0.0
+            for d in range(n):
+                x = GT[i, 0, d] + GT[i, 1, d] * t2 + GT[i, 2, d] * t3 + GT[i, 3, d] * t4
+                E[m, d] = x
+                s += x * x
+            s = math.sqrt(s)
+            if s > 0.0:
+                for d in range(n):
+                    E[m, d] /= s
+                    E[half + m, d] = E[m, d]  # the unit candidate, kept for R and q
+                m += 1
+    for k in range(n):
+        best = -1.0
+        bj = -1
+        for j in range(m):
+            used = False
+            for i in range(k):
+                if piv[i] == j:
+                    used = True
+                    break
+            if used:
+                continue
+            s = 0.0
+            for d in range(n):
+                s += E[j, d] * E[j, d]
+            if s > best:
+                best = s
+                bj = j
+        if bj < 0 or not best > prm[2]:
+            return 0.0  # rank W < n
+        piv[k] = bj
+        nb = math.sqrt(best)
+        for d in range(n):
+            Q[k, d] = E[bj, d] / nb
+        for j in range(m):
+            s = 0.0
+            for d in range(n):
+                s += Q[k, d] * E[j, d]
+            for d in range(n):
+                E[j, d] -= s * Q[k, d]
+    # R (A = QR, upper triangular) and |R⁻¹|_F by back substitution, a column of R⁻¹ at a time
+    for k in range(n):
+        for i in range(n):
+            s = 0.0
+            if i <= k:
+                for d in range(n):
+                    s += Q[i, d] * E[half + piv[k], d]
+            R[i, k] = s
+    fro = 0.0
+    for col in range(n):
+        for i in range(n - 1, -1, -1):
+            s = 1.0 if i == col else 0.0
+            for ll in range(i + 1, n):
+                s -= R[i, ll] * qv[ll]
+            qv[i] = s / R[i, i]
+            fro += qv[i] * qv[i]
+    for d in range(n):
+        s = 0.0
+        for k in range(n):
+            s += E[half + piv[k], d]
+        qv[d] = -s
+    return 1.0 / math.sqrt(fro)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
+    """The one-query force-closure test. Returns 1 closed, 0 open, −1 unsure.
+
+    **Claim.** Let ``â_1 … â_n`` be linearly independent points of the closed convex cone
+    ``K = co W``. Then ``K = R^n`` iff ``q = −Σ â_i ∈ K``.
+
+    *Proof.* (⇐) Any ``x = Σ x_i â_i`` equals ``Σ (x_i + t) â_i + t q``, and with
+    ``t ≥ max(0, −min x_i)`` every coefficient is ≥ 0, so ``x ∈ K``. (⇒) is trivial. ∎
+
+    **The margin.** If ``K ≠ R^n``, its polar holds a unit ``y``; with ``s = −Aᵀy ≥ 0``
+    (A = [â_1 … â_n], â_i ∈ K): ``d(q, K) ≥ y·q = Σ s_i ≥ |s| = |Aᵀy| ≥ σ_min(A)`` (Moreau). So
+    ``d(q, K)`` is 0 or at least ``σ_min(A) ≥ σ = 1/|R⁻¹|_F`` (A = QR), and the test decides at
+    ``σ/2`` exactly as Proposition 2 decides at ``ρ/2``: the iteration stops (closed) as soon as
+    its upper bound ``|q − A_k c⁺|`` is below ``σ/2``, or (open) at the half-space certificate
+    ``d ≥ r̂·q ≥ σ/2`` or at its tolerance stop with the best bound still ``≥ σ/2``. At the
+    tolerance stop a closed ``K`` (``d = 0``) would have ``d_k ≤ τ‖c*‖₁ + noise``
+    (:mod:`cablespan.tolerances`), so calling it open needs ``‖c*‖₁ ≥ σ/(2τ)``, the same kind of
+    bound as the simplex test's ``ρ/(2τ)``.
+
+    **When it is not used** (−1: the caller runs the simplex test): ``σ < ρ/4`` (a basis this
+    ill-conditioned would make the query's margin much smaller than the simplex test's, and its
+    open verdict the more delicate of the two; the factor is a choice, which the seed's grasps
+    clear with σ/ρ = 0.71 and 0.57), a stall above ``σ/2``, or the iteration cap. ``info``
+    receives ``(d_query, σ, iterations, status)``.
+    """
+    E = np.empty((2 * 7 * kinds.shape[0], n))
+    Qm = np.empty((n, n))
+    R = np.empty((n, n))
+    piv = np.empty(n, dtype=np.int64)
+    qv = np.empty(n)
+    sigma = _basis(kinds, GT, mus, mss, n, prm, E, Qm, R, piv, qv)
+    info[0] = np.nan
+    info[1] = sigma
+    info[2] = 0.0
+    info[3] = -1.0
+    if sigma == 0.0:
+        return 0  # rank W < n: no target set can be reached, K ≠ R^n
+    if sigma < 0.25 * prm[3]:
+        return -1
+    half = 0.5 * sigma
+    level = half * (1.0 + 1e-9) + 1e-12
+    probe = _grasp_scale(kinds, GT, mus, mss)
+    d, it, st = _cone_distance(
+        kinds, GT, mus, mss, qv, prm, cap, True, level, half, probe, C, M, P, QA, ws, keys
+    )
+    info[0] = d
+    info[2] = it
+    info[3] = st
+    if st == _CAP:
+        return -1
+    if st == _SEPARATED:
+        return 0
+    if d == 0.0 or d < half:
+        return 1
+    if st == _STALLED:
+        return -1
+    return 0  # certified, polar, or the tolerance stop with d ≥ σ/2
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, use_query, dist, iters, status, info):
     """Proposition 2 over the targets ``T`` (rows); returns ``(closed, converged)``.
 
-    ``dist``/``iters``/``status`` are filled per target (NaN / 0 / −1 for targets skipped after an
-    early exit). The verdict is the reference's: closed iff each distance is 0 or below ``ρ/2``.
-    With ``early_exit`` the targets stop at the first one outside, and each distance iteration
-    stops once a lower bound certifies ``d ≥ ρ/2`` (see :func:`_cone_distance`).
+    ``dist``/``iters``/``status`` are filled per target (NaN / 0 / −1 for targets skipped). The
+    verdict is the reference's: closed iff each distance is 0 or below ``ρ/2``. With
+    ``early_exit`` (verdict only) each target's iteration stops as soon as its distance bound is
+    below ``ρ/2`` (the margin cut) or a lower bound certifies ``d ≥ ρ/2`` (see
+    :func:`_cone_distance`), and the targets stop at the first one outside. With ``use_query``
+    too the one-query test (:func:`_one_query`) runs first; when it decides, every target is
+    skipped. ``info`` receives the query's ``(d, σ, iterations, status)`` (NaN/−1 if not run).
     """
     n = T.shape[1]
     C = np.zeros((n + 2, n))
     P = np.zeros((n + 2, n))
     M = np.zeros((n + 2, n + 2))
     QA = np.zeros((n, n + 2))
-    ws = np.zeros((10, n + 2))
+    ws = np.zeros((12, n + 2))
     keys = np.zeros(n + 2, dtype=np.int64)
     half = 0.5 * prm[3]
     # the certificate must clear ρ/2 by more than the rounding of the bound itself
     level = half * (1.0 + 1e-9) + 1e-12
     cut = early_exit and half > 0.0
-    closed = True
-    converged = True
+    below = half if cut else 0.0
+    probe = _grasp_scale(kinds, GT, mus, mss) if cut else 0.0
     for v in range(T.shape[0]):
         dist[v] = np.nan
         iters[v] = 0
         status[v] = -1
+    for j in range(4):
+        info[j] = np.nan
+    info[3] = -1.0
+    if early_exit and use_query:
+        verdict = _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info)
+        if verdict >= 0:
+            return verdict == 1, True
+    closed = True
+    converged = True
     for v in range(T.shape[0]):
         d, it, st = _cone_distance(
-            kinds, GT, mus, mss, T[v], prm, cap, cut, level, C, M, P, QA, ws, keys
+            kinds, GT, mus, mss, T[v], prm, cap, cut, level, below, probe, C, M, P, QA, ws, keys
         )
         dist[v] = d
         iters[v] = it
         status[v] = st
         if st == _CAP:
             converged = False
-        if st == _CERTIFIED or not (d == 0.0 or d < half):
+        if st == _CERTIFIED or st == _SEPARATED or not (d == 0.0 or d < half):
             closed = False
             if early_exit:
                 break
@@ -614,12 +861,14 @@ def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, dist, iters, status):
 
 
 @njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _closure_batch(kinds, GT, mus, mss, counts, T, prm, cap, early_exit, closed, conv, D, It, S):
+def _closure_batch(
+    kinds, GT, mus, mss, counts, T, prm, cap, early_exit, use_query, closed, conv, D, It, S, Info
+):
     for g in prange(kinds.shape[0]):
         m = counts[g]
         c, cv = _closure(
-            kinds[g, :m], GT[g, :m], mus[g, :m], mss[g, :m], T, prm, cap, early_exit,
-            D[g], It[g], S[g],
+            kinds[g, :m], GT[g, :m], mus[g, :m], mss[g, :m], T, prm, cap, early_exit, use_query,
+            D[g], It[g], S[g], Info[g],
         )  # fmt: skip
         closed[g] = c
         conv[g] = cv
@@ -636,6 +885,8 @@ _STATUS_NAMES = (
     "stalled",
     "iteration-cap",
     "certified",
+    "passed",
+    "separated",
 )
 
 
@@ -658,6 +909,12 @@ class CompiledClosure:
         The stop reason per target as a code (−1 for a skipped target); see :attr:`statuses`.
     margin : float
         ρ, the inradius of the targets' simplex.
+    decided_by : {"simplex", "one-query"}
+        Which test gave the verdict: Proposition 2 over the targets, or the one-query test
+        (:func:`_one_query`; then every target is ``"skipped"``).
+    query : tuple of float
+        The one-query test's ``(distance bound, margin σ, iterations, status code)``; NaN (and
+        status −1) when it did not run (``distances=True`` or ``one_query=False``).
     """
 
     closed: bool
@@ -666,11 +923,14 @@ class CompiledClosure:
     converged: bool
     status_codes: np.ndarray
     margin: float = 0.0
+    decided_by: str = "simplex"
+    query: tuple[float, float, float, float] = (math.nan, math.nan, math.nan, -1.0)
 
     @property
     def statuses(self) -> tuple[str, ...]:
         """The stop reason per target, as ``ConeDistance.status`` (``"skipped"`` after an early
-        exit; ``"certified"`` when the early exit's half-space bound decided it)."""
+        exit or a one-query verdict; ``"certified"`` when the early exit's half-space bound
+        decided it; ``"passed"`` when the margin cut stopped it below ρ/2)."""
         return tuple("skipped" if s < 0 else _STATUS_NAMES[s] for s in self.status_codes)
 
 
@@ -775,7 +1035,7 @@ _ITERATION_CAP = tol.ITERATION_CAP_PER_DIM * 6 + tol.ITERATION_CAP_BASE
 
 
 def force_closure_compiled(
-    contacts: Any, targets: Any = None, distances: bool = True
+    contacts: Any, targets: Any = None, distances: bool = True, one_query: bool = True
 ) -> CompiledClosure:
     """Seed Proposition 2 for a grasp, compiled: same algorithm and verdicts as
     :func:`cablespan.grasp.force_closure` (``method="reference"``).
@@ -786,8 +1046,13 @@ def force_closure_compiled(
     targets : array_like, shape (k ≥ 7, 6), optional
         Default ``regular_simplex(6)``.
     distances : bool
-        True (default): all k distances. False: stop at the first target found outside the cone
-        (the verdict only; later distances are NaN).
+        True (default): all k distances. False: the verdict only — each target stops once its
+        distance bound is below ρ/2 (the margin cut) and the targets stop at the first one found
+        outside the cone (later distances are NaN).
+    one_query : bool
+        With ``distances=False``: try the one-query test first (:func:`_one_query`: one cone
+        distance instead of k, same verdict; it hands over to the targets when its margin is
+        smaller than ρ or it cannot decide). Ignored when ``distances=True``.
 
     Returns
     -------
@@ -802,9 +1067,11 @@ def force_closure_compiled(
     dist = np.empty(k)
     iters = np.empty(k, dtype=np.int64)
     status = np.empty(k, dtype=np.int64)
+    info = np.empty(4)
     closed, converged = _closure(
-        kinds, GT, mus, mss, T, prm, _ITERATION_CAP, not distances, dist, iters, status
-    )
+        kinds, GT, mus, mss, T, prm, _ITERATION_CAP, not distances, one_query, dist, iters,
+        status, info,
+    )  # fmt: skip
     return CompiledClosure(
         closed=bool(closed),
         distances=dist,
@@ -812,6 +1079,8 @@ def force_closure_compiled(
         converged=bool(converged),
         status_codes=status,
         margin=rho,
+        decided_by="one-query" if status[0] < 0 else "simplex",
+        query=(float(info[0]), float(info[1]), float(info[2]), float(info[3])),
     )
 
 
@@ -827,7 +1096,7 @@ class CompiledClosureBatch:
 
 
 def force_closure_batch(
-    grasps: Sequence[Any], targets: Any = None, distances: bool = True
+    grasps: Sequence[Any], targets: Any = None, distances: bool = True, one_query: bool = True
 ) -> CompiledClosureBatch:
     """:func:`force_closure_compiled` over many grasps, in parallel (numba ``prange``).
 
@@ -835,7 +1104,7 @@ def force_closure_batch(
     ----------
     grasps : sequence of (sequence of Contact | Grasp)
         Grasps may have different numbers of contacts (padded internally).
-    targets, distances
+    targets, distances, one_query
         As for :func:`force_closure_compiled`.
 
     Returns
@@ -862,10 +1131,11 @@ def force_closure_batch(
     D = np.empty((B, k))
     iters = np.empty((B, k), dtype=np.int64)
     S = np.empty((B, k), dtype=np.int64)
+    info = np.empty((B, 4))
     if B:
         _closure_batch(
-            kinds, GT, mus, mss, counts, T, prm, _ITERATION_CAP, not distances,
-            closed, conv, D, iters, S,
+            kinds, GT, mus, mss, counts, T, prm, _ITERATION_CAP, not distances, one_query,
+            closed, conv, D, iters, S, info,
         )  # fmt: skip
     return CompiledClosureBatch(
         closed=closed, distances=D, iterations=iters, converged=conv, margin=rho
