@@ -282,3 +282,13 @@ def test_from_arrays_errors():
         cablespan.CableRobot.from_arrays("planar-point", [[0, np.nan], [1, 0], [0, 1]])
     with pytest.warns(UserWarning, match="no pose can be wrench-closure"):
         cablespan.CableRobot.from_arrays("planar-point", [[0, 0], [1, 0]])
+
+
+def test_from_arrays_rejects_a_cable_given_twice():
+    """As the TOML loader does: the same anchor and attachment twice is a typo, not a cable."""
+    anchors = [[0, 0], [1, 0], [0, 1], [1, 0]]
+    with pytest.raises(ValueError, match="row 3 repeats row 1"):
+        cablespan.CableRobot.from_arrays("planar-point", anchors)
+    B = [[0.1, 0], [0.1, 0], [0, 0.1], [0.2, 0]]  # the same anchor, another attachment: allowed
+    robot = cablespan.CableRobot.from_arrays("planar", anchors, B)
+    assert robot.m == 4

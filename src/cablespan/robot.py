@@ -627,6 +627,13 @@ class CableRobot:
                 raise ValueError(f"attachments: expected {m} rows (one per anchor), got {B.shape}")
             if not rigid and np.any(B != 0):
                 raise ValueError(f"attachments: expected zeros for a point mass ({motion!r})")
+        for i in range(m):  # the TOML loader's rule (_check_cables): no cable given twice
+            for j in range(i):
+                if np.array_equal(A[i], A[j]) and np.array_equal(B[i], B[j]):
+                    raise ValueError(
+                        f"anchors/attachments: row {i} repeats row {j} (same anchor and "
+                        "attachment): expected distinct cables"
+                    )
         names = tuple(f"c{i + 1}" for i in range(m)) if cable_names is None else tuple(cable_names)
         if len(names) != m or len(set(names)) != m:
             raise ValueError(f"cable_names: expected {m} distinct names, got {names}")
