@@ -49,6 +49,37 @@ def test_pose_list_csv_npy(tmp_path):
         PositionList.load(tmp_path / "missing.csv")
 
 
+@pytest.mark.parametrize(
+    ("text", "where", "what"),
+    [
+        ("x,y\n0,0\n1,nan\n", "line 3", "expected finite numbers"),
+        ("x,y\n0,0\n1,2,3\n", "line 3", "expected 2 values, got 3"),
+        ("x,y\n", None, "no data lines"),
+        (b"\xff\xfe0,0\n", None, "expected a UTF-8 text CSV"),
+    ],
+)
+def test_trajectory_csv_errors_are_one_line(tmp_path, text, where, what):
+    """One CSV reader (poses.read_csv_lines / csv_numbers) for trajectories and recorded poses:
+    every error names the file, the line and what was expected."""
+    from cablespan.cli.record import read_poses
+
+    path = tmp_path / "traj.csv"
+    path.write_bytes(text if isinstance(text, bytes) else text.encode())
+    for load in (PositionList.load, lambda p: read_poses(p, "planar-point")):
+        with pytest.raises(ConfigError) as err:
+            load(path)
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith(str(path)) and what in msg, msg
+        if where is not None:
+            assert f": {where}: " in msg, msg
+
+
+def test_trajectory_csv_with_a_byte_order_mark(tmp_path):
+    path = tmp_path / "excel.csv"
+    path.write_bytes("\ufeffx,y\n0.5,0.25\n".encode())
+    np.testing.assert_allclose(PositionList.load(path).positions, [[0.5, 0.25]])
+
+
 def test_rpy_grid_matches_pinocchio_and_round_trips():
     o = Orientations.rpy_grid((-0.2, 0.2, 3), (-0.1, 0.1, 2), (0.0, 0.5, 2))
     assert len(o) == 12

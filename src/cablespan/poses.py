@@ -202,11 +202,13 @@ class PositionList:
     def load(cls, path: str | Path) -> PositionList:
         """Read a trajectory from ``.npy`` or ``.csv`` (columns as in the class docstring)."""
         path = Path(path)
+        if path.suffix.lower() != ".npy":
+            lines = read_csv_lines(path)
+            if lines and lines[0][1] and lines[0][1][0].lower() == "x":
+                lines = lines[1:]  # the optional header line
+            return cls(positions=csv_numbers(path, lines, "x, y[, z]"), source=str(path))
         try:
-            if path.suffix.lower() == ".npy":
-                data = np.load(path, allow_pickle=False)
-            else:
-                data = _read_csv(path)
+            data = np.load(path, allow_pickle=False)
         except OSError as exc:
             raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
         except ValueError as exc:
@@ -242,24 +244,59 @@ class PositionList:
         return {"type": "list", "count": self.size, "sha256": self.digest}
 
 
-def _read_csv(path: Path) -> np.ndarray:
+def read_csv_lines(path: str | Path) -> list[tuple[int, list[str]]]:
+    """The non-blank lines of a CSV file that are not ``#`` comments, as ``(line number, cells)``
+    with the cells stripped. A UTF-8 byte-order mark (Excel) is dropped. The one CSV reader of
+    the package: trajectories (:meth:`PositionList.load`) and recorded poses
+    (:func:`cablespan.cli.record.read_poses`) both go through it and :func:`csv_numbers`.
+
+    Raises
+    ------
+    ConfigError
+        Unreadable file (naming the OS error) or bytes that are not UTF-8.
+    """
+    path = Path(path)
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as f:
+            return [
+                (n, cells)
+                for n, row in enumerate(csv.reader(f), start=1)
+                if (cells := [c.strip() for c in row])
+                and any(cells)
+                and not cells[0].startswith("#")
+            ]
+    except OSError as exc:
+        raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise ConfigError(path, None, "expected a UTF-8 text CSV, got undecodable bytes") from None
+    except csv.Error as exc:
+        raise ConfigError(path, None, f"expected a CSV file: {exc}") from None
+
+
+def csv_numbers(
+    path: str | Path, lines: list[tuple[int, list[str]]], columns: str, width: int | None = None
+) -> np.ndarray:
+    """The lines' cells as a float array: ``width`` finite numbers per line (default: as many as
+    on the first line). ``columns`` names the expected columns in the messages (``"x, y[, z]"``).
+    """
+    if not lines:
+        raise ConfigError(path, None, f"no data lines: expected lines of {columns}")
+    if width is None:
+        width = len(lines[0][1])
     rows = []
-    with open(path, newline="") as f:
-        for lineno, row in enumerate(csv.reader(f), start=1):
-            cells = [c.strip() for c in row]
-            if not cells or all(c == "" for c in cells) or cells[0].startswith("#"):
-                continue
-            if not rows and cells[0].lower() == "x":
-                continue  # header line
-            try:
-                rows.append([float(c) for c in cells])
-            except ValueError:
-                raise ValueError(f"line {lineno}: expected numbers x, y[, z], got {row}") from None
-    if not rows:
-        raise ValueError("no positions")
-    if len({len(r) for r in rows}) != 1:
-        raise ValueError("every line must have the same number of columns")
-    return np.array(rows)
+    for n, cells in lines:
+        if len(cells) != width:
+            raise ConfigError(path, f"line {n}", f"expected {width} values, got {len(cells)}")
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            raise ConfigError(
+                path, f"line {n}", f"expected numbers {columns}, got {cells}"
+            ) from None
+        if not all(math.isfinite(v) for v in values):
+            raise ConfigError(path, f"line {n}", f"expected finite numbers, got {cells}")
+        rows.append(values)
+    return np.array(rows, dtype=float)
 
 
 def _check_bounds(bounds) -> tuple[tuple[float, float], ...]:

@@ -16,13 +16,13 @@ Each row is one step of the ``step`` timeline; the verdict of :func:`cablespan.w
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import CablespanError, ConfigError
 from ..orientation import from_rpy, rotation_about_z
+from ..poses import csv_numbers, read_csv_lines
 from ..record import write_trajectory_recording
 from ..workspace import wrench_closure
 from .info import load_quietly
@@ -62,20 +62,10 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     planar = motion.startswith("planar")
     pos_cols = ("x", "y") if planar else ("x", "y", "z")
     allowed = set(pos_cols) | set(ORIENTATION_COLUMNS[motion]) | {"t"}
-    try:
-        with open(path, newline="", encoding="utf-8-sig") as f:  # a BOM (Excel) is dropped
-            lines = [
-                (n, row)
-                for n, row in enumerate(csv.reader(f), start=1)
-                if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
-            ]
-    except OSError as exc:
-        raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise ConfigError(path, None, "expected a UTF-8 text CSV, got undecodable bytes") from None
+    lines = read_csv_lines(path)
     if not lines:
         raise ConfigError(path, None, "empty: expected a header line and at least one pose")
-    header = [c.strip().lower() for c in lines[0][1]]
+    header = [c.lower() for c in lines[0][1]]
     unknown = [c for c in header if c not in allowed]
     if unknown:
         raise ConfigError(
@@ -97,20 +87,7 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     given = [c for c in orient if c in header]
     if given and len(given) != len(orient):
         raise ConfigError(path, "header", f"expected all of {list(orient)} or none, got {given}")
-    rows = []
-    for n, row in lines[1:]:
-        if len(row) != len(header):
-            raise ConfigError(path, f"line {n}", f"expected {len(header)} values, got {len(row)}")
-        try:
-            values = [float(c) for c in row]
-        except ValueError:
-            raise ConfigError(path, f"line {n}", f"expected numbers, got {row}") from None
-        if not all(np.isfinite(values)):
-            raise ConfigError(path, f"line {n}", f"expected finite numbers, got {row}")
-        rows.append(values)
-    if not rows:
-        raise ConfigError(path, None, "no poses after the header line")
-    data = np.array(rows)
+    data = csv_numbers(path, lines[1:], ", ".join(header), width=len(header))
     col = {name: data[:, header.index(name)] for name in header}
     T = data.shape[0]
     positions = np.column_stack([col[c] for c in pos_cols])
