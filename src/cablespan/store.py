@@ -7,7 +7,8 @@ Layout (a contract: plots and rerun recordings read it). ``xarray.open_zarr(path
   ``("pose", "orientation")`` pose lists; ``distance`` adds a trailing ``"target"`` (n + 1).
 * coords: ``x``, ``y`` (``z``) in metres (1-D on grids, along ``pose`` for lists); ``orientation``
   (int index); planar ``theta``; spatial ``roll``, ``pitch``, ``yaw`` (rad, pinocchio rpy) and
-  ``quaternion`` (dims ``("orientation", "quat")``, order x y z w).
+  ``quaternion`` (dims ``("orientation", "quat")``, order x y z w); each says so in its attrs
+  (``units``, ``long_name``, the quaternion's ``order``).
 * variables: ``closure`` (bool), ``valid`` (bool), ``iterations`` (int32), ``distance``
   (float64, only when distances were asked).
 * attrs: ``robot_name``, ``robot_file``, ``robot_hash``, ``motion``, ``n``, ``kind``, ``sweep``

@@ -367,25 +367,32 @@ def _attrs(robot, spec: SweepSpec) -> dict[str, Any]:
     }
 
 
+_METRE = {"units": "m"}
+_RPY = "pinocchio rpy: R = Rz(yaw) Ry(pitch) Rx(roll), platform frame P in world frame W"
+
+
 def _coords(spec: SweepSpec) -> dict[str, Any]:
+    """The coordinates, each with CF-style attrs (units, and what an angle means)."""
     coords: dict[str, Any] = {}
     pos = spec.positions
     if isinstance(pos, PositionGrid):
         for name, axis in zip(pos.dims, pos.axes, strict=True):
-            coords[name] = (name, np.asarray(axis, dtype=np.float64))
+            coords[name] = (name, np.asarray(axis, dtype=np.float64), _METRE)
     else:
         for j, name in enumerate(("x", "y", "z")[: pos.dim]):
-            coords[name] = ("pose", pos.positions[:, j].copy())
+            coords[name] = ("pose", pos.positions[:, j].copy(), _METRE)
     ori = spec.orientations
     coords["orientation"] = ("orientation", np.arange(len(ori), dtype=np.int64))
     if spec.motion.startswith("planar"):
-        coords["theta"] = ("orientation", ori.thetas.astype(np.float64))
+        theta = {"units": "rad", "long_name": "platform rotation about z"}
+        coords["theta"] = ("orientation", ori.thetas.astype(np.float64), theta)
     else:
         rpy = ori.rpys
-        coords["roll"] = ("orientation", rpy[:, 0].copy())
-        coords["pitch"] = ("orientation", rpy[:, 1].copy())
-        coords["yaw"] = ("orientation", rpy[:, 2].copy())
-        coords["quaternion"] = (("orientation", "quat"), ori.quaternions)
+        for j, name in enumerate(("roll", "pitch", "yaw")):
+            attrs = {"units": "rad", "long_name": f"{name} ({_RPY})"}
+            coords[name] = ("orientation", rpy[:, j].copy(), attrs)
+        quat = {"order": "x y z w", "long_name": f"unit quaternion of the same rotation ({_RPY})"}
+        coords["quaternion"] = (("orientation", "quat"), ori.quaternions, quat)
     if spec.distances:
         coords["target"] = ("target", np.arange(spec.n + 1, dtype=np.int64))
     return coords
