@@ -25,7 +25,6 @@ Usage::
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import resource
 import subprocess
@@ -39,7 +38,6 @@ import numpy as np
 from scipy.optimize import linprog, nnls
 
 ROOT = Path(__file__).resolve().parents[1]
-ROBOTS_JSON = Path("/work/shared/reference/robots.json")
 KERNEL_REPEAT = 3  # kernel timings: best of 3
 SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit")
 
@@ -47,24 +45,13 @@ SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit
 # --------------------------------------------------------------------------------------------------
 # Geometry
 # --------------------------------------------------------------------------------------------------
-def robot_geometry(toml_name: str, json_name: str):
-    """(anchors, attachments, bounds, source) from robots/*.toml if loadable, else robots.json."""
-    try:
-        from cablespan import robot as robot_mod
+def robot_geometry(toml_name: str):
+    """(anchors, attachments, bounds, source) of a shipped robot file."""
+    from cablespan import robot as robot_mod
 
-        r = robot_mod.load_robot(ROOT / "robots" / toml_name)
-        b = r.default_sweep.bounds if r.default_sweep is not None else None
-        return np.array(r.anchors), np.array(r.attachments), b, f"robots/{toml_name}"
-    except Exception as exc:  # the robot files are being added by someone else
-        data = json.loads(ROBOTS_JSON.read_text())[json_name]
-        cables = data["cable_sets"][data["default_set"]]
-        A = np.array([c["base_a"] for c in cables], dtype=float)
-        B = np.array([c["platform_b"] for c in cables], dtype=float)
-        if A.shape[1] == 2:
-            A = np.hstack([A, np.zeros((len(A), 1))])
-            B = np.hstack([B, np.zeros((len(B), 1))])
-        lo, hi = A.min(axis=0), A.max(axis=0)
-        return A, B, tuple(zip(lo, hi, strict=True)), f"robots.json ({type(exc).__name__})"
+    r = robot_mod.load_robot(ROOT / "robots" / toml_name)
+    b = r.default_sweep.bounds if r.default_sweep is not None else None
+    return np.array(r.anchors), np.array(r.attachments), b, f"robots/{toml_name}"
 
 
 def grid(bounds, N: int) -> np.ndarray:
@@ -256,6 +243,60 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     return r_k
 
 
+def bench_grasps(args) -> None:
+    """The seed's force-closure test: reference, compiled verdict, compiled distances, batch."""
+    from cablespan.grasp import Contact, force_closure, load_grasp
+    from cablespan.grasp_kernel import force_closure_batch, force_closure_compiled, pack_contacts
+
+    def per_call_us(fn, reps):
+        fn()
+        ts = np.empty(reps)
+        for i in range(reps):
+            t = time.perf_counter()
+            fn()
+            ts[i] = time.perf_counter() - t
+        return 1e6 * float(np.median(ts))
+
+    reps = 300 if args.quick else 3000
+    print(
+        f"{'grasp':24s} {'closed':>6s} {'reference µs':>13s} {'verdict µs':>11s} {'by':>9s} "
+        f"{'× ref':>7s} {'distances µs':>13s} {'× ref':>7s}"
+    )
+    for fname, model in (("gold_ingot_a.toml", None), ("gold_ingot_b.toml", "elliptic")):
+        g = load_grasp(ROOT / "robots" / fname, soft_finger_model=model)
+        packed = pack_contacts(g)
+        ref = force_closure(g)
+        quick = force_closure_compiled(packed, distances=False)
+        full = force_closure_compiled(packed)
+        assert ref.closed == quick.closed == full.closed
+        t_ref = per_call_us(lambda g=g: force_closure(g), 3 if args.quick else 20)
+        t_q = per_call_us(lambda p=packed: force_closure_compiled(p, distances=False), reps)
+        t_d = per_call_us(lambda p=packed: force_closure_compiled(p), reps)
+        name = f"{fname[:-5]} ({model or 'PCwF'})"
+        print(
+            f"{name:24s} {ref.closed!s:>6s} {t_ref:13,.0f} {t_q:11.1f} {quick.decided_by:>9s} "
+            f"{t_ref / t_q:7,.0f} {t_d:13.1f} {t_ref / t_d:7,.0f}"
+        )
+    # many grasps at once: grasp (a) over μ ∈ [0.4, 0.8], in parallel (prange over grasps)
+    base = load_grasp(ROOT / "robots" / "gold_ingot_a.toml").contacts
+    mus = np.linspace(0.4, 0.8, 2000 if args.quick else 20000)
+    grasps = [[Contact(c.kind, c.position, c.normal, mu=float(mu)) for c in base] for mu in mus]
+    force_closure_batch(grasps[:4], distances=False)
+    t = time.perf_counter()
+    res = force_closure_batch(grasps, distances=False)
+    dt = time.perf_counter() - t
+    flip = mus[np.argmax(res.closed)]
+    print(
+        f"batch of {len(grasps):,} grasps (a) over μ ∈ [0.4, 0.8], verdicts only: "
+        f"{1e6 * dt / len(grasps):.1f} µs per grasp including packing; first closed μ = "
+        f"{flip:.5f} (exact threshold 1/√3 = {1 / np.sqrt(3):.5f})"
+    )
+    print(
+        "verdict: distances=False (one-query test, margin cut, separation probe; from packed "
+        "arrays); distances: all seven targets' distances."
+    )
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--quick", action="store_true", help="small sizes (about a minute)")
@@ -282,7 +323,7 @@ def main(argv=None) -> int:
             f"first closure_batch {batch:6.2f} s"
         )
 
-    A, B, bounds, src = robot_geometry("ipanema_1.toml", "IPAnema_1")
+    A, B, bounds, src = robot_geometry("ipanema_1.toml")
     print(f"\nIPAnema 1 geometry from {src}; sweep box {bounds}")
     P = grid(bounds, main_n)
     r_id = bench_case("IPAnema 1, identity orientation", "spatial_rigid", A, B, P, np.eye(3), args)
@@ -300,7 +341,7 @@ def main(argv=None) -> int:
     numba.set_num_threads(numba.config.NUMBA_NUM_THREADS)
     print(f"one thread: {r1:,.0f} poses/s (all threads: {r_id:,.0f}; best of {KERNEL_REPEAT})")
 
-    A2, B2, bounds2, src2 = robot_geometry("planar_basic.toml", "Example_planar_XY")
+    A2, B2, bounds2, src2 = robot_geometry("planar_basic.toml")
     b2 = tuple(bounds2[:2]) if len(bounds2) >= 2 else bounds2
     print(f"\nplanar 4-cable geometry from {src2}; sweep box {b2}")
     bench_case(
@@ -326,28 +367,8 @@ def main(argv=None) -> int:
     )
     print(f"process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**10:.0f} MiB")
 
-    print("\n## grasp test (seed §V, curved friction cones)")
-    try:
-        from cablespan.grasp import force_closure, load_grasp
-
-        for fname, model in (("gold_ingot_a.toml", None), ("gold_ingot_b.toml", "elliptic")):
-            g = load_grasp(ROOT / "robots" / fname, soft_finger_model=model)
-            force_closure(g)
-            reps = 3 if args.quick else 10
-            t = time.perf_counter()
-            for _ in range(reps):
-                res = force_closure(g)
-            dt = (time.perf_counter() - t) / reps
-            print(
-                f"{fname} ({model or 'file model'}): closed={res.closed}, "
-                f"{dt * 1e6:,.0f} µs per grasp (Python reference; not compiled, see notes)"
-            )
-    except ImportError as exc:
-        print(f"skipped: cablespan.grasp not importable ({exc})")
-    print(
-        "note: the kernel handles finite generator sets only; the grasp's friction cones are "
-        "support-mapping sets (Python objects), which numba cannot call."
-    )
+    print("\n## grasp test (seed §V: the gold ingot, curved friction cones)")
+    bench_grasps(args)
     return 0
 
 

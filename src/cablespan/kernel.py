@@ -522,9 +522,11 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     **Consistency with the reference.** The basis is chosen by pivoted modified Gram–Schmidt on
     the unit generators (largest residual first), which maximises the margin; rank < n is declared
     when the largest squared residual is ≤ ``GRAM_PIVOT``, the reference's own test for "in the
-    active span". The verdict is used only when the query's own error bound ``τ|q| + noise`` is
-    below ``σ/4``, half the decision margin, so that no error within the bound can flip it;
-    otherwise (−1) the caller runs the simplex test itself.
+    active span". The verdict is used only when the stop's tolerance at the scale of the query,
+    ``τ|q| + noise``, is below ``σ/4``, half the decision margin; otherwise (−1) the caller runs
+    the simplex test itself. (The tolerance stop guarantees ``d_k − τ‖c*‖₁ ≤ d``,
+    :mod:`cablespan.tolerances`, so calling a closed system open needs ``‖c*‖₁ ≥ σ/(4τ)``, the
+    same kind of bound as the simplex test's ``ρ/(2τ)``.)
     """
     gram = prm[_P_GRAM]
     for jj in range(mz):
