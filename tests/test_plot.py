@@ -185,3 +185,20 @@ def test_real_sweep_store_roundtrip(tmp_path):
     assert write_sweep_figures(robot, ds, tmp_path / "o")[0].name.endswith(
         "orientation_workspace.png"
     )
+
+
+def test_anchors_projecting_onto_one_point_share_a_label():
+    """IPAnema 1 seen in the xy plane: upper and lower anchors coincide pairwise, one label each."""
+    import matplotlib.pyplot as plt
+
+    from cablespan.plot import plot_robot
+
+    robot = load_robot(ROBOTS / "ipanema_1.toml")
+    fig, ax = plt.subplots()
+    plot_robot(robot, np.array([0.0, 0.0, 1.0]), np.eye(3), ax=ax, dims=(0, 1))
+    labels = [t.get_text() for t in ax.texts]
+    plt.close(fig)
+    xy = np.round(np.asarray(robot.anchors)[:, :2], 9)
+    assert len(labels) == len({tuple(p) for p in xy}) < robot.m
+    named = sorted(n for label in labels for n in label.split(", "))
+    assert named == sorted(robot.cable_names)  # every cable named exactly once

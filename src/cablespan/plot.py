@@ -250,9 +250,17 @@ def plot_robot(
         ax.plot(att[:, i], att[:, j], color=_PLATFORM, lw=2.5, zorder=4)
     ax.plot(att[:, i], att[:, j], "o", color=_PLATFORM, ms=4, zorder=5)
     ax.plot(anchors[:, i], anchors[:, j], "^", color=_ANCHOR, ms=9, zorder=6)
+    # anchors that project onto one point (a slice of a spatial frame) share one label
+    groups: dict[tuple[float, float], list[str]] = {}
+    tol = 1e-9 * (float(np.ptp(anchors[:, [i, j]], axis=0).max()) or 1.0)
     for name, a in zip(robot.cable_names, anchors, strict=True):
+        key = (round(float(a[i]) / tol), round(float(a[j]) / tol))
+        groups.setdefault(key, []).append(str(name))
+    for names in groups.values():
+        first = robot.cable_names.index(names[0])
+        a = anchors[first]
         ax.annotate(
-            str(name),
+            ", ".join(names),
             (a[i], a[j]),
             xytext=(4, 4),
             textcoords="offset points",
