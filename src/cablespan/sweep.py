@@ -409,7 +409,10 @@ _DTYPES = {"closure": np.bool_, "valid": np.bool_, "iterations": np.int32, "dist
 _VAR_ATTRS = {
     "closure": {"long_name": "wrench-closure (interior of the workspace)"},
     "valid": {"long_name": "pose valid (no zero-length cable)"},
-    "iterations": {"long_name": "cone-distance outer iterations, summed over the targets computed"},
+    "iterations": {
+        "long_name": "cone-distance outer iterations, summed over the targets computed "
+        "(0: decided by a certificate)"
+    },
     "distance": {"long_name": "cone distance of each regular-simplex target (0 = inside)"},
 }
 

@@ -45,7 +45,10 @@ class WrenchClosure:
     valid : ndarray of bool, shape (N,)
         False where a cable has zero length (such poses are not closed).
     iterations : ndarray of int, shape (N,)
-        Outer iterations of the cone-distance algorithm, summed over the targets computed.
+        Outer iterations of the cone-distance algorithm, summed over the targets computed; 0
+        where the kernel decided the pose without one (a closure certificate: a strictly
+        positive null vector of W with a proven margin, which also makes every distance exactly
+        0; or, for labels only, a non-closure certificate).
     distances : ndarray, shape (N, n + 1), or None
         Cone distance of each regular-simplex target (0 = inside); only with ``distances=True``.
     """
