@@ -182,6 +182,16 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     assert "/__properties/sweep" in ents
     reader = rc.RrdReader(path)
     assert len(reader.blueprints()) == 1
+    assert_y_up_2d(ents, "/world", "/workspace")
+
+
+def assert_y_up_2d(ents, *paths):
+    """Planar recordings: a static y-flip on each top-level entity (rerun's 2-D views draw y
+    down), none on the origin; the logged data themselves stay y up (checked above)."""
+    for p in paths:
+        (scale,) = column(ents[p], "Transform3D:scale", True)
+        np.testing.assert_array_equal(np.ravel(scale), [1.0, -1.0, 1.0])
+    assert "/" not in ents or not column(ents["/"], "Transform3D:scale", True)
 
 
 def test_spatial_recording_is_3d(tmp_path):
@@ -195,6 +205,7 @@ def test_spatial_recording_is_3d(tmp_path):
     np.testing.assert_array_equal(unpack_rgba(colors), label_colors(expected_labels(ds, 0)))
     assert "/workspace/distance" not in ents  # no distances asked
     assert not any(e.startswith("/workspace/total") for e in ents)  # a single orientation
+    assert not any(column(v, "Transform3D:scale", True) for v in ents.values())  # 3-D: no flip
 
 
 def synthetic_disc_sweep(n_side, n_or):
@@ -293,6 +304,7 @@ def test_record_cli_trajectory(tmp_path, capsys):
     for t in range(T):
         want = LABEL_COLORS[LABEL_CLOSED if truth[t] else LABEL_OPEN]
         assert (unpack_rgba(cable_colors[t]) == want).all()
+    assert_y_up_2d(ents, "/world", "/trajectory/path")
 
 
 @pytest.mark.parametrize(

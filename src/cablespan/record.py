@@ -613,6 +613,21 @@ def _summary_markdown(robot: Any, ds: Any, view: SweepView) -> str:
     return "\n".join(lines)
 
 
+#: The static transform that shows planar data with +y up in rerun's 2-D views.
+Y_UP_2D = rr.Transform3D(scale=[1.0, -1.0, 1.0])
+
+
+def _y_up_2d(rec: rr.RecordingStream, *entities: str) -> None:
+    """Show planar data y-up: rerun 0.41's 2-D views draw +y downward (the image convention) and
+    ignore ``ViewCoordinates`` (rerun-io/rerun#1387), so a static y-flip is logged on each
+    top-level entity under the view's origin (a transform on the origin itself is not applied,
+    rerun-io/rerun#8440). The logged data stay in the world frame, y up; only the drawing is
+    flipped (the viewer's hover read-out shows −y).
+    """
+    for entity in entities:
+        rec.log(entity, Y_UP_2D, static=True)
+
+
 def _sweep_blueprint(view: SweepView, has_distance: bool) -> rrb.Blueprint:
     Space = rrb.Spatial2DView if view.planar else rrb.Spatial3DView
     per = ["+ /world/**", "+ /workspace/box", "+ /workspace/closure"]
@@ -713,6 +728,8 @@ def write_sweep_recording(robot: Any, ds: Any, path: str | Path) -> Path:
     _properties(rec, robot, ds, {"n_positions": len(pts), "n_orientations": view.n_orientations})
     if not planar:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    else:
+        _y_up_2d(rec, "world", "workspace")
 
     p_ref, R_ref, _ = reference_pose(ds, view)
     _log_robot(rec, robot, p_ref, R_ref, span, planar)
@@ -897,6 +914,8 @@ def write_trajectory_recording(
     _properties(rec, robot, None, extra)
     if not planar:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    else:
+        _y_up_2d(rec, "world", "trajectory/path")
 
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     span = float(max(np.ptp(_xy(anchors, planar), axis=0).max(), np.ptp(P, axis=0).max(), 1e-9))
