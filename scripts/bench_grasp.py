@@ -13,6 +13,8 @@ own), this prints the median time per force-closure test, in µs, of
   the margin cut, the separation probe and the stop at the first target outside the cone;
 * ``verdict``: packed, ``distances=False`` (the default for a verdict): the one-query test, which
   hands over to the targets when it cannot decide (``by`` says which decided);
+* ``v.Contact``: the same verdict from Contact objects (packing the grasp matrices in Python
+  included);
 
 with the verdicts, and the total outer iterations of each. Target: < 20 µs per grasp.
 
@@ -63,7 +65,8 @@ def main(argv: list[str] | None = None) -> int:
 
     print(
         f"{'grasp':11s} {'targets':8s} {'verdict':>8s} {'reference':>10s} {'compiled':>9s} "
-        f"{'packed':>8s} {'(min)':>6s} {'simplex':>8s} {'verdict':>8s} {'by':>9s}   "
+        f"{'packed':>8s} {'(min)':>6s} {'simplex':>8s} {'verdict':>8s} {'v.Contact':>9s} "
+        f"{'by':>9s}   "
         "iterations ref/compiled/simplex/verdict   (µs, median)"
     )
     for label, filename, model in CASES:
@@ -86,11 +89,14 @@ def main(argv: list[str] | None = None) -> int:
             t_q = median_us(
                 lambda p=packed, T=T: force_closure_compiled(p, T, distances=False), args.repeat
             )
+            t_qc = median_us(
+                lambda g=grasp, T=T: force_closure_compiled(g, T, distances=False), args.repeat
+            )
             verdict = "closed" if ref.closed else "open"
             q_it = int(quick.query[2]) if quick.query[2] == quick.query[2] else 0
             print(
                 f"{label:11s} {tname:8s} {verdict:>8s} {t_ref:10.1f} {t_api:9.1f} {t_pk:8.1f} "
-                f"{best[0]:6.1f} {t_s:8.1f} {t_q:8.1f} {quick.decided_by:>9s}   "
+                f"{best[0]:6.1f} {t_s:8.1f} {t_q:8.1f} {t_qc:9.1f} {quick.decided_by:>9s}   "
                 f"{ref.iterations.sum():4d} / {kern.iterations.sum():4d} / "
                 f"{simplex.iterations.sum():4d} / {quick.iterations.sum() + q_it:4d}"
             )

@@ -264,7 +264,7 @@ def test_one_query_verdicts_match_the_reference():
     assert separated >= 5, separated
 
 
-@pytest.mark.parametrize("delta", [-1e-3, -1e-5, -1e-7, 1e-7, 1e-5, 1e-3])
+@pytest.mark.parametrize("delta", [-1e-3, -1e-5, -1e-7, 1e-7, 1.68e-7, 1e-5, 1e-3])
 def test_one_query_at_grasp_a_threshold(delta):
     """Grasp (a) flips at μ* = 1/√3 exactly; the one-query verdict follows it to 1e-7."""
     contacts = with_mu(_grasp("a").contacts, TAN30 + delta)
@@ -273,6 +273,46 @@ def test_one_query_at_grasp_a_threshold(delta):
     assert quick.closed == force_closure_compiled(contacts, distances=False, one_query=False).closed
     if delta <= -1e-5:  # independent truth: circumscribed 4096-gons (μ/cos(π/4096)) are open
         assert not lp_closed(circumscribed_generators(contacts, k=4096))
+
+
+def test_one_query_near_friction_thresholds_is_closed_only_by_proof():
+    """Within ~1e-6 of a friction threshold the simplex test may stall above ρ/2 on a closed grasp
+    and call it open; the one-query verdict then differs only by *proving* closure (its query
+    point found inside the cone: status interior or passed, an upper bound below σ/2). It never
+    calls open what the full test calls closed (a review found μ = 1/√3 + 1.7e-7 on grasp (a)
+    called open through a tolerance stop reached only by the state's defect; now "unproven")."""
+    rng = np.random.default_rng(12)
+
+    def scaled(contacts, k):
+        return [
+            Contact(c.kind, c.position, c.normal, mu=None if c.mu is None else c.mu * k,
+                    mu_spin=c.mu_spin)
+            for c in contacts
+        ]  # fmt: skip
+
+    grasps = 0
+    while grasps < 8:
+        contacts = random_grasp(rng)
+        lo, hi = 1e-3, 50.0
+        if not any(c.mu for c in contacts) or force_closure_compiled(scaled(contacts, lo)).closed:
+            continue
+        if not force_closure_compiled(scaled(contacts, hi)).closed:
+            continue
+        for _ in range(50):  # the full test's threshold, by bisection on the μ scale
+            mid = math.sqrt(lo * hi)
+            lo, hi = (
+                (lo, mid) if force_closure_compiled(scaled(contacts, mid)).closed else (mid, hi)
+            )
+        grasps += 1
+        for e in (-1e-4, -1e-6, -1e-7, -1e-8, -1e-9, 1e-9, 1e-8, 1e-7, 1e-6, 1e-4):
+            c = scaled(contacts, math.sqrt(lo * hi) * (1 + e))
+            quick = force_closure_compiled(c, distances=False)
+            full = force_closure_compiled(c)
+            if quick.closed != full.closed:  # 120 of 1,040 such cases in a longer run
+                assert quick.closed and quick.decided_by == "one-query", (e, quick.query)
+                assert quick.query[3] in (1.0, 7.0)  # interior / passed: a proof of closure
+                assert quick.query[0] == 0.0 or quick.query[0] < 0.5 * quick.query[1]
+        assert force_closure_compiled(scaled(contacts, math.sqrt(lo * hi) * 1.01)).closed
 
 
 def test_one_query_verdicts_against_polyhedral_lps():
@@ -345,6 +385,10 @@ def test_batch_matches_single():
     # verdicts only (the one-query test where it decides), in parallel: the same verdicts
     quick = force_closure_batch(grasps, seed_simplex(), distances=False)
     assert np.array_equal(quick.closed, batch.closed)
+    for g, contacts in enumerate(grasps):
+        one = force_closure_compiled(contacts, seed_simplex(), distances=False)
+        assert quick.decided_by[g] == one.decided_by
+        np.testing.assert_array_equal(quick.query[g], one.query)
 
 
 def test_packed_grasp_matrices_are_the_contacts():

@@ -58,7 +58,10 @@ __all__ = [
 KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
 
 # Stop codes per target (the reference's ``status``).
-_TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP, _CERTIFIED, _PASSED, _SEPARATED = range(9)
+(
+    _TOLERANCE, _INTERIOR, _POLAR, _ORIGIN, _STALLED, _CAP, _CERTIFIED, _PASSED, _SEPARATED,
+    _UNPROVEN,
+) = range(10)  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------------------
@@ -549,10 +552,15 @@ def _cone_distance(
     ``|b − A_k c⁺|``, an upper bound of ``d(b, co W)``, is below it (status ``"passed"``): the
     distance the full iteration reports is the smallest of these bounds, so it is below too.
 
-    ``probe`` (> 0 enables it: the scale of :func:`_separation`) tries, before each step, whether
-    ``W`` lies strictly on one side of a hyperplane (status ``"separated"``): then
-    ``co W ≠ R^n`` and the system is not closed, whatever the distance of ``b`` (reported as the
-    best upper bound so far). ``ws`` needs 12 rows then.
+    ``probe`` (> 0 enables it: the scale of :func:`_separation`; the verdict-only mode, always
+    set with ``cut``) tries, before each step, whether ``W`` lies strictly on one side of a
+    hyperplane (status ``"separated"``): then ``co W ≠ R^n`` and the system is not closed,
+    whatever the distance of ``b`` (reported as the best upper bound so far). ``ws`` needs 12
+    rows then. In this mode every certificate must clear its rounding: the half-space test and
+    the polar start need ``h_W < −γ n u |r| scale``, and a tolerance stop reached only through
+    the state's defect (``h > τ|r| + floor``: the bound ``d_k − (τ + defect/|r|)‖c*‖₁ ≤ d`` is
+    then too weak to be a proof) is reported as ``"unproven"`` with the same distance, which the
+    simplex test uses as the reference does and the one-query test refuses.
     """
     n = b.shape[0]
     r = ws[0]
@@ -573,6 +581,8 @@ def _cone_distance(
     k = 0
     h, hraw = _support(kinds, GT, mus, mss, b, n, a)
     if h <= 0.0:
+        if probe > 0.0 and not hraw < -prm[1] * n * bnorm * probe:
+            return bnorm, 0, _UNPROVEN  # h_W(b) ≤ 0 only within its rounding
         return bnorm, 0, _POLAR
     iterations = 0
     best = bnorm
@@ -588,6 +598,8 @@ def _cone_distance(
         if dist < below:
             return best, iterations, _PASSED
         if h <= prm[0] * rnorm + max(floor, defect):
+            if probe > 0.0 and h > prm[0] * rnorm + floor:
+                return best, iterations, _UNPROVEN  # reached through the state's defect only
             return best, iterations, _TOLERANCE
         if iterations >= cap:
             return best, iterations, _CAP
@@ -597,7 +609,7 @@ def _cone_distance(
                 kinds, GT, mus, mss, b, r, n, tilt, probe, ws[10], ws[11], prm
             ):
                 return best, iterations, _SEPARATED
-        if cut and hraw <= 0.0 and rnorm > 0.0:
+        if cut and rnorm > 0.0 and hraw < -prm[1] * n * rnorm * probe:
             # h_W(r) ≤ 0: co W lies in the half-space {x : r·x ≤ 0}, so d(b, co W) ≥ r̂·b
             ub = 0.0
             for d in range(n):
@@ -657,8 +669,16 @@ def _basis(kinds, GT, mus, mss, n, prm, E, Q, R, piv, qv):
     at most ``GRAM_PIVOT``, the iteration's own test for "in the span".
 
     Writes ``q = −Σ â_i`` into ``qv`` and returns ``σ = 1/|R⁻¹|_F ≤ σ_min(A)`` (A = [â_1 … â_n]
-    = QR), or 0.0 if ``rank W < n``. ``E`` (≥ 7m, n), ``Q``, ``R`` (n, n), ``piv`` (n) are
-    scratch.
+    = QR), or 0.0 if ``rank W < n``. ``E`` (≥ 14m, n: the working copies, then the unit
+    candidates kept from row ``E.shape[0] // 2`` on), ``Q``, ``R`` (n, n), ``piv`` (n) are scratch.
+
+    σ is computed in floating point, a lower bound of σ_min up to a relative error of about
+    ``cond(A)·u``: for an ill-conditioned basis it can exceed σ_min by far (seen: 5.5e-4 against
+    5.5e-14). :func:`_one_query` uses it only when ``σ ≥ ρ/4``; an accurate σ that large means
+    ``cond(A) ≤ |A|_F/σ ≤ 4√n/ρ`` (about 59 for n = 6, ρ = 1/6), where σ is exact to ~1e-14,
+    while a spurious one would need pivoted Gram–Schmidt to keep every ``|R_ii| ≥ σ`` with
+    σ_min tiny (possible only for Kahan-like matrices; 40,000 random bases never came within
+    a factor 10 of the gate).
     """
     half = E.shape[0] // 2
     m = 0
@@ -760,17 +780,27 @@ def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
     (A = [â_1 … â_n], â_i ∈ K): ``d(q, K) ≥ y·q = Σ s_i ≥ |s| = |Aᵀy| ≥ σ_min(A)`` (Moreau). So
     ``d(q, K)`` is 0 or at least ``σ_min(A) ≥ σ = 1/|R⁻¹|_F`` (A = QR), and the test decides at
     ``σ/2`` exactly as Proposition 2 decides at ``ρ/2``: the iteration stops (closed) as soon as
-    its upper bound ``|q − A_k c⁺|`` is below ``σ/2``, or (open) at the half-space certificate
-    ``d ≥ r̂·q ≥ σ/2`` or at its tolerance stop with the best bound still ``≥ σ/2``. At the
-    tolerance stop a closed ``K`` (``d = 0``) would have ``d_k ≤ τ‖c*‖₁ + noise``
-    (:mod:`cablespan.tolerances`), so calling it open needs ``‖c*‖₁ ≥ σ/(2τ)``, the same kind of
-    bound as the simplex test's ``ρ/(2τ)``.
+    its upper bound ``|q − A_k c⁺|`` is below ``σ/2``, or (open) at a separating direction
+    (:func:`_separation`), at the half-space certificate ``d ≥ r̂·q ≥ σ/2``, at a polar start, or
+    at a *clean* tolerance stop (``h ≤ τ|r| + floor``) with the best bound still ``≥ σ/2``. At a
+    clean stop a closed ``K`` (``d = 0``) would have ``d_k ≤ (τ + floor/|r|)‖c*‖₁``
+    (:mod:`cablespan.tolerances`), so calling it open needs ``‖c*‖₁`` of order ``σ/(2τ)``, the
+    same kind of bound as the simplex test's ``ρ/(2τ)``. A stop reached only through the state's
+    defect is no such proof (the bound weakens to ``(τ + defect/|r|)‖c*‖₁``; a review found a
+    truly closed grasp, μ = 1/√3 + 1.7e-7 on grasp (a), called open that way): it hands over.
 
     **When it is not used** (−1: the caller runs the simplex test): ``σ < ρ/4`` (a basis this
     ill-conditioned would make the query's margin much smaller than the simplex test's, and its
     open verdict the more delicate of the two; the factor is a choice, which the seed's grasps
-    clear with σ/ρ = 0.71 and 0.57), a stall above ``σ/2``, or the iteration cap. ``info``
-    receives ``(d_query, σ, iterations, status)``.
+    clear with σ/ρ = 0.71 and 0.57), an unproven stop (above), a stall above ``σ/2``, or the
+    iteration cap. ``info`` receives ``(d_query, σ, iterations, status)``.
+
+    **Against the reference.** Where the reference's verdict is a proof the two agree. Within
+    about 1e-7 (relative) of a friction threshold the reference may stall above ρ/2 on a grasp
+    that is closed, and call it open; the query's closed verdict (an upper bound below σ/2) is a
+    proof, so there the compiled verdict is the right one and differs (seen: 120 of 1,040 cases
+    on 40 random grasps within 1e-9…1e-5, relative, of the full test's own threshold in μ; none
+    the other way, see tests/test_grasp_kernel.py).
     """
     E = np.empty((2 * 7 * kinds.shape[0], n))
     Qm = np.empty((n, n))
@@ -795,7 +825,7 @@ def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
     info[0] = d
     info[2] = it
     info[3] = st
-    if st == _CAP:
+    if st == _CAP or st == _UNPROVEN:
         return -1
     if st == _SEPARATED:
         return 0
@@ -803,7 +833,7 @@ def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
         return 1
     if st == _STALLED:
         return -1
-    return 0  # certified, polar, or the tolerance stop with d ≥ σ/2
+    return 0  # separated, certified, polar, or a clean tolerance stop with d ≥ σ/2
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -887,6 +917,7 @@ _STATUS_NAMES = (
     "certified",
     "passed",
     "separated",
+    "unproven",
 )
 
 
@@ -1093,6 +1124,10 @@ class CompiledClosureBatch:
     iterations: np.ndarray
     converged: np.ndarray
     margin: float = 0.0
+    #: per grasp, "simplex" or "one-query" (as :attr:`CompiledClosure.decided_by`)
+    decided_by: tuple[str, ...] = ()
+    #: (B, 4): per grasp, :attr:`CompiledClosure.query`
+    query: np.ndarray | None = None
 
 
 def force_closure_batch(
@@ -1138,5 +1173,11 @@ def force_closure_batch(
             closed, conv, D, iters, S, info,
         )  # fmt: skip
     return CompiledClosureBatch(
-        closed=closed, distances=D, iterations=iters, converged=conv, margin=rho
+        closed=closed,
+        distances=D,
+        iterations=iters,
+        converged=conv,
+        margin=rho,
+        decided_by=tuple("one-query" if s0 < 0 else "simplex" for s0 in S[:, 0]),
+        query=info,
     )
