@@ -318,6 +318,13 @@ def _distance_of(U, kk, n, b, act, c, ap):
 _INSIDE, _OUTSIDE, _CUT = 0, 1, 2
 
 
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _polar_noise(h, n, bnorm, c, prm):
+    """Noise of a polar start (``h ≤ 0``): 0 if ``h`` is below minus the rounding floor of ``|b|``
+    (a proof that every generator is on the far side of ``b``), else ``inf``."""
+    return 0.0 if h < -_floor(0, n, bnorm, c, prm) else np.inf
+
+
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
     """Distance from ``b`` to the cone of the rows of ``U`` (seed §III), optionally warm-started.
@@ -326,6 +333,11 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
     (empty: the reference's cold start). ``cut > 0`` stops as soon as ``|r_k| < cut``.
 
     Returns ``(outcome, distance, iterations, size, noise)``; the active indices are ``act[:size]``.
+    ``noise`` is the stop's noise term (``max(floor, defect)``), or ``inf`` when an "outside"
+    outcome is not a proof at this precision: a stall, the cap, a breakdown, a tolerance stop
+    reached only through the state's defect (``h > τ|r| + floor``), or a polar start within the
+    rounding of zero. The per-target test ignores it (it mirrors the reference, which takes such
+    outcomes at their distance); the one-query test then hands over (:func:`_one_query`).
     """
     act, key, M, Atb, c, x, r, v, w, ap, pool = st
     bnorm = _norm(b, n)
@@ -345,7 +357,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         h, j = _support(U, nzi, mz, b, n)
         have_h = True
         if h <= 0.0:  # "polar": p = 0
-            return _OUTSIDE, bnorm, 0, 0, 0.0
+            return _OUTSIDE, bnorm, 0, 0, _polar_noise(h, n, bnorm, c, prm)
     else:
         npool = 0
         for s in range(nseed):
@@ -371,14 +383,14 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             h, j = _support(U, nzi, mz, b, n)
             have_h = True
             if h <= 0.0:
-                return _OUTSIDE, bnorm, 0, 0, 0.0
+                return _OUTSIDE, bnorm, 0, 0, _polar_noise(h, n, bnorm, c, prm)
     cap = m + 10 * n
     iterations = 0
     best_d = bnorm
     while True:
         d = _distance_of(U, kk, n, b, act, c, ap)
         if not d < np.inf:  # NaN or inf from a breakdown: report the best finite state
-            return _OUTSIDE, best_d, iterations, kk, 0.0
+            return _OUTSIDE, best_d, iterations, kk, np.inf
         if d < best_d:
             best_d = d
         floor = _floor(kk, n, bnorm, c, prm)
@@ -392,8 +404,11 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             h, j = _support(U, nzi, mz, r, n)
             have_h = True
         eps = angle * rnorm + nz
-        if h <= eps or iterations >= cap:
-            return _OUTSIDE, best_d, iterations, kk, nz
+        if iterations >= cap and not h <= eps:
+            return _OUTSIDE, best_d, iterations, kk, np.inf
+        if h <= eps:
+            clean = h <= angle * rnorm + floor  # not only through the defect
+            return _OUTSIDE, best_d, iterations, kk, nz if clean else np.inf
         for i in range(kk):
             pool[i] = act[i]
             key[i] = i
@@ -401,7 +416,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         pool[kk] = j
         x[kk] = 0.0
         if not _add(U, j, kk, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
-            return _OUTSIDE, best_d, iterations, kk, nz  # stalled
+            return _OUTSIDE, best_d, iterations, kk, np.inf  # stalled
         npool = kk + 1
         kk += 1
         kk = _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm)
@@ -422,7 +437,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         h, j = _support(U, nzi, mz, r, n)
         dn = _distance_of(U, kk, n, b, act, c, ap)
         if dn >= d and not dn <= _floor(kk, n, bnorm, c, prm):
-            return _OUTSIDE, best_d, iterations, kk, nz  # stalled: the best state is reported
+            return _OUTSIDE, best_d, iterations, kk, np.inf  # stalled: the best state is reported
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -524,9 +539,11 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     when the largest squared residual is ≤ ``GRAM_PIVOT``, the reference's own test for "in the
     active span". The verdict is used only when the stop's tolerance at the scale of the query,
     ``τ|q| + noise``, is below ``σ/4``, half the decision margin; otherwise (−1) the caller runs
-    the simplex test itself. (The tolerance stop guarantees ``d_k − τ‖c*‖₁ ≤ d``,
-    :mod:`cablespan.tolerances`, so calling a closed system open needs ``‖c*‖₁ ≥ σ/(4τ)``, the
-    same kind of bound as the simplex test's ``ρ/(2τ)``.)
+    the simplex test itself. The noise is infinite, so the test hands over, when the query's
+    "outside" is no proof at this precision (:func:`_query`: a stall, the cap, a stop reached
+    only through the state's defect, a polar start within rounding). (A clean tolerance stop
+    guarantees ``d_k − τ‖c*‖₁ ≤ d``, :mod:`cablespan.tolerances`, so calling a closed system
+    open needs ``‖c*‖₁ ≥ σ/(4τ)``, the same kind of bound as the simplex test's ``ρ/(2τ)``.)
     """
     gram = prm[_P_GRAM]
     for jj in range(mz):
