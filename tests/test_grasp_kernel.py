@@ -37,6 +37,7 @@ from cablespan.grasp_kernel import (
     pack_contacts,
 )
 from lp_reference import lp_closed
+from test_grasp import polyhedral_generators
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 TAN30 = 1.0 / math.sqrt(3.0)
@@ -67,29 +68,13 @@ def random_grasp(rng):
 
 
 def inscribed_generators(contacts, k=32):
-    """Points of each U_i (a k-gon on the friction circle, SFCl spin vertices, an SFCe grid)
-    mapped by G_i: a polyhedral cone *inside* co W, so LP-closed ⇒ exactly closed."""
-    th = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
-    ring = np.column_stack([np.cos(th), np.sin(th)])
-    cols = []
-    for c in contacts:
-        G = c.grasp_matrix
-        if c.kind == "FPC":
-            cols.append(G[:, 0])
-            continue
-        if c.kind == "SFCe":
-            lat = np.linspace(-np.pi / 2, np.pi / 2, k // 2 + 1)
-            L, Mg = np.meshgrid(lat, th, indexing="ij")
-            cl, ml = np.cos(L).ravel(), Mg.ravel()
-            s = np.column_stack([cl * np.cos(ml), cl * np.sin(ml), np.sin(L).ravel()])
-            U = np.column_stack([np.ones(len(s)), c.mu * s[:, :2], c.mu_spin * s[:, 2]])
-        else:
-            U = np.column_stack([np.ones(k), c.mu * ring])
-            if c.kind == "SFCl":
-                U = np.column_stack([U, np.zeros(k)])
-                U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
-        cols.extend((G @ U.T).T)
-    return np.array(cols).T
+    """A polyhedral cone *inside* co W (tests/test_grasp.py), so LP-closed ⇒ exactly closed."""
+    return polyhedral_generators(contacts, k)
+
+
+def circumscribed_generators(contacts, k=64):
+    """A polyhedral cone *containing* co W (tests/test_grasp.py), so LP-open ⇒ exactly open."""
+    return polyhedral_generators(contacts, k, outer=True)
 
 
 def assert_same(ref, kern, stall=1e-4):
@@ -218,26 +203,6 @@ def test_early_exit_keeps_the_verdict():
         if quick.statuses[last] != "separated":  # else the target's distance is not needed
             assert quick.distances[last] >= half  # an upper bound, above the level
     assert "passed" in statuses and "separated" in statuses
-
-
-def circumscribed_generators(contacts, k=64):
-    """A polyhedral cone *containing* co W (FPC, PCwF and SFCl only): the friction circle's
-    circumscribed k-gon (vertices at radius μ / cos(π/k)) and the spin vertices. LP-open ⇒ open."""
-    th = np.linspace(0.0, 2 * np.pi, k, endpoint=False)
-    ring = np.column_stack([np.cos(th), np.sin(th)]) / np.cos(np.pi / k)
-    cols = []
-    for c in contacts:
-        G = c.grasp_matrix
-        if c.kind == "FPC":
-            cols.append(G[:, 0])
-            continue
-        assert c.kind in ("PCwF", "SFCl")
-        U = np.column_stack([np.ones(k), c.mu * ring])
-        if c.kind == "SFCl":
-            U = np.column_stack([U, np.zeros(k)])
-            U = np.vstack([U, [1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]])
-        cols.extend((G @ U.T).T)
-    return np.array(cols).T
 
 
 def test_one_query_verdicts_match_the_reference():

@@ -44,6 +44,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import tolerances as tol
+from .basis import pivoted_basis
 from .closure import regular_simplex, simplex_inradius
 
 __all__ = [
@@ -705,65 +706,16 @@ def _basis(kinds, GT, mus, mss, n, prm, E, Q, R, piv, qv):
             s = 0.0
             for d in range(n):
                 x = GT[i, 0, d] + GT[i, 1, d] * t2 + GT[i, 2, d] * t3 + GT[i, 3, d] * t4
-                E[m, d] = x
+                E[half + m, d] = x
                 s += x * x
             s = math.sqrt(s)
             if s > 0.0:
                 for d in range(n):
-                    E[m, d] /= s
-                    E[half + m, d] = E[m, d]  # the unit candidate, kept for R and q
+                    E[half + m, d] /= s  # the unit candidate
                 m += 1
-    for k in range(n):
-        best = -1.0
-        bj = -1
-        for j in range(m):
-            used = False
-            for i in range(k):
-                if piv[i] == j:
-                    used = True
-                    break
-            if used:
-                continue
-            s = 0.0
-            for d in range(n):
-                s += E[j, d] * E[j, d]
-            if s > best:
-                best = s
-                bj = j
-        if bj < 0 or not best > prm[2]:
-            return 0.0  # rank W < n
-        piv[k] = bj
-        nb = math.sqrt(best)
-        for d in range(n):
-            Q[k, d] = E[bj, d] / nb
-        for j in range(m):
-            s = 0.0
-            for d in range(n):
-                s += Q[k, d] * E[j, d]
-            for d in range(n):
-                E[j, d] -= s * Q[k, d]
-    # R (A = QR, upper triangular) and |R⁻¹|_F by back substitution, a column of R⁻¹ at a time
-    for k in range(n):
-        for i in range(n):
-            s = 0.0
-            if i <= k:
-                for d in range(n):
-                    s += Q[i, d] * E[half + piv[k], d]
-            R[i, k] = s
-    fro = 0.0
-    for col in range(n):
-        for i in range(n - 1, -1, -1):
-            s = 1.0 if i == col else 0.0
-            for ll in range(i + 1, n):
-                s -= R[i, ll] * qv[ll]
-            qv[i] = s / R[i, i]
-            fro += qv[i] * qv[i]
-    for d in range(n):
-        s = 0.0
-        for k in range(n):
-            s += E[half + piv[k], d]
-        qv[d] = -s
-    return 1.0 / math.sqrt(fro)
+    rows = np.arange(m)
+    # the unit candidates are rows half… of E; rows 0… hold the working copies
+    return pivoted_basis(E[half:], rows, m, n, prm[2], E[:half], Q, R, piv, qv)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")

@@ -64,6 +64,7 @@ import numpy as np
 from numba import njit, prange
 
 from . import tolerances as tol
+from .basis import pivoted_basis
 from .batch import BatchClosure
 from .closure import regular_simplex, simplex_inradius
 
@@ -545,66 +546,13 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     guarantees ``d_k − τ‖c*‖₁ ≤ d``, :mod:`cablespan.tolerances`, so calling a closed system
     open needs ``‖c*‖₁ ≥ σ/(4τ)``, the same kind of bound as the simplex test's ``ρ/(2τ)``.)
     """
-    gram = prm[_P_GRAM]
-    for jj in range(mz):
-        j = nzi[jj]
-        for d in range(n):
-            E[j, d] = U[j, d]
-    # Pivoted modified Gram–Schmidt; piv (in seed-like scratch ``qv`` index) kept in ``R``'s order.
     piv = st[1]  # reuse the key array as the pivot list (it is rewritten by the query below)
-    for k in range(n):
-        best = -1.0
-        bj = -1
-        for jj in range(mz):
-            j = nzi[jj]
-            used = False
-            for i in range(k):
-                if piv[i] == j:
-                    used = True
-                    break
-            if used:
-                continue
-            s = 0.0
-            for d in range(n):
-                s += E[j, d] * E[j, d]
-            if s > best:
-                best = s
-                bj = j
-        if bj < 0 or not best > gram:
-            return 0, 0, 0  # rank W < n: not closed
-        piv[k] = bj
-        nb = math.sqrt(best)
-        for d in range(n):
-            Q[k, d] = E[bj, d] / nb
-        for jj in range(mz):
-            j = nzi[jj]
-            s = 0.0
-            for d in range(n):
-                s += Q[k, d] * E[j, d]
-            for d in range(n):
-                E[j, d] -= s * Q[k, d]
-    # R (upper triangular, A = Q R) and |R⁻¹|_F by back substitution, one column of R⁻¹ at a time.
-    for k in range(n):
-        for i in range(n):
-            R[i, k] = 0.0
-        for i in range(k + 1):
-            R[i, k] = _dot(U, piv[k], Q[i], n)
-    fro = 0.0
-    for col in range(n):
-        for i in range(n - 1, -1, -1):
-            s = 1.0 if i == col else 0.0
-            for ll in range(i + 1, n):
-                s -= R[i, ll] * qv[ll]
-            qv[i] = s / R[i, i]
-            fro += qv[i] * qv[i]
-    sigma = 1.0 / math.sqrt(fro)
+    sigma = pivoted_basis(U, nzi, mz, n, prm[_P_GRAM], E, Q, R, piv, qv)
+    if sigma == 0.0:
+        return 0, 0, 0  # rank W < n: not closed
     qn = 0.0
     for d in range(n):
-        s = 0.0
-        for k in range(n):
-            s += U[piv[k], d]
-        qv[d] = -s
-        qn += s * s
+        qn += qv[d] * qv[d]
     qn = math.sqrt(qn)
     cut = 0.5 * sigma if use_cut else 0.0
     out, dist, it, kk, nz = _query(U, nzi, mz, m, n, qv, st, seed, nseed, cut, prm)
