@@ -15,7 +15,10 @@ labels agree:
   the reference's own decision threshold (:mod:`cablespan.closure`).
 
 The slow methods run on a subsample (every k-th pose); the ratios are per pose. Speed-ups are
-toggled one at a time (defaults, then each one off; warm_targets, off by default, on).
+toggled one at a time (defaults, then each one off; warm_targets, off by default, on). Also: the
+JIT compile time in fresh processes (empty cache, then warm), the cost per pose from 10^4 to 10^7
+poses, one thread against all, the peak memory, and the seed's grasp test (reference, compiled
+verdict, compiled distances, a batch of grasps; ``scripts/bench_grasp.py`` has more detail).
 Usage::
 
     .venv/bin/python scripts/bench.py            # full: up to 10^7 poses
