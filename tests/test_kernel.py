@@ -311,3 +311,35 @@ def test_fused_kernel_rank_deficient_layout():
     assert np.all(np.isfinite(got.distances))
     W = numpy_structure("spatial_rigid", A, B, P, np.broadcast_to(np.eye(3), (50, 3, 3)))
     assert not closure_batch_reference(W).closure.any()
+
+
+def flat_batches():
+    """Random W (n × (n + 3), unit columns) whose last wrench row is 1e-6…1e-2 of the others: a
+    nearly degenerate wrench direction (a platform tiny against its frame), with the history of
+    warm starts along the batch that a sweep has."""
+    rng = np.random.default_rng(5)
+    out = {}
+    for n in (3, 6):
+        for lo, hi in ((-3, -2), (-5, -3), (-6, -5)):
+            W = rng.normal(size=(500, n, n + 3))
+            W[:, -1, :] *= 10.0 ** rng.uniform(lo, hi, (500, 1))
+            out[(n, lo)] = W / np.linalg.norm(W, axis=1, keepdims=True)
+    return out
+
+
+@pytest.mark.parametrize(("n", "lo"), [(3, -3), (3, -5), (6, -3), (6, -5)])
+def test_nearly_flat_wrench_spaces_agree_with_lp(n, lo):
+    """Down to a flatness of 1e-5 the labels equal HiGHS's wherever the LP is unambiguous (tension
+    factor above 1e-6, or infeasible). A review found pose 85 of the (6, 1e-5) batch labelled open
+    (LP: closed, tension factor 2.5e-3): a warm-started target had ended "outside" at a stop that
+    is no proof; such a target is now recomputed cold, as the reference does it."""
+    W = flat_batches()[(n, lo)]
+    labels = closure_batch(W).closure
+    lp = np.array([lp_closed(w) for w in W])
+    tf = np.array([tension_factor(w) if c else 0.0 for w, c in zip(W, lp, strict=True)])
+    unambiguous = ~lp | (tf > 1e-6)
+    assert unambiguous.sum() >= 490
+    np.testing.assert_array_equal(labels[unambiguous], lp[unambiguous])
+    assert 0 < lp.sum() < len(lp)
+    if (n, lo) == (6, -5):
+        assert labels[85] and lp[85]

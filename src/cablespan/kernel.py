@@ -38,7 +38,10 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     neighbouring grid poses warm each other; the carried combination itself, or its re-projection,
     passes the target when its residual is below ρ/2), or from the previous target of the same
     pose (off by default: measured slower). A warm state that rounding has spoilt (a negative
-    coefficient, or a residual not orthogonal to the active set) is dropped for a cold start.
+    coefficient, or a residual not orthogonal to the active set) is dropped for a cold start, and
+    a warm-started target that ends "outside" at a stop that is no proof (a stall, the cap, a
+    tolerance stop reached only through the state's defect) is recomputed cold, the reference's
+    own path.
 
 **Tolerances** (all from :mod:`cablespan.tolerances`, passed to the compiled code as arguments so
 that they are not frozen into the on-disk cache; no new ones):
@@ -719,8 +722,13 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
             ns = prev_k
             for i in range(ns):
                 seed[i] = act[i]
-        out, dist, it, kk, _ = _query(U, nzi, mz, m, n, T[tv], st, seed, ns, cut, prm)
+        out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, ns, cut, prm)
         total += it
+        if ns > 0 and out == _OUTSIDE and not nz < np.inf and not dist < 0.5 * rho:
+            # a warm start ended "outside" without a proof (a stall, the cap, a stop through
+            # the defect): the reference's cold iteration decides instead
+            out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, 0, cut, prm)
+            total += it
         prev_k = kk
         for i in range(kk):
             warm[tv, i] = act[i]
