@@ -411,7 +411,7 @@ _VAR_ATTRS = {
     "valid": {"long_name": "pose valid (no zero-length cable)"},
     "iterations": {
         "long_name": "cone-distance outer iterations, summed over the targets computed "
-        "(0: decided by a certificate)"
+        "(0: decided without one: a certificate, rank W < n, a polar target, an invalid pose)"
     },
     "distance": {"long_name": "cone distance of each regular-simplex target (0 = inside)"},
 }

@@ -45,10 +45,11 @@ class WrenchClosure:
     valid : ndarray of bool, shape (N,)
         False where a cable has zero length (such poses are not closed).
     iterations : ndarray of int, shape (N,)
-        Outer iterations of the cone-distance algorithm, summed over the targets computed; 0
-        where the kernel decided the pose without one (a closure certificate: a strictly
-        positive null vector of W with a proven margin, which also makes every distance exactly
-        0; or, for labels only, a non-closure certificate).
+        Outer iterations of the cone-distance algorithm, summed over the targets computed. 0
+        where the pose was decided without one: a certificate (closure: a strictly positive null
+        vector of W with a proven margin, which also makes every distance exactly 0; or, for
+        labels only, non-closure), rank W < n, a target already on the polar side, or an
+        invalid pose.
     distances : ndarray, shape (N, n + 1), or None
         Cone distance of each regular-simplex target (0 = inside); only with ``distances=True``.
     """
