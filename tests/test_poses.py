@@ -127,3 +127,17 @@ def test_tilt_cone_within_cap_and_starts_at_nominal():
     assert tilts.max() == pytest.approx(20.0, abs=1e-9)
     assert np.all(tilts <= 20.0 + 1e-9)
     assert len(np.unique(np.round(o.matrices.reshape(40, -1), 9), axis=0)) == 40
+
+
+def test_csv_comments_and_line_numbers_are_physical(tmp_path):
+    """A comment is a physical line starting with # (quotes in it do not open a field); line
+    numbers in errors are the physical lines where the record starts."""
+    from cablespan.poses import read_csv_lines
+
+    path = tmp_path / "c.csv"
+    path.write_text('# a note, "unbalanced\nx,y\n\n0,"1\n"\n  # indented\n2,3\n')
+    assert read_csv_lines(path) == [(2, ["x", "y"]), (4, ["0", "1"]), (7, ["2", "3"])]
+    np.testing.assert_allclose(PositionList.load(path).positions, [[0, 1], [2, 3]])
+    path.write_text('x,y\n0,"a\nb"\n1,nan\n')
+    with pytest.raises(ConfigError, match=r"c.csv: line 2: expected numbers x, y\[, z\]"):
+        PositionList.load(path)  # the record "0,\"a\nb\"" starts on line 2, ends on line 3

@@ -245,32 +245,45 @@ class PositionList:
 
 
 def read_csv_lines(path: str | Path) -> list[tuple[int, list[str]]]:
-    """The non-blank lines of a CSV file that are not ``#`` comments, as ``(line number, cells)``
-    with the cells stripped. A UTF-8 byte-order mark (Excel) is dropped. The one CSV reader of
-    the package: trajectories (:meth:`PositionList.load`) and recorded poses
-    (:func:`cablespan.cli.record.read_poses`) both go through it and :func:`csv_numbers`.
+    """The non-blank records of a CSV file that are not ``#`` comments, as ``(line number, cells)``
+    with the cells stripped; the line number is the physical line where the record starts. A
+    comment is a physical line whose first non-blank character is ``#`` (removed before the CSV
+    parser sees it, so quotes in comments do not matter). A UTF-8 byte-order mark (Excel) is
+    dropped. The one CSV reader of the package: trajectories (:meth:`PositionList.load`) and
+    recorded poses (:func:`cablespan.cli.record.read_poses`) both go through it and
+    :func:`csv_numbers`.
 
     Raises
     ------
     ConfigError
-        Unreadable file (naming the OS error) or bytes that are not UTF-8.
+        Unreadable file (naming the OS error), bytes that are not UTF-8, or a malformed CSV
+        record (naming its line).
     """
     path = Path(path)
     try:
         with open(path, newline="", encoding="utf-8-sig") as f:
-            return [
-                (n, cells)
-                for n, row in enumerate(csv.reader(f), start=1)
-                if (cells := [c.strip() for c in row])
-                and any(cells)
-                and not cells[0].startswith("#")
-            ]
+            physical = list(f)
     except OSError as exc:
         raise ConfigError(path, None, f"cannot read: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
         raise ConfigError(path, None, "expected a UTF-8 text CSV, got undecodable bytes") from None
-    except csv.Error as exc:
-        raise ConfigError(path, None, f"expected a CSV file: {exc}") from None
+    kept = [
+        (n, line) for n, line in enumerate(physical, start=1) if not line.lstrip().startswith("#")
+    ]
+    reader = csv.reader(line for _, line in kept)
+    records = []
+    while True:
+        start = kept[reader.line_num][0] if reader.line_num < len(kept) else len(physical)
+        try:
+            row = next(reader)
+        except StopIteration:
+            break
+        except csv.Error as exc:
+            raise ConfigError(path, f"line {start}", f"expected a CSV record: {exc}") from None
+        cells = [c.strip() for c in row]
+        if any(cells):
+            records.append((start, cells))
+    return records
 
 
 def csv_numbers(
