@@ -37,6 +37,11 @@ A trajectory recording (:func:`write_trajectory_recording`, ``cablespan record``
 ``world/...`` entities on the ``step`` sequence timeline (and a ``time`` duration timeline when the
 poses give one), plus ``trajectory/path`` (static), ``trajectory/closure`` (0/1 scalar),
 ``trajectory/distance`` and ``trajectory/verdict`` (a text log).
+
+Planar recordings also carry a static ``Transform3D(scale=[1, −1, 1])`` on ``world``,
+``workspace`` and ``trajectory/path`` (:data:`Y_UP_2D`): rerun's 2-D views draw +y downward, and
+the flip shows the y-up data as the matplotlib figures do. Spatial recordings log
+``ViewCoordinates.RIGHT_HAND_Z_UP`` on ``/`` instead.
 """
 
 from __future__ import annotations

@@ -611,6 +611,12 @@ class CableRobot:
         name : str, optional
         cable_names : sequence of str, optional (default ``c1 … cm``)
         tension_limits : array_like, shape (m, 2), optional
+
+        Raises
+        ------
+        ValueError
+            Bad shapes or values, or a cable given twice (the same anchor and attachment as an
+            earlier row), which the TOML loader refuses too.
         """
         if motion not in MOTIONS:
             raise ValueError(f"motion: expected one of {', '.join(MOTIONS)}, got {motion!r}")
