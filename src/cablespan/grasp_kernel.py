@@ -21,8 +21,10 @@ on the support-mapping set :func:`cablespan.grasp.wrench_set`, compiled with num
 * the verdict is Proposition 2 with the decision at half the simplex inradius ρ, as in
   :func:`cablespan.closure.closure_test`.
 
-For the verdict alone (``distances=False``) three shortcuts, each a proof that leaves the verdict
-unchanged: the **one-query test** (:func:`_one_query`: one cone distance, to ``−Σ â_i`` for a
+For the verdict alone (``distances=False``) three shortcuts, each a proof (the verdict is the
+reference's except within about 1e-6 of a friction threshold, where the reference can stall above
+ρ/2 on a closed grasp while the one-query test proves closure; see :func:`_one_query`): the
+**one-query test** (:func:`_one_query`: one cone distance, to ``−Σ â_i`` for a
 basis of points of W, decided at half its proven margin σ; the targets run only when it cannot
 decide), the **margin cut** (a target's iteration stops once its distance bound is below ρ/2) and
 the **separation probe** (:func:`_separation`: a direction with all of W strictly on its negative
@@ -1020,8 +1022,8 @@ _ITERATION_CAP = tol.ITERATION_CAP_PER_DIM * 6 + tol.ITERATION_CAP_BASE
 def force_closure_compiled(
     contacts: Any, targets: Any = None, distances: bool = True, one_query: bool = True
 ) -> CompiledClosure:
-    """Seed Proposition 2 for a grasp, compiled: same algorithm and verdicts as
-    :func:`cablespan.grasp.force_closure` (``method="reference"``).
+    """Seed Proposition 2 for a grasp, compiled: the algorithm, tolerances and (with
+    ``distances=True``) verdicts of :func:`cablespan.grasp.force_closure` (``method="reference"``).
 
     Parameters
     ----------
@@ -1034,8 +1036,9 @@ def force_closure_compiled(
         outside the cone (later distances are NaN).
     one_query : bool
         With ``distances=False``: try the one-query test first (:func:`_one_query`: one cone
-        distance instead of k, same verdict; it hands over to the targets when its margin is
-        smaller than ρ or it cannot decide). Ignored when ``distances=True``.
+        distance instead of k; it hands over to the targets when its margin is below ρ/4 or it
+        cannot decide; its closed verdict is a proof, also near a friction threshold where the
+        targets may stall). Ignored when ``distances=True``.
 
     Returns
     -------
