@@ -789,27 +789,6 @@ def _invalid(T, want_dist, drow):
             drow[tv] = _norm(T[tv], T.shape[1])
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
-def _label(
-    p, ok, U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist,
-    closure, iters, dist,
-):  # fmt: skip
-    """Label pose ``p`` from its unit generators ``U[nzi[:mz]]`` (``ok`` False: an invalid pose,
-    not closed, no iterations); returns whether the next pose may warm-start from this one."""
-    drow = dist[p]
-    if not ok:
-        closure[p] = False
-        iters[p] = 0
-        _invalid(T, want_dist, drow)
-        return False
-    c, it = _pose(
-        U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
-    )
-    closure[p] = c
-    iters[p] = it
-    return True
-
-
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
     n = W.shape[1]
@@ -819,6 +798,7 @@ def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, 
     nzi = np.zeros(m, dtype=np.int64)
     have_prev = False
     for p in range(lo, hi):
+        drow = dist[p]
         ok = valid[p]
         mz = 0
         if ok:
@@ -835,10 +815,18 @@ def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, 
                         U[j, d] = W[p, d, j] / nj
                     nzi[mz] = j
                     mz += 1
-        have_prev = _label(
-            p, ok, U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm,
-            want_dist, closure, iters, dist,
-        )  # fmt: skip
+        if not ok:
+            closure[p] = False
+            iters[p] = 0
+            _invalid(T, want_dist, drow)
+            have_prev = False
+            continue
+        c, it = _pose(
+            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+        )
+        closure[p] = c
+        iters[p] = it
+        have_prev = True
 
 
 @njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
@@ -942,10 +930,19 @@ def _chunk_poses(
             Rm[1, 1] = ct
         ok, mz = _wrenches(code, A, B, P[p], Rm, U, nzi, n, prm)
         valid[p] = ok
-        have_prev = _label(
-            p, ok, U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm,
-            want_dist, closure, iters, dist,
-        )  # fmt: skip
+        drow = dist[p]
+        if not ok:
+            closure[p] = False
+            iters[p] = 0
+            _invalid(T, want_dist, drow)
+            have_prev = False
+            continue
+        c, it = _pose(
+            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+        )
+        closure[p] = c
+        iters[p] = it
+        have_prev = True
 
 
 @njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
