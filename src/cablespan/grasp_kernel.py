@@ -721,7 +721,7 @@ def _basis(kinds, GT, mus, mss, n, prm, E, Q, R, piv, qv):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
+def _one_query(kinds, GT, mus, mss, n, prm, cap, probe, C, M, P, QA, ws, keys, info):
     """The one-query force-closure test. Returns 1 closed, 0 open, −1 unsure.
 
     **Claim.** Let ``â_1 … â_n`` be linearly independent points of the closed convex cone
@@ -747,7 +747,8 @@ def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
     ill-conditioned would make the query's margin much smaller than the simplex test's, and its
     open verdict the more delicate of the two; the factor is a choice, which the seed's grasps
     clear with σ/ρ = 0.71 and 0.57), an unproven stop (above), a stall above ``σ/2``, or the
-    iteration cap. ``info`` receives ``(d_query, σ, iterations, status)``.
+    iteration cap. ``probe`` is the grasp's :func:`_grasp_scale` (computed once by the caller);
+    ``info`` receives ``(d_query, σ, iterations, status)``.
 
     **Against the reference.** Where the reference's verdict is a proof the two agree. Within
     about 1e-7 (relative) of a friction threshold the reference may stall above ρ/2 on a grasp
@@ -772,7 +773,6 @@ def _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info):
         return -1
     half = 0.5 * sigma
     level = half * (1.0 + 1e-9) + 1e-12
-    probe = _grasp_scale(kinds, GT, mus, mss)
     d, it, st = _cone_distance(
         kinds, GT, mus, mss, qv, prm, cap, True, level, half, probe, C, M, P, QA, ws, keys
     )
@@ -814,7 +814,7 @@ def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, use_query, dist, iter
     level = half * (1.0 + 1e-9) + 1e-12
     cut = early_exit and half > 0.0
     below = half if cut else 0.0
-    probe = _grasp_scale(kinds, GT, mus, mss) if cut else 0.0
+    probe = _grasp_scale(kinds, GT, mus, mss) if early_exit else 0.0
     for v in range(T.shape[0]):
         dist[v] = np.nan
         iters[v] = 0
@@ -823,7 +823,7 @@ def _closure(kinds, GT, mus, mss, T, prm, cap, early_exit, use_query, dist, iter
         info[j] = np.nan
     info[3] = -1.0
     if early_exit and use_query:
-        verdict = _one_query(kinds, GT, mus, mss, n, prm, cap, C, M, P, QA, ws, keys, info)
+        verdict = _one_query(kinds, GT, mus, mss, n, prm, cap, probe, C, M, P, QA, ws, keys, info)
         if verdict >= 0:
             return verdict == 1, True
     closed = True
