@@ -1,35 +1,33 @@
 """Largest disagreement of :func:`cablespan.cone_distance` with scipy's NNLS on random cones.
 
-The cases mirror the property tests (n = 1…8, m ≤ 60, generators scaled by 1e-4 and 1e4,
-duplicated and parallel generators, rank-deficient sets, |b| from 1e-4 to 1e4). The NNLS residual
-is recomputed as |A x − b|. Usage: ``python scripts/cone_accuracy.py [--cases N] [--seed S]``.
+The cases come from the property tests' own generator (tests/cone_cases.py: n = 1…8, m ≤ 60,
+generators scaled by 1e-4 and 1e4, duplicated and parallel generators, rank-deficient sets, |b|
+from 1e-4 to 1e4). The NNLS residual is recomputed as |A x − b|.
+Usage: ``python scripts/cone_accuracy.py [--cases N] [--seed S]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import nnls
 
 from cablespan import cone_distance
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from cone_cases import KINDS, make_cone  # the tests' generator
+
 
 def random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, str]:
+    """A case of the property tests' generator (tests/cone_cases.py), drawn from ``rng``."""
     n = int(rng.integers(1, 9))
     m = int(rng.integers(1, 61))
-    A = rng.normal(size=(m, n))
-    kind = str(rng.choice(["plain", "scaled", "duplicated", "parallel", "lowrank"]))
-    if kind == "scaled":
-        A *= 10.0 ** rng.choice([-4.0, 0.0, 4.0], size=(m, 1))
-    elif kind == "duplicated":
-        A = np.vstack([A, A[rng.integers(0, m, size=min(m, 5))]])
-    elif kind == "parallel":
-        A = np.vstack([A, A[: min(m, 5)] * rng.uniform(0.01, 100.0, size=(min(m, 5), 1))])
-    elif kind == "lowrank" and n > 1:
-        A = A @ rng.normal(size=(n, n - 1)) @ rng.normal(size=(n - 1, n))
-    b = rng.normal(size=n) * 10.0 ** rng.choice([-4.0, 0.0, 4.0])
+    kind = str(rng.choice(KINDS))
+    A, b = make_cone(rng, n, m, kind, float(rng.choice([-4.0, 0.0, 4.0])))
     return A, b, kind
 
 

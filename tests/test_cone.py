@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog, nnls
 
 from cablespan import FiniteSet, LinearImage, SupportSet, Union, cone_distance
+from cone_cases import KINDS, make_cone
 
 REL = 1e-9  # agreement with the reference, relative to |b|
 
@@ -33,19 +34,10 @@ def cones(draw):
     n = draw(st.integers(1, 8))
     m = draw(st.integers(1, 60))
     seed = draw(st.integers(0, 2**32 - 1))
-    rng = np.random.default_rng(seed)
-    A = rng.normal(size=(m, n))
-    kind = draw(st.sampled_from(["plain", "scaled", "duplicated", "parallel", "lowrank"]))
-    if kind == "scaled":
-        A *= 10.0 ** rng.choice([-4.0, 0.0, 4.0], size=(m, 1))
-    elif kind == "duplicated":
-        A = np.vstack([A, A[rng.integers(0, m, size=min(m, 5))]])
-    elif kind == "parallel":
-        A = np.vstack([A, A[: min(m, 5)] * rng.uniform(0.01, 100.0, size=(min(m, 5), 1))])
-    elif kind == "lowrank" and n > 1:
-        A = A @ rng.normal(size=(n, n - 1)) @ rng.normal(size=(n - 1, n))
-    b = rng.normal(size=n) * 10.0 ** draw(st.sampled_from([-4.0, 0.0, 4.0]))
-    return A, b
+    kind = draw(st.sampled_from(KINDS))
+    return make_cone(
+        np.random.default_rng(seed), n, m, kind, draw(st.sampled_from([-4.0, 0.0, 4.0]))
+    )
 
 
 @settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
