@@ -1,0 +1,9 @@
+"""Generators of random test problems, shared by the test suite and the scripts under ``scripts/``.
+
+Like :mod:`numpy.testing`, this is importable by anyone (``from cablespan.testing import cones``),
+so that a benchmark or an accuracy script measures exactly the cases the tests check, without
+putting ``tests/`` on ``sys.path``. Modules:
+
+* :mod:`cablespan.testing.cones` — random cones (generators and a query point) of several kinds;
+* :mod:`cablespan.testing.robots` — random cable robots of every motion kind, at any scale.
+"""
