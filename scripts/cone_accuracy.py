@@ -1,29 +1,25 @@
 """Largest disagreement of :func:`cablespan.cone_distance` with scipy's NNLS on random cones.
 
-The cases come from the property tests' own generator (tests/cone_cases.py: n = 1…8, m ≤ 60,
-generators scaled by 1e-4 and 1e4, duplicated and parallel generators, rank-deficient sets, |b|
-from 1e-4 to 1e4). The NNLS residual is recomputed as |A x − b|.
+The cases come from the property tests' own generator (:mod:`cablespan.testing.cones`:
+n = 1…8, m ≤ 60, generators scaled by 1e-4 and 1e4, duplicated and parallel generators,
+rank-deficient sets, |b| from 1e-4 to 1e4). The NNLS residual is recomputed as |A x − b|.
 Usage: ``python scripts/cone_accuracy.py [--cases N] [--seed S]``.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 from scipy.optimize import nnls
 
 from cablespan import cone_distance
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from cone_cases import KINDS, make_cone  # the tests' generator
+from cablespan.testing.cones import KINDS, make_cone  # the tests' generator
 
 
 def random_case(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, str]:
-    """A case of the property tests' generator (tests/cone_cases.py), drawn from ``rng``."""
+    """A case of the property tests' generator (cablespan.testing.cones), drawn from ``rng``."""
     n = int(rng.integers(1, 9))
     m = int(rng.integers(1, 61))
     kind = str(rng.choice(KINDS))

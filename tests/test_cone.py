@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog, nnls
 
 from cablespan import FiniteSet, LinearImage, SupportSet, Union, cone_distance
-from cone_cases import KINDS, make_cone
+from cablespan.testing.cones import KINDS, make_cone
 
 REL = 1e-9  # agreement with the reference, relative to |b|
 

@@ -13,7 +13,7 @@ from cablespan.closure import regular_simplex
 from cablespan.kernel import closure_batch, closure_poses
 from lp_reference import lp_closed, tension_factor
 
-ROBOTS_JSON = Path("/work/shared/reference/robots.json")
+ROBOTS_JSON = Path(__file__).parent / "data" / "caspr_robots.json"  # CASPR geometries
 
 #: Every speed-up off, each one alone, all on: the labels must not move.
 ALL_OFF = dict(
@@ -239,7 +239,6 @@ def _random_rotations(rng, N, max_angle):
     return np.eye(3) + s * K + (1 - c) * K @ K
 
 
-@pytest.mark.skipif(not ROBOTS_JSON.exists(), reason="robots.json not available")
 @pytest.mark.parametrize(
     "motion, name",
     [

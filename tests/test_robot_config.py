@@ -15,6 +15,8 @@ from cablespan.errors import ConfigError
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 SHIPPED = sorted(p for p in ROBOTS.glob("*.toml") if not p.name.startswith("gold_ingot"))
+#: CASPR's published geometries of the robots compared below (see tests/data/README.md).
+CASPR_ROBOTS = Path(__file__).parent / "data" / "caspr_robots.json"
 
 SPATIAL = """
 name = "t"
@@ -85,7 +87,7 @@ def test_shipped_robot_loads(path):
 def test_shipped_ipanema_1_geometry_matches_caspr():
     import json
 
-    ref = json.loads((Path("/work/shared/reference/robots.json")).read_text())
+    ref = json.loads(CASPR_ROBOTS.read_text())
     cables = ref["IPAnema_1"]["cable_sets"]["original"]
     robot = cablespan.load_robot(ROBOTS / "ipanema_1.toml")
     np.testing.assert_array_equal(robot.anchors, [c["base_a"] for c in cables])
@@ -98,7 +100,7 @@ def test_shipped_ipanema_1_geometry_matches_caspr():
 def test_point_xz_maps_x_z_to_x_y():
     import json
 
-    ref = json.loads((Path("/work/shared/reference/robots.json")).read_text())
+    ref = json.loads(CASPR_ROBOTS.read_text())
     cables = ref["Example_point_XZ"]["cable_sets"]["3_cables"]
     robot = cablespan.load_robot(ROBOTS / "point_xz_3cables.toml")
     np.testing.assert_array_equal(
