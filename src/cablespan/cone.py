@@ -377,19 +377,33 @@ class _ActiveCone:
         cplus = np.maximum(self.c, 0.0)
         return float(np.linalg.norm(self.b - self.cols @ cplus)), cplus
 
-    def refresh(self) -> None:
+    def refresh(self) -> bool:
         """Rebuild ``M`` and ``c`` from a QR factorisation of the active columns.
 
         A safeguard, not the normal path: it runs only when the recursive state has lost the
         orthogonality that (5)–(7) imply (``defect() > τ|r| + floor``), which happens when the
         active generators are nearly dependent (support points crowding on a curved set). With
         ``A_k = QR``: ``c = R⁻¹Qᵀb`` (backward stable) and ``M = R⁻¹R⁻ᵀ``.
+
+        Returns False, changing nothing, when the active columns are not linearly independent at
+        working precision (more than n of them, or a diagonal entry of R at rounding level):
+        rounding has then let a dependent generator in, no factorisation can repair the state,
+        and the caller stops with the best state so far (``"stalled"``, an upper bound).
         """
+        n, k = self.cols.shape
+        if k == 0:
+            return True
+        if k > n:
+            return False
         Q, R = np.linalg.qr(self.cols)
-        Rinv = np.linalg.solve(R, np.eye(R.shape[0]))
+        diag = np.abs(np.diag(R))
+        if not np.all(np.isfinite(R)) or diag.min() <= tol.rounding_floor(n, diag.max()):
+            return False
+        Rinv = np.linalg.solve(R, np.eye(k))
         self.M = Rinv @ Rinv.T
         self.c = Rinv @ (Q.T @ self.b)
         self.r = self.b - self.cols @ self.c
+        return True
 
     def solve_subproblem(self, pool: list[tuple], x: np.ndarray) -> None:
         """Make ``r`` the residual of ``p(b, co A_{k+1})`` after a generator was just added.
@@ -595,7 +609,8 @@ def cone_distance(
         cone.solve_subproblem(pool, x)
         cone.refine()
         if cone.defect() > tol.ANGLE * float(np.linalg.norm(cone.r)) + cone.floor():
-            cone.refresh()
+            if not cone.refresh():
+                return result(best, "stalled", iterations, h)
             if np.any(cone.c < 0.0):
                 cone.solve_subproblem(pool, np.maximum(cone.c, 0.0))
         iterations += 1
