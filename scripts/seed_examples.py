@@ -20,8 +20,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from cablespan.closure import seed_simplex
-from cablespan.grasp import force_closure, load_grasp
+from cablespan.closure import closure_test, seed_simplex
+from cablespan.grasp import force_closure, load_grasp, wrench_set
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 CASES = (
@@ -45,7 +45,11 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for label, filename, model in CASES:
         grasp = load_grasp(ROBOTS / filename, soft_finger_model=model)
-        result = force_closure(grasp, targets)
+        # The paper's distances are in its physical units: the un-normalised wrench set gives them
+        # (force_closure measures them with the moment rows divided by the grasp's moment length,
+        # see cablespan.grasp; the verdict is the same).
+        result = closure_test(wrench_set(grasp.contacts), targets)
+        assert result.closed == force_closure(grasp, targets).closed
         times = []
         for _ in range(args.repeat):
             t0 = time.perf_counter()

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.closure import closure_test, regular_simplex, seed_simplex
 from cablespan.grasp import (
     Contact,
     PointContactWithFriction,
@@ -169,8 +169,11 @@ def test_fpc_wrench_set_is_one_point():
 # --------------------------------------------------------------------------------------------------
 # Independent truth: polyhedral inner / outer approximations and HiGHS
 # --------------------------------------------------------------------------------------------------
-def polyhedral_generators(contacts, k=64, outer=False):
+def polyhedral_generators(contacts, k=64, outer=False, normalized=True):
     """Columns generating a polyhedral cone inside (``outer=False``) or containing each F_i.
+
+    ``normalized``: moment rows divided by the largest ``|q_i|``, the wrench space in which
+    :func:`force_closure` measures distances (closure itself is the same either way).
 
     Inner: points of U_i (a k-gon on the friction circle; for SFCl also the two spin vertices; for
     SFCe a latitude–longitude grid on the ellipsoid). Outer: the same points pushed out so that the
@@ -199,7 +202,10 @@ def polyhedral_generators(contacts, k=64, outer=False):
                 [np.ones(len(s)), c.mu * s[:, 0], c.mu * s[:, 1], c.mu_spin * s[:, 2]]
             )
         cols.extend((G @ U.T).T)
-    return np.array(cols).T
+    W = np.array(cols).T
+    if normalized:
+        W[3:] /= max(float(np.linalg.norm(c.position)) for c in contacts)
+    return W
 
 
 def with_mu(contacts, mu):
@@ -239,6 +245,19 @@ def test_grasp_a_distances_bracket_nnls(grasp_a):
     for v, w in enumerate(T):
         d_in, d_out = nnls(inner, w)[1], nnls(outer, w)[1]
         assert d_out - 1e-9 <= res.distances[v] <= d_in + 3e-3
+
+
+def test_grasp_a_physical_distances_bracket_nnls(grasp_a):
+    """The seed's own numbers (Fig. 2(a)) are distances in physical units: the un-normalised
+    wrench set gives them, bracketed by NNLS on the physical polyhedral cones."""
+    T = seed_simplex()
+    res = closure_test(wrench_set(grasp_a.contacts), T)
+    inner = polyhedral_generators(grasp_a.contacts, k=1024, normalized=False)
+    outer = polyhedral_generators(grasp_a.contacts, k=1024, outer=True, normalized=False)
+    for v, w in enumerate(T):
+        d_in, d_out = nnls(inner, w)[1], nnls(outer, w)[1]
+        assert d_out - 1e-9 <= res.distances[v] <= d_in + 3e-3
+    assert res.distances[0] == pytest.approx(0.56884, abs=1e-5)
 
 
 def test_grasp_a_distances_are_accurate(grasp_a):
@@ -374,6 +393,39 @@ def test_just_below_threshold_is_open(grasp_a):
 
 
 def test_raw_closure_test_just_below_threshold_is_open(grasp_a):
-    from cablespan.closure import closure_test
-
     assert not closure_test(wrench_set(with_mu(grasp_a.contacts, 0.577))).closed
+
+
+@pytest.mark.parametrize("s", [1e-6, 1e-4, 1e-3, 1.0, 1e3])
+def test_grasp_verdict_and_distances_do_not_depend_on_the_unit(grasp_a, grasp_b, s):
+    """An object 1 mm across gets the verdict of the same grasp at 1 m (moment rows normalised):
+    scale every length (contact points and spin coefficients), here also just around grasp (a)'s
+    friction threshold 1/√3, where rounding would show first."""
+
+    def scaled(contacts):
+        return [
+            Contact(
+                c.kind,
+                np.asarray(c.position) * s,
+                c.normal,
+                mu=c.mu,
+                mu_spin=None if c.mu_spin is None else c.mu_spin * s,
+            )
+            for c in contacts
+        ]
+
+    rng = np.random.default_rng(11)
+    near = [with_mu(grasp_a.contacts, TAN30 + d) for d in (-1e-5, 1e-5)]
+    cases = [grasp_a.contacts, grasp_b.contacts, *near, *(random_grasp(rng) for _ in range(6))]
+    for contacts in cases:
+        one = force_closure(contacts)
+        other = force_closure(scaled(contacts))
+        assert other.closed == one.closed
+        # independent, one-sided: closed ⇒ the outer cones close; open ⇒ the inner ones don't
+        outer = polyhedral_generators(contacts, 256, outer=one.closed)
+        assert lp_closed(outer) == one.closed
+        if not any(contacts is c for c in near):
+            # curved cones converge only in the limit (Theorem 3), and near a threshold a stalled
+            # distance is an upper bound only: compare distances away from the thresholds
+            np.testing.assert_allclose(other.distances, one.distances, rtol=0, atol=1e-6)
+        assert force_closure(scaled(contacts), method="kernel").closed == one.closed

@@ -361,8 +361,10 @@ def test_packed_grasp_matrices_are_the_contacts():
     contacts = [c for _ in range(20) for c in random_grasp(rng)]
     contacts += [Contact("PCwF", [1, 2, 3], axis, mu=0.3) for axis in np.eye(3)]  # frame ties
     _, GT, _, _ = pack_contacts(contacts)
+    L = max(np.linalg.norm(c.position) for c in contacts)  # moment rows are divided by it
     for i, c in enumerate(contacts):
         G = c.grasp_matrix
+        G[3:] /= L
         assert np.allclose(GT[i, : G.shape[1]], G.T, rtol=0, atol=1e-15)
         assert not GT[i, G.shape[1] :].any()
 

@@ -270,6 +270,9 @@ def test_fused_kernel_matches_structure_matrices(motion, name):
         R = np.broadcast_to(np.eye(3), (N, 3, 3))
         kw = {}
     W = numpy_structure(motion, A, B, P, R)
+    if motion.endswith("rigid"):
+        # the kernel's default: moment rows divided by the largest attachment radius
+        W[:, 2 if motion == "planar_rigid" else 3 :, :] /= np.linalg.norm(B, axis=1).max()
     ref = closure_batch_reference(W, distances=True)
     assert 0 < ref.closure.sum() < N
     for cfg in CONFIGS:
@@ -278,6 +281,11 @@ def test_fused_kernel_matches_structure_matrices(motion, name):
         np.testing.assert_array_equal(got.closure, ref.closure, err_msg=str(cfg))
     got = closure_poses(motion, A, B, P, **kw, distances=True)
     np.testing.assert_allclose(got.distances, ref.distances, rtol=0, atol=1e-9)
+    # an explicit moment length of 1 m is the physical structure matrix
+    raw = closure_batch_reference(numpy_structure(motion, A, B, P, R), distances=True)
+    got = closure_poses(motion, A, B, P, **kw, distances=True, moment_length=1.0)
+    np.testing.assert_array_equal(got.closure, ref.closure)
+    np.testing.assert_allclose(got.distances, raw.distances, rtol=0, atol=1e-9)
 
 
 def test_fused_kernel_zero_length_cable_is_invalid():

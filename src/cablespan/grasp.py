@@ -24,6 +24,16 @@ i.e. iff all seven cone distances vanish (Proposition 2). The support function o
 from Theorem 1: (30) for the union, (31)–(32) for the linear images, and (33)–(36) for the primitive
 sets, implemented exactly below (the friction cones are never linearised).
 
+**Units.** The test runs on ``D W`` with ``D = diag(I₃, I₃/L)``: the moment rows divided by the
+grasp's moment length L (:func:`moment_length`, the largest ``|q_i|``). D is an invertible linear
+map of R^6, so ``co(D W) = D co(W)`` is R^6 iff ``co W`` is (the verdict does not change), and by
+Theorem 1(b) ``h_{DW}(r) = h_W(Dᵀ r)`` keeps the support mappings exact. Scaling every length of a
+grasp by s > 0 (the points ``q_i`` and the spin coefficients μ_s, which are lengths) multiplies
+the moments and L by s alike, so ``D W`` is unchanged: an object 1 mm across gets the verdict
+and the distances of the same grasp at 1 m, and the moment rows never make the cone flat
+(:mod:`cablespan.structure` gives the same argument for cable robots). Distances are measured in
+this normalised wrench space.
+
 Grasps are also read from TOML files (:func:`load_grasp`); see ``robots/gold_ingot_a.toml`` for the
 format.
 """
@@ -54,6 +64,7 @@ __all__ = [
     "force_closure",
     "grasp_matrix",
     "load_grasp",
+    "moment_length",
     "parse_grasp",
     "wrench_set",
 ]
@@ -274,7 +285,14 @@ class Contact:
 
         Support by Theorem 1(b), (31)–(32): ``h_{W_i}(r) = h_{U_i}(G_iᵀ r)``.
         """
+        return self.scaled_wrench_set(1.0)
+
+    def scaled_wrench_set(self, moment_length: float) -> SupportSet:
+        """``D W_i``, the moment rows of ``G_i`` divided by ``moment_length`` (see the module's
+        *Units*); ``moment_length = 1`` gives :attr:`wrench_set`."""
         G = self.grasp_matrix
+        if moment_length != 1.0:
+            G[3:] /= moment_length
         if self.kind == "FPC":
             return FiniteSet(G.T)
         return LinearImage(G, self.primitive_set)
@@ -321,14 +339,38 @@ def grasp_matrix(kind: str, position: Any, frame: Any) -> np.ndarray:
     return G
 
 
-def wrench_set(contacts: Iterable[Contact]) -> SupportSet:
+def moment_length(positions: Any, mu_spins: Any = ()) -> float:
+    """The grasp's moment length L (m): the largest ``|q_i|``; the largest spin coefficient if
+    every contact is at the origin; 1 if there is neither.
+
+    Parameters
+    ----------
+    positions : array_like, shape (m, 3)
+        The contact points ``q_i`` (object frame).
+    mu_spins : array_like, shape (m,), optional
+        The spin coefficients (0 or absent for contacts without one).
+    """
+    q = np.asarray(positions, dtype=float).reshape(-1, 3)
+    radius = float(np.sqrt(np.max(np.einsum("ij,ij->i", q, q)))) if q.size else 0.0
+    if not radius > 0.0:
+        spins = np.asarray(mu_spins, dtype=float)
+        radius = float(spins.max()) if spins.size else 0.0
+    return radius if np.isfinite(radius) and radius > 0.0 else 1.0
+
+
+def wrench_set(contacts: Iterable[Contact], *, normalized: bool = False) -> SupportSet:
     """``W = ∪ W_i`` (29): the primitive wrench set of a grasp; support by Theorem 1(a), (30).
 
     Labels reported by the cone distance are ``(contact index, label in W_i)``; the inner label is
-    the primitive contact force (a tuple) for PCwF/SFC and ``0`` for an FPC.
+    the primitive contact force (a tuple) for PCwF/SFC and ``0`` for an FPC. With
+    ``normalized=True``, ``D W``: the moment rows divided by :func:`moment_length` (the set the
+    closure test uses; see the module's *Units*).
     """
     contacts = _contact_list(contacts)
-    return Union(*[c.wrench_set for c in contacts])
+    L = 1.0
+    if normalized:
+        L = moment_length([c.position for c in contacts], [c.mu_spin or 0.0 for c in contacts])
+    return Union(*[c.scaled_wrench_set(L) for c in contacts])
 
 
 def force_closure(
@@ -352,8 +394,9 @@ def force_closure(
     Returns
     -------
     ClosureResult
-        ``closed`` (all distances zero), ``distances`` ``d(w_v, co W)`` per target, ``iterations``
-        per target, ``converged`` and the per-target ``details``.
+        ``closed`` (all distances zero), ``distances`` ``d(w_v, co D W)`` per target (in the
+        normalised wrench space of the module's *Units*), ``iterations`` per target,
+        ``converged`` and the per-target ``details``.
 
     Notes
     -----
@@ -370,7 +413,7 @@ def force_closure(
         raise ValueError(f"method: expected 'reference' or 'kernel', got {method!r}")
     if isinstance(contacts, Grasp):
         contacts = contacts.contacts
-    return closure_test(wrench_set(contacts), targets)
+    return closure_test(wrench_set(contacts, normalized=True), targets)
 
 
 def _contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:

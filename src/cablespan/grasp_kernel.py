@@ -920,8 +920,9 @@ class CompiledClosure:
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _grasp_matrices(kinds, Q, N, GT):
-    """``GT[i] = G_iᵀ`` (padded to 4×6) from the contact points ``Q`` and unit normals ``N``.
+def _grasp_matrices(kinds, Q, N, GT, il):
+    """``GT[i] = (D G_i)ᵀ`` (padded to 4×6) from the contact points ``Q`` and unit normals ``N``,
+    ``D = diag(I, I·il)`` (``il = 1/L``, L the moment length of :mod:`cablespan.grasp`'s *Units*).
 
     The contact frame is :attr:`cablespan.grasp.Contact.frame`'s: ``o = n × e / |n × e|`` for the
     world axis ``e`` least aligned with ``n`` (the first on ties), ``t = n × o``; the rows of
@@ -956,13 +957,13 @@ def _grasp_matrices(kinds, Q, N, GT):
             GT[i, row, 0] = f0
             GT[i, row, 1] = f1
             GT[i, row, 2] = f2
-            GT[i, row, 3] = q1 * f2 - q2 * f1
-            GT[i, row, 4] = q2 * f0 - q0 * f2
-            GT[i, row, 5] = q0 * f1 - q1 * f0
+            GT[i, row, 3] = (q1 * f2 - q2 * f1) * il
+            GT[i, row, 4] = (q2 * f0 - q0 * f2) * il
+            GT[i, row, 5] = (q0 * f1 - q1 * f0) * il
         if kinds[i] >= 2:
-            GT[i, 3, 3] = n0
-            GT[i, 3, 4] = n1
-            GT[i, 3, 5] = n2
+            GT[i, 3, 3] = n0 * il
+            GT[i, 3, 4] = n1 * il
+            GT[i, 3, 5] = n2 * il
 
 
 def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -973,11 +974,13 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
     kinds : ndarray of int64, shape (m,)
         :data:`KIND_CODES`.
     GT : ndarray, shape (m, 4, 6)
-        ``G_iᵀ`` (seed §IV-A; :func:`cablespan.grasp.grasp_matrix`), padded with zero rows.
+        ``(D G_i)ᵀ`` (seed §IV-A; :func:`cablespan.grasp.grasp_matrix`), padded with zero rows:
+        the moment columns divided by :func:`cablespan.grasp.moment_length`, as the reference
+        test does (:mod:`cablespan.grasp`, *Units*).
     mu, mu_spin : ndarray, shape (m,)
         0.0 where the kind takes none.
     """
-    from .grasp import _contact_list
+    from .grasp import _contact_list, moment_length
 
     contacts = _contact_list(contacts)
     m = len(contacts)
@@ -987,7 +990,7 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
     mus = np.array([0.0 if c.mu is None else c.mu for c in contacts])
     mss = np.array([0.0 if c.mu_spin is None else c.mu_spin for c in contacts])
     GT = np.empty((m, 4, 6))
-    _grasp_matrices(kinds, Q, N, GT)
+    _grasp_matrices(kinds, Q, N, GT, 1.0 / moment_length(Q, mss))
     return kinds, GT, mus, mss
 
 

@@ -84,12 +84,20 @@ MOTIONS: dict[str, tuple[int, int]] = {
 # Indices into the flags array.
 _EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES = range(6)
 # Indices into the parameters array.
-_P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN = range(6)
+_P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN, _P_INVLEVER = range(7)
 
 
-def _params(rho: float, min_length: float = 0.0) -> np.ndarray:
+def _params(rho: float, min_length: float = 0.0, moment_length: float = 1.0) -> np.ndarray:
     return np.array(
-        [tol.ANGLE, tol.GRAM_PIVOT, tol.ROUNDING, tol.UNIT_ROUNDOFF, rho, min_length],
+        [
+            tol.ANGLE,
+            tol.GRAM_PIVOT,
+            tol.ROUNDING,
+            tol.UNIT_ROUNDOFF,
+            rho,
+            min_length,
+            1.0 / moment_length,
+        ],
         dtype=np.float64,
     )
 
@@ -843,14 +851,17 @@ def _kernel_matrices(W, valid, T, flags, prm, want_dist, chunk, closure, iters, 
 def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
 
-    ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u]`` (planar: ``[ux, uy, (Rb)×u|_z]``).
-    A cable is of zero length when ``|a − p − R b|`` is within the rounding floor of its terms.
+    ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u / L]`` (planar:
+    ``[ux, uy, (Rb)×u|_z / L]``), L the moment length (``1/prm[_P_INVLEVER]``, see
+    :func:`closure_poses`). A cable is of zero length when ``|a − p − R b|`` is within the rounding
+    floor of its terms.
     """
     m = A.shape[0]
     dims = 2 if code <= 1 else 3
     rb = np.empty(3)
     ell = np.empty(3)
     mz = 0
+    il = prm[_P_INVLEVER]
     for j in range(m):
         for d in range(3):
             rb[d] = 0.0
@@ -884,14 +895,14 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
         elif code == 1:
             U[j, 0] = ell[0]
             U[j, 1] = ell[1]
-            U[j, 2] = rb[0] * ell[1] - rb[1] * ell[0]
+            U[j, 2] = (rb[0] * ell[1] - rb[1] * ell[0]) * il
         else:
             U[j, 0] = ell[0]
             U[j, 1] = ell[1]
             U[j, 2] = ell[2]
-            U[j, 3] = rb[1] * ell[2] - rb[2] * ell[1]
-            U[j, 4] = rb[2] * ell[0] - rb[0] * ell[2]
-            U[j, 5] = rb[0] * ell[1] - rb[1] * ell[0]
+            U[j, 3] = (rb[1] * ell[2] - rb[2] * ell[1]) * il
+            U[j, 4] = (rb[2] * ell[0] - rb[0] * ell[2]) * il
+            U[j, 5] = (rb[0] * ell[1] - rb[1] * ell[0]) * il
         s = 0.0
         for d in range(n):
             s += U[j, d] * U[j, d]
@@ -1086,6 +1097,12 @@ class PoseClosure(BatchClosure):
     valid: np.ndarray
 
 
+def _moment_length(B: np.ndarray) -> float:
+    """The default moment length: the largest attachment radius, or 1 when all are zero."""
+    radius = float(np.max(np.linalg.norm(B, axis=1))) if B.size else 0.0
+    return radius if np.isfinite(radius) and radius > 0.0 else 1.0
+
+
 def closure_poses(
     motion: str,
     anchors: np.ndarray,
@@ -1096,6 +1113,7 @@ def closure_poses(
     targets: np.ndarray | None = None,
     distances: bool = False,
     min_length: float = 0.0,
+    moment_length: float | None = None,
     **speedups,
 ) -> PoseClosure:
     """Wrench closure of many poses, the structure matrices built inside the kernel (fused).
@@ -1121,6 +1139,12 @@ def closure_poses(
     min_length : float
         Cables not longer than this (metres) also count as zero-length, e.g.
         ``CABLE_LENGTH_REL * robot.scale`` to match :func:`cablespan.structure.structure_matrices`.
+    moment_length : float, optional
+        The length L (metres) that the moment rows are divided by: the test runs on the
+        normalised wrenches ``[u ; (R b) × u / L]`` (:mod:`cablespan.structure` proves that this
+        changes no label and makes the test independent of the unit of length). Default: the
+        largest attachment radius ``max |b_i|`` (1 if every ``b_i`` is 0), which is what
+        :attr:`cablespan.robot.CableRobot.moment_length` is.
 
     Returns
     -------
@@ -1164,7 +1188,11 @@ def closure_poses(
     T = _targets(targets, n)
     if not (np.isfinite(min_length) and min_length >= 0.0):
         raise ValueError(f"min_length: expected a finite number ≥ 0, got {min_length!r}")
-    prm = _params(simplex_inradius(T), float(min_length))
+    if moment_length is None:
+        moment_length = _moment_length(B) if code in (1, 3) else 1.0
+    if not (np.isfinite(moment_length) and moment_length > 0.0):
+        raise ValueError(f"moment_length: expected a finite number > 0, got {moment_length!r}")
+    prm = _params(simplex_inradius(T), float(min_length), float(moment_length))
     opts = dict(
         early_exit=True,
         margin_cut=True,

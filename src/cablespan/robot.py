@@ -532,6 +532,12 @@ class CableRobot:
     scale : float
         Length scale of the geometry (largest of the anchors' bounding-box diagonal and the
         attachments' norms); the zero-length-cable tolerance is relative to it.
+    moment_length : float
+        The characteristic length L of the platform, in m: the largest attachment radius
+        ``max |b_i|`` for a rigid body (``scale`` if every ``b_i`` is 0, and for point masses,
+        which have no moment rows). The closure test divides the moment rows by it, which
+        changes no label and makes labels independent of the unit of length (see
+        :mod:`cablespan.structure`); distances are measured in that normalised wrench space.
     model : pin.Model
         The platform joint (free-flyer / planar / translation / two prismatic joints) with one
         frame per attachment, named after the cable.
@@ -578,6 +584,7 @@ class CableRobot:
         spread = float(np.linalg.norm(np.ptp(self.anchors, axis=0))) if self.m else 0.0
         reach = float(np.max(np.linalg.norm(self.attachments, axis=1))) if self.m else 0.0
         self.scale = max(spread, reach) or 1.0
+        self.moment_length = reach if self.rigid and reach > 0.0 else self.scale
         found = []
         if self.m < self.n + 1:
             found.append(

@@ -14,6 +14,32 @@ Zero-length cables. A pose where ``|l_i| ≤ CABLE_LENGTH_REL · robot.scale`` f
 (never NaN), and the batched path marks the pose ``valid = False``; the closure stage reports
 invalid poses as not closed.
 
+**The normalised wrench space.** The closure test (:func:`cablespan.wrench_closure`, both methods)
+runs on ``D W`` with ``D = diag(I, I/L)``: the moment rows divided by the robot's moment length
+``L = robot.moment_length`` (the largest attachment radius ``max |b_i|``), so that a column is
+``[u_i ; (R b_i) × u_i / L]``. Pass ``normalized=True`` to :func:`structure_matrices` for it.
+
+*It changes no label.* D is an invertible linear map of R^n and ``co(D W) = D co(W)``, so
+``co(D W) = R^n`` iff ``co(W) = R^n``: wrench closure is invariant under D. For the same reason
+the null space, and so every tension distribution ``W t = 0`` and the tension factor, is the same
+for W and D W.
+
+*It makes the test independent of the unit of length.* Multiply every coordinate (anchors,
+attachments, positions) by s > 0: the directions ``u_i`` do not change, the moments
+``(R b_i) × u_i`` and L are both multiplied by s, so ``D W`` is unchanged. The normalised matrix
+depends on the robot's shape and pose only, never on its size or on the unit, and the labels
+(and the distances) of a robot 1 mm across are those of the same robot 1 km across, up to the
+rounding of the input coordinates themselves.
+
+*Why it matters numerically.* Without D the moment rows are of the order of ``|b_i|`` in the unit
+of length while the force rows are of order 1: a platform 1e-5 the size of its frame, or a 2 mm
+robot described in metres, has a nearly flat cone, the simplex targets then need coefficients of
+the order of the inverse flatness, and the iteration's rounding and its distance bound
+``d_k − τ‖c*‖₁`` (:mod:`cablespan.tolerances`) degrade with them, until closed poses are called
+open. With D every moment entry is at most 1 in magnitude, like the force entries, whatever the
+unit. The reported distances (``distances=True``, the store's ``distance``) are distances in this
+normalised space: force rows per unit tension, moment rows per unit tension and per L.
+
 :func:`structure_matrix_pinocchio` goes through the pinocchio model (forward kinematics, frame
 placements, ``SE3.act`` on a ``pin.Force``): it is the readable reference, one pose at a time.
 :func:`structure_matrices` computes many poses at once with numpy and is tested against it.
@@ -166,7 +192,7 @@ def cable_vectors(
 
 
 def structure_matrices(
-    robot: CableRobot, positions: Any, orientations: Any = None
+    robot: CableRobot, positions: Any, orientations: Any = None, *, normalized: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
     """Structure matrices of many poses at once (numpy).
 
@@ -179,6 +205,9 @@ def structure_matrices(
         Planar robots: θ in radians, a number or shape (N,). Spatial robots: rotation matrices
         ``world_R_platform``, shape (3, 3) or (N, 3, 3). None: identity / θ = 0. Point masses
         ignore it.
+    normalized : bool
+        Divide the moment rows by ``robot.moment_length`` (the normalised wrench space that the
+        closure test uses, see the module docstring). Default: physical units (N, N·m per N).
 
     Returns
     -------
@@ -204,4 +233,6 @@ def structure_matrices(
         W[..., 2] = r[..., 0] * u[..., 1] - r[..., 1] * u[..., 0]
     else:
         W = np.concatenate([u, np.cross(r, u)], axis=2)
+    if normalized and robot.rigid:
+        W[..., 2 if motion == "planar" else 3 :] /= robot.moment_length  # the moment rows
     return np.ascontiguousarray(W.transpose(0, 2, 1)), valid

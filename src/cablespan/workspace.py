@@ -4,7 +4,9 @@ A pose is *wrench-closure* when the cables, pulling with nonnegative tensions, c
 wrench: the columns of the structure matrix positively span R^n. By Proposition 2 of the seed this
 holds iff every vertex of a regular n-simplex around the origin lies in the cone of the columns,
 i.e. has cone distance 0 (:mod:`cablespan.closure`). Poses on the boundary of the workspace and
-invalid poses (a zero-length cable) are not closed.
+invalid poses (a zero-length cable) are not closed. The test runs on the structure matrix with
+its moment rows divided by ``robot.moment_length``, which changes no label and makes the labels
+independent of the unit of length (proof in :mod:`cablespan.structure`).
 """
 
 from __future__ import annotations
@@ -52,6 +54,8 @@ class WrenchClosure:
         invalid pose.
     distances : ndarray, shape (N, n + 1), or None
         Cone distance of each regular-simplex target (0 = inside); only with ``distances=True``.
+        Measured in the normalised wrench space, moment rows divided by ``robot.moment_length``
+        (see :mod:`cablespan.structure`), so they do not depend on the unit of length.
     """
 
     closure: np.ndarray
@@ -97,7 +101,7 @@ def wrench_closure(
         Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
     """
     if method == "reference":
-        W, valid = structure_matrices(robot, positions, orientations)
+        W, valid = structure_matrices(robot, positions, orientations, normalized=True)
         res = batch.closure_batch_reference(W, valid, distances=distances)
     elif method == "kernel":
         P = _positions(robot, positions)  # validates shapes and values
@@ -117,6 +121,7 @@ def wrench_closure(
             thetas=thetas if robot.motion == "planar" else None,
             distances=distances,
             min_length=CABLE_LENGTH_REL * robot.scale,
+            moment_length=robot.moment_length,
         )
         valid = np.asarray(res.valid, dtype=bool)
     else:
