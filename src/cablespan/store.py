@@ -11,8 +11,10 @@ Layout (a contract: plots and rerun recordings read it). ``xarray.open_zarr(path
   (``units``, ``long_name``, the quaternion's ``order``).
 * variables: ``closure`` (bool), ``valid`` (bool), ``iterations`` (int32), ``distance``
   (float64, only when distances were asked).
-* attrs: ``robot_name``, ``robot_file``, ``robot_hash``, ``motion``, ``n``, ``kind``, ``sweep``
-  (JSON of the sweep parameters), ``versions`` (JSON), ``complete`` (bool).
+* attrs: ``robot_name``, ``robot_file``, ``robot_hash``, ``moment_length`` (m: the closure test
+  divides the moment rows by it, and ``distance`` is measured in that normalised wrench space, see
+  :mod:`cablespan.structure`), ``motion``, ``n``, ``kind``, ``sweep`` (JSON of the sweep
+  parameters, with the ``wrench_space``), ``versions`` (JSON), ``complete`` (bool).
 
 Durability and resume
 ---------------------

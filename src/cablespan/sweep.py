@@ -168,7 +168,15 @@ class SweepSpec:
             "chunk_size": int(self.chunk_size),
             "chunk_shape": list(self.chunk_shape),
             "dims": list(self.dims),
+            # what the labels and distances are computed on; a store made before the moment
+            # rows were normalised (no such key) is another sweep, not resumed without --force
+            "wrench_space": WRENCH_SPACE,
         }
+
+
+#: The wrench space the closure test works in (:mod:`cablespan.structure`): the moment rows divided
+#: by the robot's moment length. Recorded in every store's ``sweep`` parameters.
+WRENCH_SPACE = "force, moment / moment_length"
 
 
 def orientations_from_set(motion: str, oset) -> Orientations:
@@ -358,6 +366,7 @@ def _attrs(robot, spec: SweepSpec) -> dict[str, Any]:
         "robot_name": str(robot.name),
         "robot_file": "" if path is None else str(Path(path).resolve()),
         "robot_hash": str(robot.source_hash),
+        "moment_length": float(robot.moment_length),
         "motion": spec.motion,
         "n": int(spec.n),
         "kind": spec.kind,
@@ -413,7 +422,12 @@ _VAR_ATTRS = {
         "long_name": "cone-distance outer iterations, summed over the targets computed "
         "(0: decided without one: a certificate, rank W < n, a polar target, an invalid pose)"
     },
-    "distance": {"long_name": "cone distance of each regular-simplex target (0 = inside)"},
+    "distance": {
+        "long_name": "cone distance of each regular-simplex target (0 = inside), in the "
+        "normalised wrench space: force rows per unit tension, moment rows divided by the "
+        "store's moment_length attribute",
+        "units": "1",
+    },
 }
 
 

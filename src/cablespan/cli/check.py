@@ -79,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
         "valid": bool(res.valid[0]),
         "distances": res.distances[0].tolist(),
         "margin": margin,
+        "moment_length": float(robot.moment_length),
         "iterations": int(res.iterations[0]),
         "cables": [
             {"name": name, "length": float(length), "direction": u[:d].tolist()}
@@ -101,6 +102,11 @@ def run(args: argparse.Namespace) -> int:
     dist = ", ".join(f"{x:.3g}" for x in out["distances"])
     print(f"  distances to the {robot.n + 1} simplex targets: [{dist}]")
     print(f"  (closed iff all are 0; an open pose has one ≥ ρ = {margin:.3g})")
+    if robot.rigid:
+        print(
+            f"  (distances in the normalised wrench space: moments divided by the "
+            f"moment length {robot.moment_length:.4g} m)"
+        )
     for c in out["cables"]:
         u = ", ".join(f"{x:+.4f}" for x in c["direction"])
         print(f"  {c['name']:<8} length {c['length']:.4f} m  direction ({u})")
