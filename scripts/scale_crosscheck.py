@@ -30,7 +30,8 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import linprog
+
+from cablespan.testing.lp import lp_closed, tension_factor
 
 #: motion kind -> wrench dimension n
 N_OF = {"planar-point": 2, "planar": 3, "spatial-point": 3, "spatial": 6}
@@ -45,36 +46,6 @@ SETS = [
 ]
 POSES_PER_ROBOT = 100
 BAND = 1e-9
-
-
-def lp_closed(W: np.ndarray) -> bool:
-    """HiGHS: rank n and {W t = 0, t ≥ 1} feasible (as tests/lp_reference.py)."""
-    n, m = W.shape
-    if np.linalg.matrix_rank(W) < n:
-        return False
-    res = linprog(np.zeros(m), A_eq=W, b_eq=np.zeros(n), bounds=(1, None), method="highs")
-    if res.status not in (0, 2):
-        raise RuntimeError(f"HiGHS: {res.message}")
-    return res.status == 0
-
-
-def tension_factor(W: np.ndarray) -> float:
-    """max over t with W t = 0, 0 ≤ t ≤ 1 of min t_i (HiGHS; as tests/lp_reference.py)."""
-    n, m = W.shape
-    c = np.zeros(m + 1)
-    c[-1] = -1.0
-    A_ub = np.hstack([-np.eye(m), np.ones((m, 1))])
-    A_eq = np.hstack([W, np.zeros((n, 1))])
-    res = linprog(
-        c,
-        A_ub=A_ub,
-        b_ub=np.zeros(m),
-        A_eq=A_eq,
-        b_eq=np.zeros(n),
-        bounds=[(0.0, 1.0)] * (m + 1),
-        method="highs",
-    )
-    return float(-res.fun) if res.status == 0 else 0.0
 
 
 @dataclass

@@ -5,5 +5,7 @@ so that a benchmark or an accuracy script measures exactly the cases the tests c
 putting ``tests/`` on ``sys.path``. Modules:
 
 * :mod:`cablespan.testing.cones` — random cones (generators and a query point) of several kinds;
-* :mod:`cablespan.testing.robots` — random cable robots of every motion kind, at any scale.
+* :mod:`cablespan.testing.robots` — random cable robots of every motion kind, at any scale;
+* :mod:`cablespan.testing.lp` — the independent HiGHS LP truth (closure, tension factor,
+  separation depth); needs scipy, the ``dev`` extra.
 """
