@@ -1026,7 +1026,11 @@ def closure_batch(
     W : ndarray, shape (N, n, m)
         Structure matrices, one unit cable wrench per column (any positive length works; zero
         columns are skipped). A pose with a non-finite entry is treated as invalid (the reference
-        raises ``ValueError`` on it instead).
+        raises ``ValueError`` on it instead). The rows are used as given: pass matrices whose
+        rows are of one scale, e.g. ``structure_matrices(robot, ..., normalized=True)`` (moment
+        rows divided by the moment length, :mod:`cablespan.structure`); physical moment rows of
+        a platform much smaller than the unit of length make the cone flat, and closed poses can
+        then be called open.
     valid : ndarray of bool, shape (N,), optional
         Invalid poses are not closed, with 0 iterations and distances ``|w_v|``.
     targets : ndarray, shape (k, n), optional
