@@ -1,0 +1,36 @@
+"""Wrench feasibility (issue 13): the available wrench set, the capacity margin, the verdicts.
+
+* :mod:`.zonotope` — AWS as a zonotope, its facets by hyperplane shifting, the capacity margin
+  (numpy reference);
+* :mod:`.gjk` — the distance from −w_e to AWS by the seed-style nearest-point iteration, with a
+  tension certificate;
+* :mod:`.kernel` — compiled batch kernels over poses (fused geometry, gravity per pose).
+
+All functions work on structure matrices in the caller's wrench space: divide the moment rows of
+W and of the wrenches by the same characteristic length L (``moment_length``), as
+:mod:`cablespan.structure` does for closure.
+"""
+
+from .gjk import AWSDistance, aws_distance, feasible_tensions
+from .zonotope import (
+    Facets,
+    aws_facets,
+    aws_vertices,
+    capacity_margin,
+    feasible,
+    gravity_wrench,
+    margin_floor,
+)
+
+__all__ = [
+    "AWSDistance",
+    "Facets",
+    "aws_distance",
+    "aws_facets",
+    "aws_vertices",
+    "capacity_margin",
+    "feasible",
+    "feasible_tensions",
+    "gravity_wrench",
+    "margin_floor",
+]
