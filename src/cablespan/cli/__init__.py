@@ -17,6 +17,8 @@ SUBCOMMANDS = {
     "sweep": "sweep",
     "record": "record",
     "plot": "plot",
+    "import": "import_",
+    "export": "export",
 }
 
 

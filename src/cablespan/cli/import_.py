@@ -1,0 +1,67 @@
+"""``cablespan import caspr BODIES.xml CABLES.xml``: a robot file from another tool's model."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..errors import OutputError
+from ..interop.caspr import OutputExistsError, import_caspr, write_text_atomic
+
+HELP = "Import a robot from another tool's model files (CASPR) into a cablespan robot file."
+
+
+def add_args(parser: argparse.ArgumentParser) -> None:
+    sub = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
+    p = sub.add_parser(
+        "caspr",
+        help="CASPR's bodies and cables XML (darwinlau/CASPR)",
+        description="Import a single-link CASPR model (its *_bodies.xml and *_cables.xml) as a "
+        "validated cablespan robot file: motion, cables (anchors, attachments, tension limits), "
+        "platform mass, com and inertia, a default sweep from the joint range, and [source].",
+    )
+    p.add_argument("bodies", metavar="BODIES.xml", help="CASPR bodies file (links, joint, mass)")
+    p.add_argument("cables", metavar="CABLES.xml", help="CASPR cables file (cable sets)")
+    p.add_argument(
+        "--cable-set",
+        metavar="NAME",
+        default=None,
+        help="cable set to import (default: the file's default_cable_set; the sets are listed)",
+    )
+    p.add_argument(
+        "--out",
+        metavar="FILE.toml",
+        default=None,
+        help="write the robot file here (default: print it); the robot is named after it",
+    )
+    p.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    p.set_defaults(_format_run=_run_caspr)
+
+
+def _run_caspr(args: argparse.Namespace) -> int:
+    out = None if args.out is None else Path(args.out)
+    name = None if out is None else out.stem
+    result = import_caspr(args.bodies, args.cables, cable_set=args.cable_set, name=name)
+    if args.cable_set is None:
+        print(
+            f"cable sets in {args.cables}: {result.model.describe_sets()}; "
+            f"importing {result.cable_set!r}",
+            file=sys.stderr,
+        )
+    for w in result.warnings:
+        print(f"cablespan import: warning: {w}", file=sys.stderr)
+    if out is None:
+        sys.stdout.write(result.text)
+        return 0
+    try:
+        write_text_atomic(out, result.text, force=args.force, inputs=(args.bodies, args.cables))
+    except OutputExistsError as exc:
+        raise OutputError(f"{exc} (--force overwrites it)") from None
+    r = result.robot
+    print(f"wrote {out}: {r.name}, {r.motion}, {r.m} cables (cable set {result.cable_set!r})")
+    return 0
+
+
+def run(args: argparse.Namespace) -> int:
+    return args._format_run(args)
