@@ -4,16 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from ..errors import OutputError
-from ..interop.caspr import OutputExistsError, export_caspr
+from ..interop.caspr import export_caspr
+from .import_ import force_hint, format_parser, run_format
 
 HELP = "Export a cablespan robot file as another tool's model files (CASPR)."
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
-    sub = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
-    p = sub.add_parser(
+    p = format_parser(
+        parser,
         "caspr",
+        _run_caspr,
         help="CASPR's bodies and cables XML (darwinlau/CASPR)",
         description="Write FILE.toml as CASPR's <stem>_bodies.xml and <stem>_cables.xml in DIR "
         "(created if needed; the stem is [source].file's, else the robot's name). Attachments "
@@ -22,17 +23,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     p.add_argument("file", metavar="FILE.toml", help="robot file, e.g. robots/ipanema_1.toml")
     p.add_argument("dir", metavar="DIR", help="output folder")
     p.add_argument("--force", action="store_true", help="overwrite existing files in DIR")
-    p.set_defaults(_format_run=_run_caspr)
 
 
 def _run_caspr(args: argparse.Namespace) -> int:
-    try:
+    with force_hint():
         bodies, cables = export_caspr(args.file, args.dir, force=args.force)
-    except OutputExistsError as exc:
-        raise OutputError(f"{exc} (--force overwrites it)") from None
     print(f"wrote {bodies} and {cables}")
     return 0
 
 
-def run(args: argparse.Namespace) -> int:
-    return args._format_run(args)
+run = run_format

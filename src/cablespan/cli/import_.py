@@ -1,9 +1,15 @@
-"""``cablespan import caspr BODIES.xml CABLES.xml``: a robot file from another tool's model."""
+"""``cablespan import caspr BODIES.xml CABLES.xml``: a robot file from another tool's model.
+
+Also the pieces ``import`` and ``export`` share: one sub-subcommand per format (``caspr``), and
+the hint that ``--force`` overwrites an existing output.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from ..errors import OutputError
@@ -12,10 +18,43 @@ from ..interop.caspr import OutputExistsError, import_caspr, write_text_atomic
 HELP = "Import a robot from another tool's model files (CASPR) into a cablespan robot file."
 
 
+def format_parser(
+    parser: argparse.ArgumentParser,
+    name: str,
+    run: Callable[[argparse.Namespace], int],
+    *,
+    help: str,
+    description: str,
+) -> argparse.ArgumentParser:
+    """Add the sub-subcommand ``name`` (a file format) to ``parser``; it runs ``run(args)``."""
+    sub = getattr(parser, "_formats", None)
+    if sub is None:
+        sub = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
+        parser._formats = sub
+    p = sub.add_parser(name, help=help, description=description)
+    p.set_defaults(_format_run=run)
+    return p
+
+
+def run_format(args: argparse.Namespace) -> int:
+    """Run the sub-subcommand chosen on the command line."""
+    return args._format_run(args)
+
+
+@contextmanager
+def force_hint() -> Iterator[None]:
+    """Turn "exists; not overwritten" into the same error saying what overwrites it."""
+    try:
+        yield
+    except OutputExistsError as exc:
+        raise OutputError(f"{exc} (--force overwrites it)") from None
+
+
 def add_args(parser: argparse.ArgumentParser) -> None:
-    sub = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
-    p = sub.add_parser(
+    p = format_parser(
+        parser,
         "caspr",
+        _run_caspr,
         help="CASPR's bodies and cables XML (darwinlau/CASPR)",
         description="Import a single-link CASPR model (its *_bodies.xml and *_cables.xml) as a "
         "validated cablespan robot file: motion, cables (anchors, attachments, tension limits), "
@@ -36,7 +75,6 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="write the robot file here (default: print it); the robot is named after it",
     )
     p.add_argument("--force", action="store_true", help="overwrite an existing --out file")
-    p.set_defaults(_format_run=_run_caspr)
 
 
 def _run_caspr(args: argparse.Namespace) -> int:
@@ -54,14 +92,11 @@ def _run_caspr(args: argparse.Namespace) -> int:
     if out is None:
         sys.stdout.write(result.text)
         return 0
-    try:
+    with force_hint():
         write_text_atomic(out, result.text, force=args.force, inputs=(args.bodies, args.cables))
-    except OutputExistsError as exc:
-        raise OutputError(f"{exc} (--force overwrites it)") from None
     r = result.robot
     print(f"wrote {out}: {r.name}, {r.motion}, {r.m} cables (cable set {result.cable_set!r})")
     return 0
 
 
-def run(args: argparse.Namespace) -> int:
-    return args._format_run(args)
+run = run_format
