@@ -897,7 +897,7 @@ def robot_to_caspr(robot: CableRobot) -> tuple[str, str, str]:
         f"      <physical>\n{note}"
         f"        <mass>{_num(mass)}</mass>\n"
         f"        <com_location>{_xml_vec(com)}</com_location>\n"
-        f"        <end_location>{_xml_vec(com)}</end_location>\n"
+        "        <end_location>0.0 0.0 0.0</end_location>\n"
         '        <inertia ref="com">\n'
         + "".join(
             f"          <{k}>{_num(inertia[r][c])}</{k}>\n"
@@ -977,10 +977,10 @@ def write_text_atomic(
     for inp in inputs:
         if _same_file(path, Path(inp)) or path.resolve() == Path(inp).resolve():
             raise OutputError(f"{path}: is an input file; not overwritten")
-    if path.exists() and not force:
-        raise OutputExistsError(f"{path}: exists; not overwritten")
     if path.is_dir():
         raise OutputError(f"{path}: is a directory")
+    if path.exists() and not force:
+        raise OutputExistsError(f"{path}: exists; not overwritten")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
