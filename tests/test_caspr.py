@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import re
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -414,3 +415,20 @@ def test_write_text_atomic(tmp_path):
     with pytest.raises(OutputError, match="input"):
         write_text_atomic(p, "three\n", force=True, inputs=(p,))
     assert p.read_text() == "two\n" and [q.name for q in tmp_path.iterdir()] == ["x.txt"]
+
+
+def test_export_has_casprs_structure(tmp_path):
+    # read back by an independent parser: the element tree CASPR's loaders walk
+    bodies, cables = export_caspr(ROBOTS / "ipanema_1.toml", tmp_path)
+    b, c = ET.parse(bodies).getroot(), ET.parse(cables).getroot()
+    links = b.find("links").findall("link_rigid")
+    assert len(links) == 1 and links[0].find("joint").get("type") == "SPATIAL_EULER_XYZ"
+    assert links[0].find("joint").get("q_min").split()[:3] == ["-4.5", "-3.5", "0.0"]
+    assert {e.tag for e in links[0].find("physical")} >= {"mass", "com_location", "inertia"}
+    (cable_set,) = c.findall("cable_set")
+    assert c.get("default_cable_set") == cable_set.get("id") == "original"
+    first = cable_set.find("cable_ideal")
+    assert first.get("name") == "cable 1" and first.get("attachment_reference") == "joint"
+    locations = [a.find("location").text for a in first.find("attachments")]
+    assert locations == ["-2.0 1.5 2.0", "-0.06 0.06 0.0"]
+    assert first.find("properties").find("force_max").text == "720.0"
