@@ -8,29 +8,29 @@ other way as well.
 
 What maps to what
 -----------------
-============================================  ===================================================
-CASPR                                         cablespan
-============================================  ===================================================
-one ``<link_rigid>`` (more: refused)          the platform
-``<joint type>`` SPATIAL_EULER_XYZ            ``motion = "spatial"``
-``<joint type>`` T_XYZ                        ``motion = "spatial-point"``
-``<joint type>`` PLANAR_XY                    ``motion = "planar"`` (x, y, θ about z)
-``<joint type>`` P_XY                         ``motion = "planar-point"``
-``<joint type>`` P_XZ                         ``motion = "planar-point"``: CASPR's (x, z) are
-                                              cablespan's (x, y); a vector (x, y, z) becomes
-                                              (x, z, -y), a proper rotation
-other joint types                             refused, one line
-``q_min``/``q_max`` (translation part)        ``[sweep]`` bounds, shifted by ``<parent>``'s
-                                              ``<location>``; without them, the anchors' box
-``<mass>``, ``<com_location>``, ``<inertia>``  ``[platform]`` mass, com, inertia about the com
-                                              (``ref="joint"`` moved to the com: parallel axes)
-``<cable_set id>``, ``default_cable_set``     the cable set imported, ``[source].cable_set``
-``<cable_ideal name>`` "cable i"              cable name "ci" (other names kept)
-attachment on ``<link>0</link>``              ``anchor`` (world frame W)
-attachment on ``<link>1</link>``              ``attachment`` (platform frame P = joint frame);
-                                              ``attachment_reference="com"``: com + location
-``<force_min>``, ``<force_max>``              ``tension = [min, max]`` (N); [0, Inf]: omitted
-============================================  ===================================================
+===============================================  ===================================================
+CASPR                                            cablespan
+===============================================  ===================================================
+one ``<link_rigid>`` (more: refused)             the platform
+``<joint type>`` SPATIAL_EULER_XYZ               ``motion = "spatial"``
+``<joint type>`` T_XYZ                           ``motion = "spatial-point"``
+``<joint type>`` PLANAR_XY                       ``motion = "planar"`` (x, y, θ about z)
+``<joint type>`` P_XY                            ``motion = "planar-point"``
+``<joint type>`` P_XZ                            ``motion = "planar-point"``: CASPR's (x, z) are
+                                                 cablespan's (x, y); a vector (x, y, z) becomes
+                                                 (x, z, -y), a proper rotation
+other joint types                                refused, one line
+``q_min``/``q_max`` (translation part)           ``[sweep]`` bounds, shifted by ``<parent>``'s
+                                                 ``<location>``; without them, the anchors' box
+``<mass>``, ``<com_location>``, ``<inertia>``    ``[platform]`` mass, com, inertia about the com
+                                                 (``ref="joint"`` moved to the com: parallel axes)
+``<cable_set id>``, ``default_cable_set``        the cable set imported, ``[source].cable_set``
+``<cable_ideal name>`` "cable i"                 cable name "ci" (other names kept)
+attachment on ``<link>0</link>``                 ``anchor`` (world frame W)
+attachment on ``<link>1</link>``                 ``attachment`` (platform frame P = joint frame);
+                                                 ``attachment_reference="com"``: com + location
+``<force_min>``, ``<force_max>``                 ``tension = [min, max]`` (N); [0, Inf]: omitted
+===============================================  ===================================================
 
 Units are SI in both (m, kg, kg m², N). The orientation range of the joint is not swept: the
 default sweep keeps the orientation constant (identity); CASPR's SPATIAL_EULER_XYZ orientation is
