@@ -18,6 +18,8 @@ below).
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -25,6 +27,7 @@ from hypothesis import strategies as st
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
+from cablespan import load_robot
 from cablespan.feasible import (
     aws_distance,
     aws_facets,
@@ -34,8 +37,12 @@ from cablespan.feasible import (
     feasible_tensions,
     gravity_wrench,
 )
+from cablespan.feasible.kernel import feasible_batch, feasible_poses
+from cablespan.structure import structure_matrices
+from cablespan.testing.robots import random_poses, random_robot, scaled
 from lp_reference import lp_closed
 
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 SETTINGS = settings(database=None, derandomize=True, deadline=None, max_examples=60)
 BAND = 1e-9
 
@@ -237,3 +244,173 @@ def test_gravity_wrench_formula():
     np.testing.assert_allclose(w, [0, 0, -20, -10, 0, 0], atol=1e-12)
     w = gravity_wrench(1.0, [1.0, 0.0, 0.0], [0.0, -10.0, 0.0], None, "planar_rigid", 1.0)
     np.testing.assert_allclose(w, [0, -10, -10], atol=1e-12)
+
+
+# --------------------------------------------------------------------------------------------------
+# Compiled kernels
+# --------------------------------------------------------------------------------------------------
+
+KERNEL_MOTION = {
+    "planar-point": "planar_point",
+    "planar": "planar_rigid",
+    "spatial-point": "spatial_point",
+    "spatial": "spatial_rigid",
+}
+
+
+def _box(n: int, force: float, moment: float) -> np.ndarray:
+    """The 2^n vertices of a centred box of force and moment half-widths (physical units)."""
+    signs = ((np.arange(2**n)[:, None] >> np.arange(n)) & 1) * 2.0 - 1.0
+    half = np.full(n, force)
+    if n == 3:
+        half[2] = moment  # planar rigid: (fx, fy, mz); a spatial point mass is 3 forces
+    if n == 6:
+        half[3:] = moment
+    return signs * half
+
+
+@SETTINGS
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(2, 6), extra=st.integers(0, 4))
+def test_batch_kernel_equals_reference(seed, n, extra):
+    rng = np.random.default_rng(seed)
+    m = n + extra
+    N = 40
+    W = rng.standard_normal((N, n, m))
+    W[N // 2 :] = W[N // 2] + 0.05 * rng.standard_normal((N - N // 2, n, m))  # neighbours
+    lo = rng.uniform(0.0, 1.0, m)
+    hi = lo + rng.uniform(0.1, 3.0, m)
+    X = 0.3 * rng.standard_normal((3, n))
+    B = -(W @ ((lo + hi) / 2)) + 0.5 * rng.standard_normal((N, n))  # around the centres
+    full = feasible_batch(W, lo, hi, X, B, margin=True)
+    fast = feasible_batch(W, lo, hi, X, B)
+    scale = np.abs(W).sum(axis=(1, 2)) * hi.max()
+    for p in range(N):
+        s = capacity_margin(W[p], lo, hi, X + B[p])
+        assert abs(full.margin[p] - s) <= 1e-12 * scale[p]
+        if abs(s) > 1e-12 * scale[p]:
+            assert full.feasible[p] == (s >= 0) == fast.feasible[p]
+
+
+def _robot_case(seed: int, motion: str):
+    rng = np.random.default_rng(seed)
+    n = {"planar-point": 2, "planar": 3, "spatial-point": 3, "spatial": 6}[motion]
+    m = n + int(rng.integers(1, 4))
+    robot = random_robot(rng, motion, m, scale=float(rng.uniform(0.5, 5.0)), platform=0.2)
+    lo = rng.uniform(0.0, 5.0, m)
+    hi = lo + rng.uniform(100.0, 300.0, m)
+    mass = float(rng.uniform(1.0, 20.0))
+    com = 0.1 * robot.moment_length * rng.standard_normal(3)
+    gravity = [0.0, -9.81, 0.0] if motion.startswith("planar") else [0.0, 0.0, -9.81]
+    if motion == "planar":
+        com[2] = 0.0
+    X = _box(n, 5.0, 5.0 * robot.moment_length) if rng.uniform() < 0.5 else None
+    P, R = random_poses(rng, robot, 60, inside=True)
+    return robot, lo, hi, mass, com, gravity, X, P, R
+
+
+def _fused(robot, lo, hi, mass, com, gravity, X, P, R, margin=True, **kw):
+    motion = KERNEL_MOTION[robot.motion]
+    rot = R if robot.motion == "spatial" else None
+    th = R if robot.motion == "planar" else None
+    return feasible_poses(
+        motion, robot.anchors, robot.attachments, P, lo, hi, X, rotations=rot, thetas=th,
+        mass=mass, com=com, gravity=gravity, margin=margin, **kw
+    )  # fmt: skip
+
+
+@SETTINGS
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    motion=st.sampled_from(["planar-point", "planar", "spatial-point", "spatial"]),
+)
+def test_fused_kernel_equals_reference_and_lp(seed, motion):
+    robot, lo, hi, mass, com, gravity, X, P, R = _robot_case(seed, motion)
+    out = _fused(robot, lo, hi, mass, com, gravity, X, P, R)
+    fast = _fused(robot, lo, hi, mass, com, gravity, X, P, R, margin=False)
+    W, valid = structure_matrices(robot, P, R, normalized=True)
+    L = robot.moment_length if robot.rigid else 1.0
+    n = W.shape[1]
+    Xn = np.zeros((1, n)) if X is None else X.copy()
+    if robot.motion == "planar":
+        Xn[:, 2] /= L
+    elif robot.motion == "spatial":
+        Xn[:, 3:] /= L
+    kmotion = KERNEL_MOTION[robot.motion]
+    np.testing.assert_array_equal(out.valid, valid)
+    for p in np.flatnonzero(valid):
+        if robot.motion == "planar":
+            c, s = np.cos(R[p]), np.sin(R[p])
+            Rp = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        else:
+            Rp = R[p] if robot.motion == "spatial" else None
+        w_g = gravity_wrench(mass, com, gravity, Rp, kmotion, L)
+        s = capacity_margin(W[p], lo, hi, Xn + w_g)
+        scale = float(hi.sum() * np.abs(W[p]).max() + np.abs(w_g).sum())
+        assert abs(out.margin[p] - s) <= 1e-10 * scale, (p, out.margin[p], s)
+        if abs(s) > BAND * scale:
+            assert out.feasible[p] == (s >= 0) == fast.feasible[p]
+            truth = all(lp_feasible(W[p], lo, hi, xe + w_g) for xe in Xn)
+            assert truth == (s >= 0)
+
+
+def test_scale_invariance_and_batch_independence():
+    rng = np.random.default_rng(11)
+    robot = load_robot(ROBOTS / "ipanema_2.toml")
+    lo, hi = robot.tension_limits.T
+    P, R = random_poses(rng, robot, 3000, inside=False, max_angle=0.1)
+    X = _box(6, 5.0, 1.0)
+    base = _fused(robot, lo, hi, 5.0, [0.0, 0.0, 0.1], None, X, P, R)
+    ref = _fused(robot, lo, hi, 5.0, [0.0, 0.0, 0.1], None, X, P, R, margin=False)
+    band = 1e-9 * hi.sum()
+    sure = np.abs(base.margin) > band
+    assert 0.05 < base.feasible.mean() < 0.95
+    np.testing.assert_array_equal(base.feasible[sure], ref.feasible[sure])
+    for k in (-4, -1, 3):
+        s = 10.0**k
+        big = scaled(robot, s)
+        out = _fused(big, lo, hi, 5.0, [0.0, 0.0, 0.1 * s], None, X * [1, 1, 1, s, s, s], P * s, R)
+        np.testing.assert_allclose(out.margin, base.margin, rtol=1e-9, atol=band)
+        np.testing.assert_array_equal(out.feasible[sure], ref.feasible[sure])
+    perm = rng.permutation(len(P))
+    for chunk in (1, 7, 1000):
+        out = _fused(robot, lo, hi, 5.0, [0.0, 0.0, 0.1], None, X, P[perm], R[perm], margin=False,
+                     chunk=chunk)  # fmt: skip
+        np.testing.assert_array_equal(out.feasible[sure[perm]], ref.feasible[perm][sure[perm]])
+    half = _fused(robot, lo, hi, 5.0, [0.0, 0.0, 0.1], None, X, P[:1234], R[:1234], margin=False)
+    np.testing.assert_array_equal(half.feasible[sure[:1234]], ref.feasible[:1234][sure[:1234]])
+
+
+def test_kernel_invalid_and_flat_poses():
+    A = np.array([[-1.0, 1.0], [1.0, 1.0], [0.0, -1.0]])
+    P = np.array([[0.0, 0.0], [1.0, 1.0], [0.0, 0.2]])  # the second is on an anchor
+    out = feasible_poses("planar_point", A, None, P, 0.0, 10.0, margin=True)
+    np.testing.assert_array_equal(out.valid, [True, False, True])
+    assert not out.feasible[1] and out.margin[1] == -np.inf
+    assert out.feasible[0] and out.margin[0] > 0
+    # two cables fixed at their tension: one generator in R^2, the AWS is a segment
+    flat = feasible_poses(
+        "planar_point", A, None, P, [0.0, 1.0, 1.0], [10.0, 1.0, 1.0], margin=True
+    )
+    assert not flat.feasible.any() and np.all(flat.margin == -np.inf)
+    W = np.zeros((2, 2, 3))
+    W[0] = [[1.0, 0.0, np.nan], [0.0, 1.0, 0.0]]
+    W[1] = [[1.0, 0.0, -1.0], [0.0, 1.0, -1.0]]
+    b = feasible_batch(W, 0.0, 1.0, margin=True)
+    assert not b.feasible[0] and b.margin[0] == -np.inf and b.feasible[1]
+    with pytest.raises(ValueError, match="wrenches"):
+        feasible_batch(W, 0.0, 1.0, np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="motion"):
+        feasible_poses("spatial", A, None, P, 0.0, 1.0)
+    with pytest.raises(ValueError, match="finite t_min and t_max"):
+        feasible_poses("planar_point", A, None, P, 0.0, np.inf)
+
+
+def test_hanging_mass_kernel():
+    a, h = 1.5, 2.0
+    A, _, d_bound, _, T = hanging_mass(a, h)
+    xs = np.linspace(-0.95 * a, 0.95 * a, 41)
+    d = np.array([d_bound(x) for x in xs])
+    for f, want in ((0.99, False), (1.01, True)):
+        P = np.stack([xs, h - f * d], axis=1)
+        out = feasible_poses("planar_point", A, None, P, 0.0, T, mass=3.0, gravity=[0.0, -9.81])
+        assert np.all(out.feasible == want)

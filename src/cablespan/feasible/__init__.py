@@ -12,6 +12,7 @@ W and of the wrenches by the same characteristic length L (``moment_length``), a
 """
 
 from .gjk import AWSDistance, aws_distance, feasible_tensions
+from .kernel import FeasibleBatch, feasible_batch, feasible_poses
 from .zonotope import (
     Facets,
     aws_facets,
@@ -25,11 +26,14 @@ from .zonotope import (
 __all__ = [
     "AWSDistance",
     "Facets",
+    "FeasibleBatch",
     "aws_distance",
     "aws_facets",
     "aws_vertices",
     "capacity_margin",
     "feasible",
+    "feasible_batch",
+    "feasible_poses",
     "feasible_tensions",
     "gravity_wrench",
     "margin_floor",
