@@ -425,7 +425,12 @@ def test_grasp_verdict_and_distances_do_not_depend_on_the_unit(grasp_a, grasp_b,
         outer = polyhedral_generators(contacts, 256, outer=one.closed)
         assert lp_closed(outer) == one.closed
         if not any(contacts is c for c in near):
-            # curved cones converge only in the limit (Theorem 3), and near a threshold a stalled
-            # distance is an upper bound only: compare distances away from the thresholds
-            np.testing.assert_allclose(other.distances, one.distances, rtol=0, atol=1e-6)
+            # Away from the thresholds: a distance that stopped on a proof (the tolerance test,
+            # interior, polar) is the same to 1e-9; a stalled one is an upper bound whose last
+            # digits depend on rounding (curved cones converge only in the limit, Theorem 3)
+            proved = ("tolerance", "interior", "polar")
+            pairs = zip(one.distances, other.distances, one.details, other.details, strict=True)
+            for d1, d2, a, b in pairs:
+                both = a.status in proved and b.status in proved
+                assert d2 == pytest.approx(d1, abs=1e-9 if both else 1e-5), (a.status, b.status)
         assert force_closure(scaled(contacts), method="kernel").closed == one.closed
