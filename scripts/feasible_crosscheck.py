@@ -1,0 +1,145 @@
+"""Wrench-feasibility verdicts of the compiled kernel against HiGHS, on shipped and random robots.
+
+    .venv/bin/python scripts/feasible_crosscheck.py [--poses 5000] [--seed 0]
+
+For each robot: random poses (:func:`cablespan.testing.robots.random_poses`, half of them outside
+the anchors' box), the static criterion (gravity only; planar robots take gravity along −y) and a
+small required wrench box plus gravity. The kernel's verdicts (the fast path, certificates and
+early exits on) and margins are compared with one ``linprog`` per pose and required wrench.
+A disagreement is counted only where ``|margin| > 1e-9 · Σ t_max`` (the issue's criterion);
+the number of poses inside that band is printed too.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.optimize import linprog
+
+import cablespan
+from cablespan.feasible import feasible_poses, gravity_wrench
+from cablespan.structure import structure_matrices
+from cablespan.testing.robots import random_poses, random_robot
+
+ROOT = Path(__file__).resolve().parents[1]
+KMOTION = {
+    "planar-point": "planar_point",
+    "planar": "planar_rigid",
+    "spatial-point": "spatial_point",
+    "spatial": "spatial_rigid",
+}
+#: (file, mass kg, centre of mass in the platform frame): the bodies issue 13 names; others 1 kg.
+SHIPPED = [
+    ("ipanema_1", 25.0, (0.0, 0.0, 0.0)),
+    ("ipanema_2", 10.0, (0.0, 0.0, 0.5)),
+    ("cogiro", 91.058, (-0.034, -0.013, 0.264)),
+    ("caspr_spatial_7cables", 1.0, (0.0, 0.0, 0.0)),
+    ("kntu_planar", 1.0, (0.0, 0.0, 0.0)),
+    ("planar_basic", 1.0, (0.0, 0.0, 0.0)),
+    ("point_xz_4cables", 1.0, (0.0, 0.0, 0.0)),
+    ("spatial_point_4cables", 1.0, (0.0, 0.0, 0.0)),
+]
+
+
+def lp_ok(W, lo, hi, pts) -> bool:
+    box = list(zip(lo, hi, strict=True))
+    for x in pts:
+        res = linprog(np.zeros(W.shape[1]), A_eq=W, b_eq=x, bounds=box, method="highs")
+        assert res.status in (0, 2), res.message
+        if res.status != 0:
+            return False
+    return True
+
+
+def check(robot, lo, hi, mass, com, P, R, box_half):
+    motion = KMOTION[robot.motion]
+    n = robot.n
+    gravity = [0.0, -9.81, 0.0] if robot.motion.startswith("planar") else [0.0, 0.0, -9.81]
+    L = robot.moment_length if robot.rigid else 1.0
+    W, valid = structure_matrices(robot, P, R, normalized=True)
+    rows = []
+    signs = np.array(list(itertools.product([-1.0, 1.0], repeat=n)))
+    for X in (None, signs * box_half):
+        kw = dict(rotations=R if robot.motion == "spatial" else None)
+        kw["thetas"] = R if robot.motion == "planar" else None
+        args = (motion, robot.anchors, robot.attachments, P, lo, hi, X)
+        common = dict(mass=mass, com=com, gravity=gravity, **kw)
+        fast = feasible_poses(*args, **common)
+        full = feasible_poses(*args, margin=True, **common)
+        Xn = np.zeros((1, n)) if X is None else X.copy()
+        if robot.motion == "planar":
+            Xn[:, 2] /= L
+        elif robot.motion == "spatial":
+            Xn[:, 3:] /= L
+        scale = hi.sum()
+        bad = band = 0
+        t0 = time.perf_counter()
+        for p in range(len(P)):
+            if not valid[p]:
+                continue
+            if robot.motion == "planar":
+                c, s = np.cos(R[p]), np.sin(R[p])
+                Rp = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            else:
+                Rp = R[p] if robot.motion == "spatial" else None
+            w_g = gravity_wrench(mass, com, gravity, Rp, motion, L)
+            if abs(full.margin[p]) <= 1e-9 * scale:
+                band += 1
+                continue
+            truth = lp_ok(W[p], lo, hi, -(Xn + w_g))
+            bad += int(truth != fast.feasible[p]) + int(truth != full.feasible[p])
+        rows.append((X is None, fast.feasible.mean(), bad, band, time.perf_counter() - t0))
+    return rows
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--poses", type=int, default=5000)
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args(argv)
+    rng = np.random.default_rng(args.seed)
+    cases = []
+    for name, mass, com in SHIPPED:
+        robot = cablespan.load_robot(ROOT / "robots" / f"{name}.toml")
+        cases.append((name, robot, mass, np.array(com)))
+    for motion, m in (("planar", 5), ("spatial", 8), ("spatial", 10), ("spatial-point", 5)):
+        robot = random_robot(rng, motion, m, scale=float(rng.uniform(0.5, 5.0)), platform=0.2)
+        limits = np.column_stack([np.zeros(m), np.full(m, 100.0 * robot.scale + 50.0)])
+        robot = cablespan.CableRobot.from_arrays(
+            robot.motion, robot.anchors[:, : 2 if motion == "planar" else 3],
+            robot.attachments[:, : 2 if motion == "planar" else 3] if robot.rigid else None,
+            name=robot.name, tension_limits=limits,
+        )  # fmt: skip
+        cases.append((robot.name, robot, 2.0, np.zeros(3)))
+    total = bad_total = 0
+    print(f"{'robot':<26}{'criterion':<10}{'feasible':>9}{'disagree':>9}{'in band':>8}{'LP s':>8}")
+    for name, robot, mass, com in cases:
+        lo, hi = robot.tension_limits.T
+        half = args.poses // 2
+        P1, R1 = random_poses(rng, robot, half, inside=True, max_angle=0.2)
+        P2, R2 = random_poses(rng, robot, args.poses - half, inside=False, max_angle=0.2)
+        P = np.concatenate([P1, P2])
+        R = None if R1 is None else np.concatenate([R1, R2])
+        if robot.motion == "planar":
+            com = com * [1, 1, 0]
+        force = 0.02 * hi.sum()
+        box_half = np.full(robot.n, force)
+        if robot.motion == "planar":
+            box_half[2] = force * robot.moment_length
+        elif robot.motion == "spatial":
+            box_half[3:] = force * robot.moment_length
+        for static, frac, bad, band, t in check(robot, lo, hi, mass, com, P, R, box_half):
+            crit = "static" if static else "box"
+            print(f"{name:<26}{crit:<10}{frac:>9.3f}{bad:>9d}{band:>8d}{t:>8.1f}")
+            total += len(P)
+            bad_total += bad
+    print(f"{total:,} pose verdicts (each against the LP, fast and margin paths): "
+          f"{bad_total} disagreements outside the 1e-9 band")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
