@@ -67,6 +67,9 @@ MOTIONS: dict[str, tuple[int, int]] = {
 #: the certificate is checked against the true box and the rounding floor whatever they are.
 _CERT_STEPS = 8
 _CERT_INSET = 1e-3
+#: Relative pivot below which the certificate gives up on the Cholesky factor of W Wᵀ (a work
+#: limit too: giving up only sends the pose to the facet scan).
+_CERT_CHOL = 1e-12
 
 # Indices into the parameters array.
 _P_PIVOT, _P_FLAT, _P_ROUNDING, _P_UNIT, _P_MINLEN, _P_INVLEVER = range(6)
@@ -234,7 +237,7 @@ def _margin(Wc, n, gen, ng, combos, half, tc, base, X, want, start, count, prm, 
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct):
+def _certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct, prm):
     """Prove feasibility without the facets: tensions in the box that balance every wrench.
 
     For each required wrench, from the previous pose's tensions ``Tw[i]`` (``have``) or the box
@@ -265,12 +268,12 @@ def _certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct):
             for q in range(b):
                 s -= G[a, q] * G[b, q]
             if a == b:
-                if not s > 1e-12 * gmax:
+                if not s > _CERT_CHOL * gmax:  # ill-conditioned W Wᵀ: leave it to the facets
                     return False
                 G[a, a] = math.sqrt(s)
             else:
                 G[a, b] = s / G[b, b]
-    unit = 16.0 * n * 1.1102230246251565e-16
+    unit = prm[_P_ROUNDING] * n * prm[_P_UNIT]
     for i in range(k):
         for j in range(m):
             t[j] = Tw[i, j] if have else tc[j]
@@ -356,11 +359,11 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
     K = combos.shape[0]
     wst[3] = 0
     if not want and wst[1] == 1:
-        if _certify(Wc, n, lo, hi, tc, base, X, Tw, wst[2] == 1, ct):
+        if _certify(Wc, n, lo, hi, tc, base, X, Tw, wst[2] == 1, ct, prm):
             feas[p] = True
             wst[2] = 1
             return
-        if wst[2] == 1 and _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct):
+        if wst[2] == 1 and _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm):
             feas[p] = True
             wst[2] = 1
             return
@@ -372,7 +375,7 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
         if mg < 0.0:
             feas[p] = False
             return
-        if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct):
+        if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm):
             feas[p] = True
             wst[1] = 1
             wst[2] = 1
@@ -386,7 +389,7 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
     wst[0] = bk
     if feas[p] and not want:
         wst[1] = 1
-        wst[2] = 1 if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct) else 0
+        wst[2] = 1 if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm) else 0
     else:
         wst[1] = 0
         wst[2] = 0
