@@ -37,7 +37,7 @@ from cablespan.feasible import (
     feasible_tensions,
     gravity_wrench,
 )
-from cablespan.feasible.kernel import feasible_batch, feasible_poses
+from cablespan.feasible.kernel import aws_distance_batch, feasible_batch, feasible_poses
 from cablespan.structure import structure_matrices
 from cablespan.testing.robots import random_poses, random_robot, scaled
 from lp_reference import lp_closed
@@ -414,3 +414,27 @@ def test_hanging_mass_kernel():
         P = np.stack([xs, h - f * d], axis=1)
         out = feasible_poses("planar_point", A, None, P, 0.0, T, mass=3.0, gravity=[0.0, -9.81])
         assert np.all(out.feasible == want)
+
+
+@SETTINGS
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(1, 6), extra=st.integers(0, 6))
+def test_distance_kernel_equals_reference_and_lp(seed, n, extra):
+    rng = np.random.default_rng(seed)
+    m = n + extra
+    N = 30
+    W = rng.standard_normal((N, n, m))
+    lo = rng.uniform(0.0, 1.0, m)
+    hi = lo + rng.uniform(0.1, 3.0, m)
+    X = W @ ((lo + hi) / 2) + rng.uniform(0.0, 2.0, (N, 1)) * rng.standard_normal((N, n))
+    valid = np.ones(N, dtype=bool)
+    valid[3] = False
+    out = aws_distance_batch(W, lo, hi, X, valid)
+    assert out.distance[3] == np.inf and out.status[3] == 3
+    for p in np.flatnonzero(valid):
+        ref = aws_distance(W[p], lo, hi, X[p])
+        scale = np.abs(W[p]).sum() * hi.max()
+        assert abs(out.distance[p] - ref.distance) <= 1e-12 * scale
+        assert out.lower[p] <= out.distance[p]
+        s = capacity_margin(W[p], lo, hi, -X[p])
+        if abs(s) > BAND * scale:
+            assert out.feasible[p] == lp_feasible(W[p], lo, hi, -X[p])

@@ -4,7 +4,8 @@
   (numpy reference);
 * :mod:`.gjk` — the distance from −w_e to AWS by the seed-style nearest-point iteration, with a
   tension certificate;
-* :mod:`.kernel` — compiled batch kernels over poses (fused geometry, gravity per pose).
+* :mod:`.kernel` — compiled batch kernels over poses: verdicts and margins (fused geometry,
+  gravity per pose), and the distance.
 
 All functions work on structure matrices in the caller's wrench space: divide the moment rows of
 W and of the wrenches by the same characteristic length L (``moment_length``), as
@@ -12,7 +13,13 @@ W and of the wrenches by the same characteristic length L (``moment_length``), a
 """
 
 from .gjk import AWSDistance, aws_distance, feasible_tensions
-from .kernel import FeasibleBatch, feasible_batch, feasible_poses
+from .kernel import (
+    DistanceBatch,
+    FeasibleBatch,
+    aws_distance_batch,
+    feasible_batch,
+    feasible_poses,
+)
 from .zonotope import (
     Facets,
     aws_facets,
@@ -25,9 +32,11 @@ from .zonotope import (
 
 __all__ = [
     "AWSDistance",
+    "DistanceBatch",
     "Facets",
     "FeasibleBatch",
     "aws_distance",
+    "aws_distance_batch",
     "aws_facets",
     "aws_vertices",
     "capacity_margin",

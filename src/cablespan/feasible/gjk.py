@@ -129,7 +129,7 @@ def aws_distance(W, t_min, t_max, x) -> AWSDistance:
         t = np.where(W.T @ y > 0.0, lo, hi)
         return W @ t - x, t
 
-    p, t = support(np.zeros(n) - (W @ ((lo + hi) / 2) - x))  # start towards the centre
+    p, t = support(W @ ((lo + hi) / 2) - x)  # the corner nearest x along the centre direction
     S, T, lam = p[None], t[None], np.ones(1)
     y = p
     best = np.inf
@@ -158,7 +158,8 @@ def aws_distance(W, t_min, t_max, x) -> AWSDistance:
                 break
             neg = alpha <= 0.0
             ratio = np.full(lam.shape, np.inf)
-            ratio[neg] = lam[neg] / (lam[neg] - alpha[neg])
+            gap = lam[neg] - alpha[neg]  # ≥ 0; 0 only when λ = α = 0: that weight vanishes now
+            ratio[neg] = np.divide(lam[neg], gap, out=np.zeros_like(gap), where=gap > 0.0)
             i = int(np.argmin(ratio))
             lam = lam + ratio[i] * (alpha - lam)
             keep = lam > 0.0
