@@ -9,7 +9,9 @@ grid over the robot's sweep box; HiGHS (one ``linprog`` per pose and required wr
 the first infeasible one) and qhull (``ConvexHull`` of the 256 images of the tension box's corners,
 margin from its facet equations) run on an evenly spaced sample of the same poses. Labels of the
 sample are compared (kernel vs LP, kernel vs qhull) and the margins against qhull's. The feasible
-fraction is printed beside each figure.
+fraction is printed beside each figure. For the static case the seed-style verdict (the compiled
+distance from −w_g to AWS, :func:`cablespan.feasible.aws_distance_batch`) runs on prebuilt
+structure matrices (their construction not timed) and its verdicts are compared with the facets'.
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
 import cablespan
-from cablespan.feasible import aws_vertices, feasible_poses, gravity_wrench
+from cablespan.feasible import aws_distance_batch, aws_vertices, feasible_poses, gravity_wrench
 from cablespan.structure import structure_matrices
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -108,6 +110,7 @@ def main(argv=None) -> None:
         kf, km = out.feasible[idx], outm.margin[idx]
         scale = hi.sum()
         sure = np.abs(km) > 1e-9 * scale
+        sure_all = np.abs(outm.margin) > 1e-9 * scale
         rel = np.abs(km - qm) / scale
         print(
             f"{name:<22}{'kernel (verdict)':<22}{rate_k:>12,.0f}{out.feasible.mean():>10.3f}  "
@@ -118,6 +121,19 @@ def main(argv=None) -> None:
             f"{outm.feasible.mean():>10.3f}  verdicts = margin path: "
             f"{np.array_equal(out.feasible, outm.feasible)}"
         )
+        if X is None:  # the seed-style verdict: distance from −w_g to AWS (W prebuilt, untimed)
+            Wall, valid = structure_matrices(robot, P, normalized=True)
+            aws_distance_batch(Wall[:10], lo, hi, pts[0])
+            t_d, dist = timed(
+                lambda Wall=Wall, x=pts[0], valid=valid: aws_distance_batch(Wall, lo, hi, x, valid)
+            )
+            same = np.array_equal(dist.feasible[sure_all], out.feasible[sure_all])
+            print(
+                f"{'':<22}{'kernel (GJK distance)':<22}{len(P) / t_d:>12,.0f}"
+                f"{dist.feasible.mean():>10.3f}  same verdicts as the facets where "
+                f"|s| > 1e-9·Σt_max: {same}; mean {dist.iterations.mean():.1f} iterations"
+            )
+            del Wall
         print(
             f"{'':<22}{'HiGHS LP per pose':<22}{rate_lp:>12,.1f}{lp.mean():>10.3f}  "
             f"kernel/LP = {rate_k / rate_lp:,.0f}×"

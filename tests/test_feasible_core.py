@@ -437,4 +437,28 @@ def test_distance_kernel_equals_reference_and_lp(seed, n, extra):
         assert out.lower[p] <= out.distance[p]
         s = capacity_margin(W[p], lo, hi, -X[p])
         if abs(s) > BAND * scale:
-            assert out.feasible[p] == lp_feasible(W[p], lo, hi, -X[p])
+            assert out.feasible[p] == lp_feasible(W[p], lo, hi, -X[p]) == ref.feasible
+
+
+def test_distance_kernel_on_ipanema_2_agrees_with_the_facets():
+    """Same verdicts as the facets; a full corral's barycentric solve must not stall inside (it
+    did with normal equations: ~4e-11 left of a zero distance)."""
+    robot = load_robot(ROBOTS / "ipanema_2.toml")
+    lo, hi = robot.tension_limits.T
+    axes = [np.arange(-4.0, 4.01, 0.2), np.arange(-3.5, 3.51, 0.2), np.arange(0.0, 5.51, 0.2)]
+    P = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+    out = feasible_poses(
+        "spatial_rigid", robot.anchors, robot.attachments, P, lo, hi, mass=10.0, com=[0, 0, 0.5],
+        margin=True,
+    )  # fmt: skip
+    W, valid = structure_matrices(robot, P, normalized=True)
+    w_g = gravity_wrench(
+        10.0, [0, 0, 0.5], [0, 0, -9.81], None, "spatial_rigid", robot.moment_length
+    )
+    d = aws_distance_batch(W, lo, hi, -w_g, valid)
+    sure = np.abs(out.margin) > BAND * hi.sum()
+    assert 0.2 < out.feasible.mean() < 0.8
+    np.testing.assert_array_equal(d.feasible[sure], out.feasible[sure])
+    # a stall (no decrease at rounding level) still brackets the distance tightly
+    stalled = d.status == 2
+    assert np.all(d.distance[stalled] - d.lower[stalled] <= BAND * hi.sum())

@@ -30,7 +30,11 @@ major one; the corral after the minor steps is determined by S, and because ``|y
 decreases no corral repeats. P has finitely many vertices (at most 2^m), so finitely many corrals:
 the iteration ends. In floating point the strict decrease can fail at rounding level; a guard of
 ``ITERATION_CAP`` steps and "no decrease" stops it (reported as ``stalled``, the distance is then
-still an upper bound).
+still an upper bound, and the lower bound still proven). Measured on IPAnema 2 (322,056 grid
+poses, static): 0.4 % of the poses stall, all outside, with ``distance − lower`` at most
+1.2e-8 N (7e-12 of ``Σ t_max``; up to 2e-6 of a small distance): the corral's affine solve
+leaves y off the exact nearest point by about κ·u·scale, above the floor; the verdict is not
+affected.
 
 **Bounds and tolerance.** For any y and its support point v, every point p of P has
 ``y·p ≥ y·v``, so

@@ -845,25 +845,38 @@ def _affine_weights(S, k, n, alpha, A, rhs):
     """Weights (Σα = 1) of the point of aff(S[:k]) nearest the origin; False if degenerate.
 
     Normal equations of ``min |s₀ + Σ β_i (s_i − s₀)|`` by Gaussian elimination with partial
-    pivoting; a pivot at rounding level (affinely dependent corral) returns False.
+    pivoting; for a full corral (n + 1 points) the square system ``D β = −s₀`` instead, whose
+    solution is the barycentric coordinates of the origin to accuracy κ·u (the normal equations
+    would give κ²·u, and a point inside at a distance above the floor: a false stall). A pivot
+    at rounding level (an affinely dependent corral: 1e-14 of the Gram scale, or 1e-7 of the
+    entries' scale for the square system, the same relative level) returns False.
     """
     if k == 1:
         alpha[0] = 1.0
         return True
     q = k - 1
     amax = 0.0
-    for a in range(q):
-        for b in range(q):
+    if q == n:  # a full corral: the square system D β = −s₀ itself (condition κ, not κ²)
+        for a in range(n):
+            for b in range(q):
+                A[a, b] = S[b + 1, a] - S[0, a]
+                if abs(A[a, b]) > amax:
+                    amax = abs(A[a, b])
+            rhs[a] = -S[0, a]
+        amax *= 1e7  # the pivot test below is on |A| here (a sine), not on a Gram's (a sine²)
+    else:
+        for a in range(q):
+            for b in range(q):
+                s = 0.0
+                for d in range(n):
+                    s += (S[a + 1, d] - S[0, d]) * (S[b + 1, d] - S[0, d])
+                A[a, b] = s
+                if abs(s) > amax:
+                    amax = abs(s)
             s = 0.0
             for d in range(n):
-                s += (S[a + 1, d] - S[0, d]) * (S[b + 1, d] - S[0, d])
-            A[a, b] = s
-            if abs(s) > amax:
-                amax = abs(s)
-        s = 0.0
-        for d in range(n):
-            s += (S[a + 1, d] - S[0, d]) * S[0, d]
-        rhs[a] = -s
+                s += (S[a + 1, d] - S[0, d]) * S[0, d]
+            rhs[a] = -s
     for c in range(q):
         piv = c
         for a in range(c + 1, q):
