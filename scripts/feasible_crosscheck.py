@@ -26,22 +26,25 @@ from cablespan.structure import structure_matrices
 from cablespan.testing.robots import random_poses, random_robot
 
 ROOT = Path(__file__).resolve().parents[1]
+BOXES = {"cogiro": ((-7.0, -5.0, 0.0), (7.0, 5.0, 5.0))}
 KMOTION = {
     "planar-point": "planar_point",
     "planar": "planar_rigid",
     "spatial-point": "spatial_point",
     "spatial": "spatial_rigid",
 }
-#: (file, mass kg, centre of mass in the platform frame): the bodies issue 13 names; others 1 kg.
+#: (file, mass kg, centre of mass in the platform frame, largest rotation rad): the bodies issue
+#: 13 names, others 1 kg; CoGiRo at its sweep's orientation (identity) and in its sweep's box
+#: (:data:`BOXES`: its anchors are all at one height, so the anchors' box is flat).
 SHIPPED = [
-    ("ipanema_1", 25.0, (0.0, 0.0, 0.0)),
-    ("ipanema_2", 10.0, (0.0, 0.0, 0.5)),
-    ("cogiro", 91.058, (-0.034, -0.013, 0.264)),
-    ("caspr_spatial_7cables", 1.0, (0.0, 0.0, 0.0)),
-    ("kntu_planar", 1.0, (0.0, 0.0, 0.0)),
-    ("planar_basic", 1.0, (0.0, 0.0, 0.0)),
-    ("point_xz_4cables", 1.0, (0.0, 0.0, 0.0)),
-    ("spatial_point_4cables", 1.0, (0.0, 0.0, 0.0)),
+    ("ipanema_1", 25.0, (0.0, 0.0, 0.0), 0.2),
+    ("ipanema_2", 10.0, (0.0, 0.0, 0.5), 0.2),
+    ("cogiro", 91.058, (-0.034, -0.013, 0.264), 0.0),
+    ("caspr_spatial_7cables", 1.0, (0.0, 0.0, 0.0), 0.2),
+    ("kntu_planar", 1.0, (0.0, 0.0, 0.0), 0.2),
+    ("planar_basic", 1.0, (0.0, 0.0, 0.0), 0.2),
+    ("point_xz_4cables", 1.0, (0.0, 0.0, 0.0), 0.2),
+    ("spatial_point_4cables", 1.0, (0.0, 0.0, 0.0), 0.2),
 ]
 
 
@@ -103,9 +106,9 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     cases = []
-    for name, mass, com in SHIPPED:
+    for name, mass, com, angle in SHIPPED:
         robot = cablespan.load_robot(ROOT / "robots" / f"{name}.toml")
-        cases.append((name, robot, mass, np.array(com)))
+        cases.append((name, robot, mass, np.array(com), angle))
     for motion, m in (("planar", 5), ("spatial", 8), ("spatial", 10), ("spatial-point", 5)):
         robot = random_robot(rng, motion, m, scale=float(rng.uniform(0.5, 5.0)), platform=0.2)
         limits = np.column_stack([np.zeros(m), np.full(m, 100.0 * robot.scale + 50.0)])
@@ -114,19 +117,21 @@ def main(argv=None) -> None:
             robot.attachments[:, : 2 if motion == "planar" else 3] if robot.rigid else None,
             name=robot.name, tension_limits=limits,
         )  # fmt: skip
-        cases.append((robot.name, robot, 2.0, np.zeros(3)))
+        cases.append((robot.name, robot, 2.0, np.zeros(3), 0.2))
     total = bad_total = 0
     print(f"{'robot':<26}{'criterion':<10}{'feasible':>9}{'disagree':>9}{'in band':>8}{'LP s':>8}")
-    for name, robot, mass, com in cases:
+    for name, robot, mass, com, angle in cases:
         lo, hi = robot.tension_limits.T
         half = args.poses // 2
-        P1, R1 = random_poses(rng, robot, half, inside=True, max_angle=0.2)
-        P2, R2 = random_poses(rng, robot, args.poses - half, inside=False, max_angle=0.2)
+        P1, R1 = random_poses(rng, robot, half, inside=True, max_angle=angle)
+        P2, R2 = random_poses(rng, robot, args.poses - half, inside=False, max_angle=angle)
         P = np.concatenate([P1, P2])
+        if name in BOXES:
+            P = rng.uniform(*BOXES[name], (args.poses, 3))
         R = None if R1 is None else np.concatenate([R1, R2])
         if robot.motion == "planar":
             com = com * [1, 1, 0]
-        force = 0.02 * hi.sum()
+        force = 0.005 * hi.sum()
         box_half = np.full(robot.n, force)
         if robot.motion == "planar":
             box_half[2] = force * robot.moment_length
