@@ -44,6 +44,10 @@ inside. For a point inside, it is its distance to the boundary of AWS; outside, 
 largest violation of a facet inequality (a lower bound on ``−dist``). The pose is feasible iff
 ``s ≥ 0``. qhull's facet equations of the convex hull of the 2^m vertices give the same number.
 
+**The closure margin of issue 18** is this margin with ``t ∈ [0, 1]^m`` and the single wrench
+0: ``capacity_margin(W, 0, 1, zeros(n))`` is the inradius about the origin of the zonotope
+``W [0, 1]^m``, positive iff W is wrench-closure, 0 on the boundary (tested against the LP).
+
 **Flat AWS.** When the generators do not span R^n (rank-deficient layout, too few cables with
 slack, a singular pose) AWS has no interior. This module then reports ``s = −∞`` and *not
 feasible*, whatever the point: like a rank-deficient layout for closure, a defined outcome. (A
