@@ -50,7 +50,7 @@ SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit
 # --------------------------------------------------------------------------------------------------
 def robot_geometry(toml_name: str):
     """(anchors, attachments, bounds, source) of a shipped robot file."""
-    from cablespan import robot as robot_mod
+    from cablespan.model import robot as robot_mod
 
     r = robot_mod.load_robot(ROOT / "robots" / toml_name)
     b = r.default_sweep.bounds if r.default_sweep is not None else None
@@ -125,7 +125,7 @@ def rate(fn, N: int, repeat: int = 1) -> tuple[float, object]:
 COMPILE_SNIPPET = """
 import time, numpy as np
 t0 = time.perf_counter()
-from cablespan.kernel import closure_batch, closure_poses
+from cablespan.cone.kernel import closure_batch, closure_poses
 t1 = time.perf_counter()
 A = np.array([[-2, 1.5, 2], [2, 1.5, 2], [2, -1.5, 2], [-2, -1.5, 2],
               [-2, 1.5, 0], [2, 1.5, 0], [2, -1.5, 0], [-2, -1.5, 0]], float)
@@ -160,9 +160,9 @@ def compile_times() -> list[tuple[str, float, float, float]]:
 # Cases
 # --------------------------------------------------------------------------------------------------
 def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
-    from cablespan.batch import closure_batch_reference
-    from cablespan.closure import regular_simplex
-    from cablespan.kernel import closure_batch, closure_poses
+    from cablespan.cone import regular_simplex
+    from cablespan.cone.batch import closure_batch_reference
+    from cablespan.cone.kernel import closure_batch, closure_poses
 
     n = {"spatial_rigid": 6, "planar_rigid": 3}[motion]
     T = regular_simplex(n)
@@ -249,7 +249,7 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
 def bench_grasps(args) -> None:
     """The seed's force-closure test: reference, compiled verdict, compiled distances, batch."""
     from cablespan.grasp import Contact, force_closure, load_grasp
-    from cablespan.grasp_kernel import force_closure_batch, force_closure_compiled, pack_contacts
+    from cablespan.grasp.kernel import force_closure_batch, force_closure_compiled, pack_contacts
 
     def per_call_us(fn, reps):
         fn()
@@ -312,7 +312,7 @@ def main(argv=None) -> int:
 
     import numba
 
-    from cablespan.kernel import closure_poses
+    from cablespan.cone.kernel import closure_poses
 
     print("# cablespan closure benchmark")
     print(

@@ -11,7 +11,7 @@ Prints, for a fixed number of poses:
 * a table workers × chunk size: wall time, poses/s, speed-up over 1 worker;
 * the chunk size above which that fixed cost is ≤ 1 % of a chunk, at the measured rate.
 
-``cablespan.distributed.DEFAULT_CHUNK_SIZE`` is chosen from these numbers (see its comment).
+``cablespan.sweeps.CLUSTER_CHUNK_SIZE`` is chosen from these numbers (see its comment).
 Workers are processes with one thread each (``processes=True``), like ``dask worker --nthreads 1``.
 """
 
@@ -28,9 +28,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
 
+from cablespan.model import load_robot  # noqa: E402
 from cablespan.poses import PositionGrid  # noqa: E402
-from cablespan.robot import load_robot  # noqa: E402
-from cablespan.sweep import make_spec, run  # noqa: E402
+from cablespan.sweeps import make_spec, run  # noqa: E402
 
 
 def _noop(i):

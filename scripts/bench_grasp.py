@@ -29,9 +29,9 @@ from pathlib import Path
 
 import numpy as np
 
-from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.cone import regular_simplex, seed_simplex
 from cablespan.grasp import force_closure, load_grasp
-from cablespan.grasp_kernel import force_closure_compiled, pack_contacts
+from cablespan.grasp.kernel import force_closure_compiled, pack_contacts
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 CASES = (

@@ -34,9 +34,9 @@ def _maxrss_mib() -> float:
 
 
 def child(args) -> None:
+    from cablespan.model import load_robot
     from cablespan.poses import PositionGrid
-    from cablespan.robot import load_robot
-    from cablespan.sweep import DEFAULT_CHUNK_SIZE, make_spec, run
+    from cablespan.sweeps import DEFAULT_CHUNK_SIZE, make_spec, run
 
     kernel_note = "wrench_closure (compiled kernel, fused structure matrices)"
     robot = load_robot(args.robot)

@@ -1,12 +1,15 @@
-"""Helpers shared by the store, resume and distributed tests."""
+"""Helpers shared by the store, resume and distributed tests (and the CLI runner of several)."""
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import sys
 from pathlib import Path
 
-from cablespan.store import DONE_DIR
+from cablespan.cli import main
+from cablespan.results import DONE_DIR
 
 #: The cablespan command, run in a real subprocess of this interpreter.
 CLI = [sys.executable, "-m", "cablespan"]
@@ -26,3 +29,15 @@ def markers(path: Path) -> int:
     """How many chunks of a store are marked done."""
     d = path / DONE_DIR
     return len(os.listdir(d)) if d.is_dir() else 0
+
+
+def run_cli(argv: list[str], cwd: Path) -> tuple[int, str]:
+    """Run the CLI in-process through ``main(argv)`` in directory ``cwd``: (exit code, stderr)."""
+    here = os.getcwd()
+    os.chdir(cwd)
+    try:
+        with contextlib.redirect_stderr(io.StringIO()) as err:
+            code = main(argv)
+    finally:
+        os.chdir(here)
+    return code, err.getvalue()

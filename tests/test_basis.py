@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cablespan import tolerances as tol
-from cablespan.basis import pivoted_basis
+from cablespan.cone import tolerances as tol
+from cablespan.cone.basis import pivoted_basis
 
 
 def run(A, rows=None):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cablespan import closure_test, regular_simplex, seed_simplex
-from cablespan.closure import simplex_inradius
+from cablespan.cone import simplex_inradius
 from lp_reference import lp_closed
 
 

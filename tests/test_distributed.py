@@ -4,8 +4,6 @@ extra."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import os
 import signal
 import subprocess
@@ -19,11 +17,11 @@ import xarray as xr
 
 from cablespan.cli import main
 from cablespan.errors import CablespanError, OutputError
+from cablespan.model import load_robot
 from cablespan.poses import Orientations, PositionGrid
-from cablespan.robot import load_robot
-from cablespan.store import DONE_DIR
-from cablespan.sweep import make_spec, run, sweep
-from store_helpers import CLI, markers, tree
+from cablespan.results import DONE_DIR
+from cablespan.sweeps import make_spec, run, sweep
+from store_helpers import CLI, markers, run_cli, tree
 
 distributed = pytest.importorskip("distributed")
 
@@ -188,20 +186,9 @@ def test_client_killed_then_resumed(cluster, reference, tmp_path):
 
 
 # ---- errors ----
-def _cli(argv, cwd: Path) -> tuple[int, str]:
-    here = os.getcwd()
-    os.chdir(cwd)
-    try:
-        with contextlib.redirect_stderr(io.StringIO()) as err:
-            code = main(argv)
-    finally:
-        os.chdir(here)
-    return code, err.getvalue()
-
-
 def test_missing_extra_is_one_line(tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` fails
-    code, err = _cli(
+    code, err = run_cli(
         ["sweep", KNTU, "--count", "4", "--out", "s.zarr", "--scheduler", "tcp://127.0.0.1:1"],
         tmp_path,
     )
@@ -215,7 +202,7 @@ def test_missing_extra_is_one_line(tmp_path, monkeypatch):
 
 
 def test_retries_without_scheduler_is_refused(tmp_path):
-    code, err = _cli(["sweep", KNTU, "--count", "4", "--retries", "2"], tmp_path)
+    code, err = run_cli(["sweep", KNTU, "--count", "4", "--retries", "2"], tmp_path)
     assert code == 1 and "--retries: only with --scheduler" in err
 
 

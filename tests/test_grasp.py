@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.cone import regular_simplex, seed_simplex
 from cablespan.grasp import (
     Contact,
     PointContactWithFriction,
@@ -22,6 +22,7 @@ from cablespan.grasp import (
     load_grasp,
     wrench_set,
 )
+from cablespan.testing.grasps import random_grasp
 from lp_reference import lp_closed
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
@@ -324,21 +325,6 @@ def test_wrench_set_labels_name_the_contact(grasp_b):
 # --------------------------------------------------------------------------------------------------
 # Random grasps against the polyhedral LP brackets
 # --------------------------------------------------------------------------------------------------
-def random_grasp(rng):
-    m = int(rng.integers(2, 6))
-    contacts = []
-    for _ in range(m):
-        q = rng.normal(size=3)
-        q /= np.linalg.norm(q)
-        n = -q + 0.6 * rng.normal(size=3)  # roughly inward
-        n /= np.linalg.norm(n)
-        kind = str(rng.choice(["FPC", "PCwF", "SFCl", "SFCe"]))
-        mu = float(rng.uniform(0.1, 1.0)) if kind != "FPC" else None
-        ms = float(rng.uniform(0.01, 0.3)) if kind in ("SFCl", "SFCe") else None
-        contacts.append(Contact(kind, q, n, mu=mu, mu_spin=ms))
-    return contacts
-
-
 def test_random_grasps_agree_with_polyhedral_brackets():
     rng = np.random.default_rng(20260101)
     decided = {True: 0, False: 0}
@@ -374,6 +360,6 @@ def test_just_below_threshold_is_open(grasp_a):
 
 
 def test_raw_closure_test_just_below_threshold_is_open(grasp_a):
-    from cablespan.closure import closure_test
+    from cablespan.cone import closure_test
 
     assert not closure_test(wrench_set(with_mu(grasp_a.contacts, 0.577))).closed

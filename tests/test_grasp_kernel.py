@@ -28,14 +28,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cablespan.closure import regular_simplex, seed_simplex
+from cablespan.cone import regular_simplex, seed_simplex
 from cablespan.grasp import Contact, force_closure, load_grasp
-from cablespan.grasp_kernel import (
+from cablespan.grasp.kernel import (
     CompiledClosure,
     force_closure_batch,
     force_closure_compiled,
     pack_contacts,
 )
+from cablespan.testing.grasps import random_grasp
 from lp_reference import lp_closed
 from test_grasp import polyhedral_generators
 
@@ -50,21 +51,6 @@ def _grasp(name, model=None):
 
 def with_mu(contacts, mu):
     return [Contact(c.kind, c.position, c.normal, mu=mu, mu_spin=c.mu_spin) for c in contacts]
-
-
-def random_grasp(rng):
-    m = int(rng.integers(2, 6))
-    contacts = []
-    for _ in range(m):
-        q = rng.normal(size=3)
-        q /= np.linalg.norm(q)
-        n = -q + 0.6 * rng.normal(size=3)
-        n /= np.linalg.norm(n)
-        kind = str(rng.choice(["FPC", "PCwF", "SFCl", "SFCe"]))
-        mu = float(rng.uniform(0.1, 1.0)) if kind != "FPC" else None
-        ms = float(rng.uniform(0.01, 0.3)) if kind in ("SFCl", "SFCe") else None
-        contacts.append(Contact(kind, q, n, mu=mu, mu_spin=ms))
-    return contacts
 
 
 def inscribed_generators(contacts, k=32):
@@ -309,7 +295,7 @@ def test_one_query_verdicts_against_polyhedral_lps():
 def test_one_query_basis_margin_is_a_lower_bound():
     """σ = 1/|R⁻¹|_F of the chosen basis is at most its smallest singular value (numpy SVD), the
     basis is n of the unit candidates, and q = −Σ â_i."""
-    from cablespan.grasp_kernel import _basis, _prepare
+    from cablespan.grasp.kernel import _basis, _prepare
 
     _, _, prm = _prepare(None)
     rng = np.random.default_rng(9)

@@ -10,16 +10,15 @@ from matplotlib.image import imread
 from matplotlib.path import Path as MplPath
 
 from cablespan.cli import main
-from cablespan.plot import (
+from cablespan.model import CableRobot, load_robot
+from cablespan.outputs.figures import (
     DPI,
     new_figure,
     plot_distance,
     plot_workspace,
     write_sweep_figures,
 )
-from cablespan.record import LABEL_CLOSED, LABEL_COLORS, LABEL_OPEN
-from cablespan.robot import CableRobot, load_robot
-from test_record import make_sweep
+from cablespan.results.views import LABEL_CLOSED, LABEL_COLORS, LABEL_OPEN
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 
@@ -34,7 +33,7 @@ def assert_image(path, size=None):
 
 
 @pytest.fixture(scope="module")
-def planar_set():
+def planar_set(make_sweep):
     robot = load_robot(ROBOTS / "planar_basic.toml")
     ds = make_sweep(
         robot, [np.linspace(0, 1, 21), np.linspace(0, 1, 21)], np.radians([-20.0, 0.0, 20.0])
@@ -70,7 +69,7 @@ def test_bad_format(planar_set, tmp_path):
         write_sweep_figures(robot, ds, tmp_path, fmt="gif")
 
 
-def test_point_mass_map_is_the_anchor_hull():
+def test_point_mass_map_is_the_anchor_hull(make_sweep):
     """Pixels well inside the anchors' convex hull are drawn 'closed', well outside 'open'."""
     anchors = np.array([[0.05, 0.1], [1.9, 0.35], [1.45, 1.85], [0.3, 1.4]])  # convex, irregular
     robot = CableRobot.from_arrays("planar-point", anchors, name="quad")
@@ -126,7 +125,7 @@ def test_plot_functions_take_and_return_axes(planar_set):
         plot_distance(robot, ds.drop_vars("distance"))
 
 
-def test_spatial_figures(tmp_path):
+def test_spatial_figures(tmp_path, make_sweep):
     robot = load_robot(ROBOTS / "spatial_point_4cables.toml")
     axes = [np.linspace(0, 2, 11), np.linspace(0, 1.8, 10), np.linspace(0, 2, 11)]
     ds = make_sweep(robot, axes, distances=True)
@@ -157,11 +156,11 @@ def test_plot_cli_redraws_from_store(planar_set, tmp_path, capsys):
     assert "missing.zarr" in capsys.readouterr().err
 
 
-def test_real_sweep_store_roundtrip(tmp_path):
+def test_real_sweep_store_roundtrip(tmp_path, make_sweep):
     """A store written by ``cablespan.sweep`` redraws and records without recomputation."""
-    sweep_mod = pytest.importorskip("cablespan.sweep")
+    sweep_mod = pytest.importorskip("cablespan.sweeps")
+    from cablespan.outputs.rerun import write_sweep_recording
     from cablespan.poses import Orientations, PositionGrid
-    from cablespan.record import write_sweep_recording
 
     robot = load_robot(ROBOTS / "planar_basic.toml")
     store = tmp_path / "pb.zarr"
@@ -191,7 +190,7 @@ def test_anchors_projecting_onto_one_point_share_a_label():
     """IPAnema 1 seen in the xy plane: upper and lower anchors coincide pairwise, one label each."""
     import matplotlib.pyplot as plt
 
-    from cablespan.plot import plot_robot
+    from cablespan.outputs.figures import plot_robot
 
     robot = load_robot(ROBOTS / "ipanema_1.toml")
     fig, ax = plt.subplots()

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -13,93 +12,19 @@ import pytest
 import xarray as xr
 
 from cablespan.cli import main
-from cablespan.record import (
+from cablespan.criteria import wrench_closure
+from cablespan.model import CableRobot, load_robot
+from cablespan.outputs.rerun import write_sweep_recording
+from cablespan.results.views import (
     LABEL_CLOSED,
     LABEL_COLORS,
     LABEL_INVALID,
     LABEL_OPEN,
     label_colors,
-    write_sweep_recording,
 )
-from cablespan.robot import CableRobot, load_robot
-from cablespan.workspace import wrench_closure
-
-rc = pytest.importorskip("rerun.chunk")
+from rrd_helpers import column, rc, read_rrd, unpack_rgba
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
-
-
-def make_sweep(robot, axes, orientations=None, *, distances=True, kind=None):
-    """A sweep Dataset in the layout of the sweep CONTRACT, computed with ``wrench_closure``.
-
-    ``orientations``: θ values (planar) or rotation matrices (k, 3, 3) (spatial); None = identity.
-    """
-    planar = robot.motion.startswith("planar")
-    dims = ["x", "y"] if planar else ["x", "y", "z"]
-    grids = np.meshgrid(*axes, indexing="ij")
-    pos = np.column_stack([g.ravel() for g in grids])
-    if orientations is None:
-        orientations = np.zeros(1) if planar else np.eye(3)[None]
-    shape = [len(a) for a in axes]
-    results = []
-    for o in orientations:
-        if not robot.rigid:
-            arg = None
-        elif planar:
-            arg = np.full(len(pos), float(o))
-        else:
-            arg = np.broadcast_to(o, (len(pos), 3, 3))
-        results.append(wrench_closure(robot, pos, arg, distances=distances))
-    k = len(results)
-
-    def stack(name, extra=()):
-        return np.stack([getattr(r, name).reshape(*shape, *extra) for r in results], axis=len(dims))
-
-    data = {
-        "closure": ([*dims, "orientation"], stack("closure")),
-        "valid": ([*dims, "orientation"], stack("valid")),
-        "iterations": ([*dims, "orientation"], stack("iterations").astype(np.int32)),
-    }
-    if distances:
-        data["distance"] = ([*dims, "orientation", "target"], stack("distances", (robot.n + 1,)))
-    coords = {d: np.asarray(a, float) for d, a in zip(dims, axes, strict=True)}
-    coords["orientation"] = np.arange(k)
-    if planar:
-        coords["theta"] = ("orientation", np.asarray(orientations, float))
-    attrs = {
-        "robot_name": robot.name,
-        "robot_file": str(robot.path or ""),
-        "robot_hash": robot.source_hash,
-        "motion": robot.motion,
-        "n": robot.n,
-        "kind": kind or ("constant" if k == 1 else "total"),
-        "sweep": json.dumps({"resolution": float(np.diff(axes[0])[0]), "orientations": k}),
-        "versions": json.dumps({"cablespan": "test"}),
-        "complete": True,
-    }
-    return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-def read_rrd(path):
-    """entity path -> list of (is_static, record batch) from rerun's RRD reader."""
-    out: dict[str, list] = {}
-    for chunk in rc.RrdReader(path).stream():
-        out.setdefault(chunk.entity_path, []).append((chunk.is_static, chunk.to_record_batch()))
-    return out
-
-
-def column(entries, name, static):
-    """All rows of component column ``name`` of an entity's static or temporal chunks."""
-    rows = []
-    for is_static, rb in entries:
-        if is_static == static and name in rb.schema.names:
-            rows.extend(rb.column(name).to_pylist())
-    return rows
-
-
-def unpack_rgba(values):
-    v = np.asarray(values, dtype=np.uint32)
-    return np.stack([(v >> 24) & 255, (v >> 16) & 255, (v >> 8) & 255, v & 255], axis=-1)
 
 
 def expected_labels(ds, k=None):
@@ -114,7 +39,7 @@ def expected_labels(ds, k=None):
 
 
 @pytest.fixture(scope="module")
-def planar_set():
+def planar_set(make_sweep):
     robot = load_robot(ROBOTS / "planar_basic.toml")
     ds = make_sweep(
         robot, [np.linspace(0, 1, 21), np.linspace(0, 1, 17)], np.radians([-20.0, 0.0, 20.0])
@@ -194,7 +119,7 @@ def assert_y_up_2d(ents, *paths):
     assert "/" not in ents or not column(ents["/"], "Transform3D:scale", True)
 
 
-def test_spatial_recording_is_3d(tmp_path):
+def test_spatial_recording_is_3d(tmp_path, make_sweep):
     robot = load_robot(ROBOTS / "spatial_point_4cables.toml")
     axes = [np.linspace(0, 2, 7), np.linspace(0, 1.8, 6), np.linspace(0, 2, 5)]
     ds = make_sweep(robot, axes, distances=False)
@@ -232,7 +157,7 @@ def synthetic_disc_sweep(n_side, n_or):
 
 
 def test_large_sweep_batched(tmp_path, monkeypatch):
-    import cablespan.record as record
+    import cablespan.outputs.rerun as record
 
     robot = CableRobot.from_arrays(
         "planar-point", [[-1.2, -1.2], [1.2, -1.2], [0.0, 1.3]], name="tri"

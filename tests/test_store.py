@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import contextlib
 import importlib
-import io
 import json
 import os
 import signal
@@ -17,15 +15,14 @@ import pinocchio as pin
 import pytest
 import xarray as xr
 
-from cablespan.cli import main
 from cablespan.errors import OutputError
+from cablespan.model import load_robot
 from cablespan.poses import Orientations, PositionGrid, PositionList
-from cablespan.robot import load_robot
-from cablespan.store import DONE_DIR
-from cablespan.sweep import make_spec, run, sweep
-from store_helpers import CLI, markers, tree
+from cablespan.results import DONE_DIR
+from cablespan.sweeps import make_spec, run, sweep
+from store_helpers import CLI, markers, run_cli, tree
 
-sweep_module = importlib.import_module("cablespan.sweep")
+executors_module = importlib.import_module("cablespan.sweeps.executors")
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
@@ -135,14 +132,7 @@ def _cli_fails(out: str, cwd: Path, count: str = "5", in_process: bool = True) -
     before = sorted(os.listdir(cwd))
     argv = ["sweep", KNTU, "--count", count, "--out", out]
     if in_process:
-        here = os.getcwd()
-        os.chdir(cwd)
-        try:
-            with contextlib.redirect_stderr(io.StringIO()) as err:
-                code = main(argv)
-        finally:
-            os.chdir(here)
-        stderr = err.getvalue()
+        code, stderr = run_cli(argv, cwd)
     else:
         proc = subprocess.run([*CLI, *argv], cwd=cwd, capture_output=True, text=True)
         code, stderr = proc.returncode, proc.stderr
@@ -182,7 +172,7 @@ def test_failure_before_first_chunk_leaves_nothing(tmp_path, monkeypatch, refere
     def boom(*args, **kwargs):
         raise RuntimeError("kernel failed")
 
-    monkeypatch.setattr(sweep_module, "compute_chunk", boom)
+    monkeypatch.setattr(executors_module, "compute_chunk", boom)
     with pytest.raises(RuntimeError, match="kernel failed"):
         run(robot, spec, out=tmp_path / "deep" / "s.zarr")
     assert list(tmp_path.iterdir()) == []

@@ -10,8 +10,8 @@ import pinocchio as pin
 import pytest
 
 import cablespan
-from cablespan import orientation as ori
-from cablespan.structure import structure_matrices
+from cablespan.model import orientation as ori
+from cablespan.model import structure_matrices
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 SHIPPED = sorted(p for p in ROBOTS.glob("*.toml") if not p.name.startswith("gold_ingot"))

@@ -9,10 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cablespan.criteria import wrench_closure
 from cablespan.errors import ConfigError
+from cablespan.model import CableRobot, load_robot
 from cablespan.poses import Orientations, PositionGrid, PositionList
-from cablespan.robot import CableRobot, load_robot
-from cablespan.sweep import (
+from cablespan.sweeps import (
     SweepSpec,
     make_spec,
     maximal_workspace,
@@ -22,7 +23,6 @@ from cablespan.sweep import (
     sweep,
     total_workspace,
 )
-from cablespan.workspace import wrench_closure
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 

@@ -11,8 +11,8 @@ import pytest
 from scipy.spatial import ConvexHull
 
 import cablespan
-from cablespan import orientation as ori
-from cablespan.structure import structure_matrices
+from cablespan.model import orientation as ori
+from cablespan.model import structure_matrices
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 

@@ -26,8 +26,8 @@ import numpy as np
 import pytest
 
 import cablespan
-from cablespan import orientation as ori
-from cablespan.structure import structure_matrices
+from cablespan.model import orientation as ori
+from cablespan.model import structure_matrices
 from lp_reference import separation_depth, tension_factor
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from cablespan import load_robot, wrench_closure
-from cablespan.orientation import from_rpy
+from cablespan.model.orientation import from_rpy
 
 ROBOTS = sorted(
     p for p in (Path(__file__).parents[1] / "robots").glob("*.toml") if "gold" not in p.name

@@ -2,22 +2,48 @@
 
 The closure test is the cone-distance algorithm of the seed paper ("A New Distance
 Algorithm and Its Application to General Force-Closure Test"): see :mod:`cablespan.cone`.
+
+The pipeline, one subpackage a stage: :mod:`~cablespan.model` (robot file → :class:`CableRobot`)
+→ :mod:`~cablespan.poses` (pose sets) → :mod:`~cablespan.cone` and :mod:`~cablespan.criteria`
+(the per-pose kernels) → :mod:`~cablespan.sweeps` (chunks, driver, executors) →
+:mod:`~cablespan.results` (store, views, summary) → :mod:`~cablespan.outputs` (rerun, figures)
+→ :mod:`~cablespan.cli`. ``cablespan.sweep(...)`` runs a sweep.
 """
 
-from .closure import ClosureResult, closure_test, regular_simplex, seed_simplex
-from .cone import ConeDistance, FiniteSet, LinearImage, SupportSet, Union, cone_distance
-from .robot import CableRobot, load_robot
-from .sweep import sweep  # cablespan.sweep is this function; import from the module by name
-from .workspace import WrenchClosure, wrench_closure
+from . import compat, sweep  # sweep: a callable module, cablespan.sweep(...) runs a sweep
+from .cone import (
+    ClosureResult,
+    ConeDistance,
+    FiniteSet,
+    LinearImage,
+    SupportSet,
+    Union,
+    closure_test,
+    cone_distance,
+    regular_simplex,
+    seed_simplex,
+)
+from .criteria import WrenchClosure, wrench_closure
+from .errors import CablespanError, ConfigError, OutputError
+from .model import CableRobot, load_robot
+from .poses import Orientations, PositionGrid, PositionList
+from .results import open_results
+from .version import __version__
 
-__version__ = "0.1.0"
+compat.install()  # the old module paths (cablespan.kernel, cablespan.robot, ...) as aliases
 
 __all__ = [
     "CableRobot",
+    "CablespanError",
     "ClosureResult",
     "ConeDistance",
+    "ConfigError",
     "FiniteSet",
     "LinearImage",
+    "Orientations",
+    "OutputError",
+    "PositionGrid",
+    "PositionList",
     "SupportSet",
     "Union",
     "WrenchClosure",
@@ -25,8 +51,16 @@ __all__ = [
     "closure_test",
     "cone_distance",
     "load_robot",
+    "open_results",
     "regular_simplex",
     "seed_simplex",
     "sweep",
     "wrench_closure",
 ]
+
+
+def __getattr__(name: str):
+    """``cablespan.orientation``, ``cablespan.kernel``...: the old module names, imported on use."""
+    if name in compat.MOVED:
+        return compat.moved(name)
+    raise AttributeError(f"module 'cablespan' has no attribute {name!r}")

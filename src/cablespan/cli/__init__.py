@@ -6,8 +6,8 @@ import argparse
 import importlib
 import sys
 
-from .. import __version__
 from ..errors import CablespanError
+from ..version import __version__
 
 #: subcommand name -> module in this package (each defines HELP, add_args(parser), run(args))
 SUBCOMMANDS = {

@@ -8,11 +8,11 @@ import math
 
 import numpy as np
 
-from ..closure import regular_simplex, simplex_inradius
+from ..cone.closure import regular_simplex, simplex_inradius
+from ..criteria import wrench_closure
 from ..errors import CablespanError
-from ..orientation import from_rpy
-from ..structure import cable_vectors
-from ..workspace import wrench_closure
+from ..model.orientation import from_rpy
+from ..model.structure import cable_vectors
 from .info import load_quietly
 
 HELP = "Check one pose of a robot for wrench closure (verdict, n+1 distances, cables)."

@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 
-from ..closure import regular_simplex, seed_simplex
+from ..cone.closure import regular_simplex, seed_simplex
 from ..grasp import SOFT_FINGER_MODELS, force_closure, load_grasp
 
 HELP = "Force-closure test of a grasp (TOML file of contacts), by the seed cone distance."

@@ -9,7 +9,7 @@ import warnings
 
 import numpy as np
 
-from ..robot import CableRobot, load_robot
+from ..model import CableRobot, load_robot
 
 HELP = "Summarise a cable robot config: motion, cables, default sweep, source, warnings."
 

@@ -12,8 +12,10 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..criteria import criterion_of
 from ..errors import CablespanError
-from ..plot import FORMATS, write_sweep_figures
+from ..outputs.figures import FORMATS, write_sweep_figures
+from ..results import open_results
 from .info import load_quietly
 
 HELP = "Redraw the figures of a saved sweep (results store) without recomputing."
@@ -36,18 +38,7 @@ def store_stem(store: str | Path) -> str:
 
 def open_store(path: str | Path):
     """The sweep Dataset of a results store (lazy, ``xarray.open_zarr``)."""
-    path = Path(path)
-    try:
-        from ..store import open_results
-    except ImportError:  # pragma: no cover - the store module is optional here
-        open_results = None
-    if open_results is not None:
-        return open_results(path)
-    import xarray as xr
-
-    if not path.exists():
-        raise CablespanError(f"{path}: no such results store")
-    return xr.open_zarr(path)
+    return open_results(Path(path))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -60,7 +51,11 @@ def run(args: argparse.Namespace) -> int:
         raise
     except Exception as exc:  # a damaged store: unreadable metadata
         raise CablespanError(f"{store}: not a readable results store ({exc})") from None
-    missing = [v for v in ("closure", "valid", "iterations") if v not in ds.data_vars]
+    try:
+        crit = criterion_of(ds)
+    except ValueError as exc:
+        raise CablespanError(f"{store}: {exc}") from None
+    missing = [v.name for v in crit.variables(False) if v.name not in ds.data_vars]
     if missing:
         raise CablespanError(f"{store}: damaged results store, missing {', '.join(missing)}")
     if not ds.attrs.get("complete", False):

@@ -20,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
+from ..criteria import wrench_closure
 from ..errors import CablespanError, ConfigError
-from ..orientation import from_rpy, rotation_about_z
+from ..model.orientation import from_rpy, rotation_about_z
+from ..outputs.rerun import write_trajectory_recording
 from ..poses import csv_numbers, read_csv_lines
-from ..record import write_trajectory_recording
-from ..workspace import wrench_closure
 from .info import load_quietly
 
 HELP = "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file."

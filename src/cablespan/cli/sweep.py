@@ -29,13 +29,20 @@ import signal
 import sys
 from pathlib import Path
 
-from ..distributed import DEFAULT_CHUNK_SIZE as DISTRIBUTED_CHUNK_SIZE
-from ..distributed import DEFAULT_RETRIES, import_distributed
 from ..errors import CablespanError, ConfigError
 from ..poses import Orientations, PositionGrid, PositionList
-from ..store import is_url
-from ..sweep import DEFAULT_CHUNK_SIZE, KINDS, SweepInterrupted, make_spec
-from ..sweep import run as run_in_process
+from ..results import is_url
+from ..sweeps import (
+    CLUSTER_CHUNK_SIZE,
+    DEFAULT_CHUNK_SIZE,
+    DEFAULT_RETRIES,
+    KINDS,
+    SweepInterrupted,
+    default_chunk_size,
+    import_distributed,
+    make_spec,
+)
+from ..sweeps import run as run_in_process
 from .info import load_quietly
 from .plot import store_stem
 
@@ -111,7 +118,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         type=int,
         metavar="POSES",
         help=f"poses per chunk, the unit of writing and resuming (default: an existing store's, "
-        f"else {DEFAULT_CHUNK_SIZE}; with --scheduler {DISTRIBUTED_CHUNK_SIZE})",
+        f"else {DEFAULT_CHUNK_SIZE}; with --scheduler {CLUSTER_CHUNK_SIZE})",
     )
     d = parser.add_argument_group("Dask cluster (needs: pip install 'cablespan[distributed]')")
     d.add_argument(
@@ -277,7 +284,7 @@ def run(args: argparse.Namespace) -> int:
     if chunk_size is None:  # resume with the store's own chunking, wherever it was started
         chunk_size = _stored_chunk_size(args.out) if args.out and not args.force else None
     if chunk_size is None:
-        chunk_size = DEFAULT_CHUNK_SIZE if scheduler is None else DISTRIBUTED_CHUNK_SIZE
+        chunk_size = default_chunk_size(cluster=scheduler is not None)
     try:
         spec = make_spec(
             robot,
@@ -333,13 +340,13 @@ def run(args: argparse.Namespace) -> int:
         print(f"store      {args.out}  (xarray.open_zarr)")
     rrd, plots = rrd_path, plots_dir
     if rrd is not None:
-        from ..record import write_sweep_recording
+        from ..outputs.rerun import write_sweep_recording
 
         print(
             f"recording  {write_sweep_recording(robot, outcome.dataset, rrd)}  (open: rerun FILE)"
         )
     if plots is not None:
-        from ..plot import write_sweep_figures
+        from ..outputs.figures import write_sweep_figures
 
         prefix = store_stem(args.out) if args.out else None
         for fig in write_sweep_figures(
@@ -353,7 +360,7 @@ def _stored_chunk_size(out: str) -> int | None:
     """The chunk size recorded in an existing results store at ``out``, if there is one."""
     import json
 
-    from ..store import open_results
+    from ..results import open_results
 
     try:
         return int(json.loads(open_results(out).attrs["sweep"])["chunk_size"])

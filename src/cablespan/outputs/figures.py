@@ -6,7 +6,7 @@ format follows the extension (``.png`` by default, ``.svg``, ``.pdf``).
 
 Every ``plot_*`` function that draws one panel takes ``ax=None`` (a new figure is made) and returns
 the axis; the multi-panel ones take ``fig=None`` and return the figure. The colours of the labels
-are those of the rerun recording (:data:`cablespan.record.LABEL_COLORS`).
+are those of the rerun recording (:func:`cablespan.results.views.label_palette`).
 
 :func:`write_sweep_figures` writes the standard set for a sweep:
 
@@ -31,21 +31,24 @@ from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon
 
-from .errors import OutputError
-from .record import (
+from ..criteria import WRENCH_CLOSURE, criterion_of
+from ..errors import OutputError
+from ..results.summary import verdict
+from ..results.views import (
     LABEL_CLOSED,
     LABEL_COLORS,
     LABEL_INVALID,
     LABEL_NAMES,
     LABEL_OPEN,
-    _outline_order,
     distance_to_closure,
+    label_names,
+    label_palette,
     labels,
+    outline_order,
     platform_points,
     reduce_orientations,
     reduction_kind,
@@ -58,7 +61,6 @@ from .record import (
 __all__ = [
     "FORMATS",
     "MAX_PANELS",
-    "label_cmap",
     "new_figure",
     "plot_closed_region_3d",
     "plot_distance",
@@ -75,16 +77,11 @@ __all__ = [
 MAX_PANELS = 12
 FORMATS = ("png", "svg", "pdf")
 DPI = 120
-_RGB = LABEL_COLORS[:, :3] / 255.0
+_RGB = LABEL_COLORS[:, :3] / 255.0  # wrench closure's; a dataset's own: _palette(ds)
 _ANCHOR = "#1e1e1e"
 _CABLE = "#4670c8"
 _PLATFORM = "#e67814"
 _BOUNDARY = "#000000"
-
-
-def label_cmap() -> ListedColormap:
-    """Colormap of the label codes 0 (invalid), 1 (open), 2 (closed)."""
-    return ListedColormap(_RGB, name="cablespan_labels")
 
 
 def new_figure(figsize: tuple[float, float] = (7.0, 6.0), **kwargs: Any) -> Figure:
@@ -176,13 +173,27 @@ def _boundary(ax: Any, xv, yv, closed: np.ndarray, label: bool = True) -> bool:
     return True
 
 
-def _label_image(codes: np.ndarray) -> np.ndarray:
-    return _RGB[np.asarray(codes, dtype=np.intp)]
+def _palette(ds: Any) -> np.ndarray:
+    """RGB (0–1) per label code of the dataset's criterion."""
+    return label_palette(ds)[:, :3] / 255.0
 
 
-def _legend_handles(codes: np.ndarray, boundary: bool, robot_drawn: bool, point_mass: bool):
+def _label_image(codes: np.ndarray, ds: Any = None) -> np.ndarray:
+    rgb = _RGB if ds is None else _palette(ds)
+    return rgb[np.asarray(codes, dtype=np.intp)]
+
+
+def _metric_name(ds: Any) -> str:
+    return criterion_of(ds).metric_name
+
+
+def _legend_handles(
+    codes: np.ndarray, boundary: bool, robot_drawn: bool, point_mass: bool, ds: Any = None
+):
+    rgb = _RGB if ds is None else _palette(ds)
+    names = LABEL_NAMES if ds is None else label_names(ds)
     handles = [
-        Patch(facecolor=_RGB[c], edgecolor="0.4", label=f"{LABEL_NAMES[c]} pose")
+        Patch(facecolor=rgb[c], edgecolor="0.4", label=f"{names[c]} pose")
         for c in (LABEL_CLOSED, LABEL_OPEN, LABEL_INVALID)
         if np.any(codes == c)
     ]
@@ -234,7 +245,7 @@ def plot_robot(
         ax.plot([a[i], b[i]], [a[j], b[j]], color=_CABLE, lw=1.2, zorder=3)
     spread = np.ptp(att[:, [i, j]], axis=0).max() if len(att) else 0.0
     if spread > 1e-12 and len(att) > 2:
-        order = _outline_order(att[:, [i, j]])
+        order = outline_order(att[:, [i, j]])
         ax.add_patch(
             Polygon(
                 att[order][:, [i, j]],
@@ -286,7 +297,7 @@ def _fit_limits(ax: Any, xv, yv, anchors2: np.ndarray | None) -> None:
 
 def _select(ds: Any, orientation: int | None, reduction: str | None):
     """(codes DataArray over the position dims, closed DataArray, what-string)."""
-    if "orientation" not in ds["closure"].dims:
+    if "orientation" not in verdict(ds).dims:
         ds = ds.expand_dims("orientation")
     if orientation is None and reduction is None:
         reduction = reduction_kind(ds)
@@ -336,7 +347,7 @@ def plot_workspace(
     codes, what = _select(ds, orientation, reduction)
     xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
     c = np.asarray(codes.transpose("x", "y").values)
-    _field(ax, xv, yv, _label_image(c), zorder=1)
+    _field(ax, xv, yv, _label_image(c, ds), zorder=1)
     drawn = _boundary(ax, xv, yv, c == LABEL_CLOSED)
     anchors2 = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)[:, :2]
     if show_robot:
@@ -350,7 +361,7 @@ def plot_workspace(
     ax.set_ylabel("y [m]")
     if legend:
         point_mass = not np.any(np.asarray(robot.attachments))
-        handles = _legend_handles(c, drawn, show_robot, point_mass)
+        handles = _legend_handles(c, drawn, show_robot, point_mass, ds)
         if own:
             ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
         else:
@@ -379,7 +390,7 @@ def _slice_panel(ax, robot, ds, codes, at, a, b, c, show_robot: bool):
     sl = codes.sel({c: at[c]}, method="nearest").transpose(a, b)
     img = np.asarray(sl.values)
     av, bv = np.asarray(ds[a].values), np.asarray(ds[b].values)
-    _field(ax, av, bv, _label_image(img), zorder=1)
+    _field(ax, av, bv, _label_image(img, ds), zorder=1)
     _boundary(ax, av, bv, img == LABEL_CLOSED)
     idx = {"x": 0, "y": 1, "z": 2}
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
@@ -464,7 +475,7 @@ def plot_slices(
     c_all = np.asarray(codes.values)
     point_mass = not np.any(np.asarray(robot.attachments))
     fig.legend(
-        handles=_legend_handles(c_all, True, True, point_mass),
+        handles=_legend_handles(c_all, True, True, point_mass, ds),
         loc="outside lower center",
         ncol=4,
         fontsize=9,
@@ -499,14 +510,15 @@ def plot_orientations(
                 ax, robot, ds, lab.isel(orientation=int(k)), at, "x", "y", "z", show_robot=False
             )
         share = float(np.mean(np.asarray(lab.isel(orientation=int(k)).values) == LABEL_CLOSED))
-        ax.set_title(f"#{k}{_orientation_text(ds, int(k))}: {share:.0%} closed", fontsize=9)
+        held = label_names(ds)[LABEL_CLOSED]
+        ax.set_title(f"#{k}{_orientation_text(ds, int(k))}: {share:.0%} {held}", fontsize=9)
         ax.tick_params(labelsize=7)
         ax.xaxis.label.set_size(8)
         ax.yaxis.label.set_size(8)
     shown = f"showing {len(picks)} of {n_or} orientations" if len(picks) < n_or else None
     point_mass = not np.any(np.asarray(robot.attachments))
     fig.legend(
-        handles=_legend_handles(np.asarray(lab.values), True, planar, point_mass),
+        handles=_legend_handles(np.asarray(lab.values), True, planar, point_mass, ds),
         loc="outside lower center",
         ncol=4,
         fontsize=8,
@@ -552,19 +564,24 @@ def plot_distance(
     im = _field(ax, xv, yv, masked, cmap="viridis", vmin=0.0, vmax=vmax, zorder=1)
     drawn = _boundary(ax, xv, yv, cv == LABEL_CLOSED)
     cb = ax.figure.colorbar(im, ax=ax, shrink=0.85)
-    cb.set_label("distance to closure (largest target distance, unit wrenches)")
+    cb.set_label(
+        "distance to closure (largest target distance, unit wrenches)"
+        if criterion_of(ds) is WRENCH_CLOSURE
+        else _metric_name(ds)
+    )
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     ax.plot(anchors[:, 0], anchors[:, 1], "^", color=_ANCHOR, ms=8, zorder=6)
     _fit_limits(ax, xv, yv, anchors[:, :2])
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    handles = [Patch(facecolor="white", edgecolor="0.4", label="closed (distance 0)")]
+    held = label_names(ds)[LABEL_CLOSED]
+    handles = [Patch(facecolor="white", edgecolor="0.4", label=f"{held} (distance 0)")]
     if drawn:
         handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
     handles.append(Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"))
     ax.legend(handles=handles, loc="lower left", fontsize=8, framealpha=0.85)
-    ax.set_title(_title(robot, ds, "; ".join(w for w in ("distance to closure", what) if w)))
+    ax.set_title(_title(robot, ds, "; ".join(w for w in (_metric_name(ds), what) if w)))
     ax.title.set_fontsize(10)
     return ax
 
@@ -577,20 +594,22 @@ def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
     own = ax is None
     if view.planar:
         ax = _axis(ax, figsize=(8.5, 6.0))
-        ax.scatter(pts[:, 0], pts[:, 1], c=_RGB[codes], s=12, edgecolors="0.3", linewidths=0.3)
+        ax.scatter(
+            pts[:, 0], pts[:, 1], c=_palette(ds)[codes], s=12, edgecolors="0.3", linewidths=0.3
+        )
         p, R, _ = reference_pose(ds, view)
         plot_robot(robot, p, R, ax=ax)
         ax.set_aspect("equal", adjustable="datalim")  # keep the box: labels stay on the canvas
     else:
         ax = _axis(ax, projection="3d")
-        ax.scatter(*pts.T, c=_RGB[codes], s=10, depthshade=False)
+        ax.scatter(*pts.T, c=_palette(ds)[codes], s=10, depthshade=False)
         p, R, _ = reference_pose(ds, view)
         plot_robot(robot, p, R, ax=ax)
         ax.set_zlabel("z [m]")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     point_mass = not np.any(np.asarray(robot.attachments))
-    handles = _legend_handles(codes, False, True, point_mass)
+    handles = _legend_handles(codes, False, True, point_mass, ds)
     if own:
         ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
     else:
@@ -619,10 +638,15 @@ def plot_orientation_workspace(robot: Any, ds: Any, *, ax: Any = None) -> Any:
             ]
         )
         for lo, hi, c in zip(edges[:-1], edges[1:], codes_s, strict=True):
-            ax.axvspan(lo, hi, color=_RGB[c], lw=0)
+            ax.axvspan(lo, hi, color=_palette(ds)[c], lw=0)
         if view.distance is not None:
-            ax.plot(th, view.distance[0][order], color="k", lw=1.5, label="distance to closure")
-            ax.set_ylabel("distance to closure (unit wrenches)")
+            metric = _metric_name(ds)
+            ax.plot(th, view.distance[0][order], color="k", lw=1.5, label=metric)
+            ax.set_ylabel(
+                "distance to closure (unit wrenches)"
+                if criterion_of(ds) is WRENCH_CLOSURE
+                else metric
+            )
         else:
             ax.set_yticks([])
         ax.set_xlim(edges[0], edges[-1])
@@ -630,14 +654,17 @@ def plot_orientation_workspace(robot: Any, ds: Any, *, ax: Any = None) -> Any:
     else:
         ax = _axis(ax, figsize=(7.5, 6.0))
         rp = np.degrees(np.column_stack([ds["roll"].values, ds["pitch"].values]))
-        ax.scatter(rp[:, 0], rp[:, 1], c=_RGB[codes], s=30, edgecolors="0.3", linewidths=0.4)
+        ax.scatter(
+            rp[:, 0], rp[:, 1], c=_palette(ds)[codes], s=30, edgecolors="0.3", linewidths=0.4
+        )
         ax.set_xlabel("roll [deg]")
         ax.set_ylabel("pitch [deg]")
         ax.set_aspect("equal", adjustable="datalim")
-    handles = _legend_handles(codes, False, False, True)
+    handles = _legend_handles(codes, False, False, True, ds)
     ax.legend(handles=handles, loc="upper right", fontsize=8, framealpha=0.85)
     share = float(np.mean(codes == LABEL_CLOSED))
-    ax.set_title(_title(robot, ds, f"at p = ({where}) m: {share:.0%} of the orientations closed"))
+    held = label_names(ds)[LABEL_CLOSED]
+    ax.set_title(_title(robot, ds, f"at p = ({where}) m: {share:.0%} of the orientations {held}"))
     ax.title.set_fontsize(10)
     return ax
 
@@ -665,7 +692,7 @@ def write_sweep_figures(
     out = Path(out_dir)
     name = prefix or getattr(robot, "name", None) or ds.attrs.get("robot_name", "robot")
     written: list[Path] = []
-    pose_list = "pose" in ds["closure"].dims
+    pose_list = "pose" in verdict(ds).dims
     n_or = ds.sizes.get("orientation", 1)
     if ds.attrs.get("kind") == "orientation":
         ax = plot_orientation_workspace(robot, ds)
@@ -684,7 +711,8 @@ def write_sweep_figures(
     if n_or > 1:
         fig = plot_orientations(robot, ds)
         written.append(_save(fig, out / f"{name}_orientations.{fmt}"))
-    if "distance" in ds:
+    metric = criterion_of(ds).metric
+    if metric is not None and metric.name in ds:
         ax = plot_distance(robot, ds)
         written.append(_save(ax.figure, out / f"{name}_distance.{fmt}"))
     return written

@@ -14,11 +14,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from . import batch, kernel
-from .structure import CABLE_LENGTH_REL, _positions, _rotations, _thetas, structure_matrices
+from ..cone import batch, kernel
+from ..model.structure import CABLE_LENGTH_REL, structure_matrices
+from ..model.structure import pose_positions as _positions
+from ..model.structure import pose_rotations as _rotations
+from ..model.structure import pose_thetas as _thetas
 
 if TYPE_CHECKING:
-    from .robot import CableRobot
+    from ..model.robot import CableRobot
 
 __all__ = ["METHODS", "WrenchClosure", "wrench_closure"]
 

@@ -39,9 +39,9 @@ from typing import Any
 
 import numpy as np
 
-from .closure import ClosureResult, closure_test
-from .cone import FiniteSet, LinearImage, SupportSet, Union
-from .errors import ConfigError
+from ..cone.closure import ClosureResult, closure_test
+from ..cone.distance import FiniteSet, LinearImage, SupportSet, Union
+from ..errors import ConfigError
 
 __all__ = [
     "CONTACT_KINDS",
@@ -51,6 +51,7 @@ __all__ = [
     "PointContactWithFriction",
     "SoftFingerElliptic",
     "SoftFingerLinear",
+    "contact_list",
     "force_closure",
     "grasp_matrix",
     "load_grasp",
@@ -64,6 +65,10 @@ CONTACT_KINDS: dict[str, int] = {"FPC": 1, "PCwF": 3, "SFCl": 4, "SFCe": 4}
 #: A normal is accepted when ``| |n| − 1 | ≤ NORMAL_TOLERANCE`` and is then renormalised to unit
 #: length; anything further from unit length is rejected (it is more likely a typo than rounding).
 NORMAL_TOLERANCE: float = 1e-6
+
+#: Compiled force-closure tests by ``method`` name (``"kernel"``: :mod:`cablespan.grasp.kernel`,
+#: filled in by :mod:`cablespan.grasp`, so that this module does not import the kernel).
+METHODS: dict[str, Any] = {}
 
 #: Which contact kinds take which coefficients.
 _USES_MU = {"PCwF", "SFCl", "SFCe"}
@@ -327,7 +332,7 @@ def wrench_set(contacts: Iterable[Contact]) -> SupportSet:
     Labels reported by the cone distance are ``(contact index, label in W_i)``; the inner label is
     the primitive contact force (a tuple) for PCwF/SFC and ``0`` for an FPC.
     """
-    contacts = _contact_list(contacts)
+    contacts = contact_list(contacts)
     return Union(*[c.wrench_set for c in contacts])
 
 
@@ -362,10 +367,8 @@ def force_closure(
     outside is approached to the relative accuracy of :mod:`cablespan.tolerances`. ``converged``
     is False if an iteration cap stopped a target.
     """
-    if method == "kernel":
-        from .grasp_kernel import force_closure_compiled
-
-        return force_closure_compiled(contacts, targets)
+    if method in METHODS:
+        return METHODS[method](contacts, targets)
     if method != "reference":
         raise ValueError(f"method: expected 'reference' or 'kernel', got {method!r}")
     if isinstance(contacts, Grasp):
@@ -373,7 +376,7 @@ def force_closure(
     return closure_test(wrench_set(contacts), targets)
 
 
-def _contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
+def contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
     if isinstance(contacts, Grasp):
         contacts = contacts.contacts
     if isinstance(contacts, Contact):

@@ -25,14 +25,17 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from .errors import ConfigError
+from ..errors import ConfigError
 
 __all__ = [
     "MOTIONS",
     "Orientations",
     "PositionGrid",
     "PositionList",
+    "csv_numbers",
+    "grid_counts",
     "position_dim",
+    "read_csv_lines",
 ]
 
 #: Motion types of a CableRobot and whether the platform has an orientation.
@@ -60,6 +63,19 @@ def _axis_names(dim: int) -> tuple[str, ...]:
 
 # --------------------------------------------------------------------------------------------------
 # positions
+
+
+def grid_counts(bounds, step) -> list[int]:
+    """Points per axis of the grid ``min, min + step, …`` up to ``max`` (included when on it).
+
+    Arithmetic only, nothing is allocated: the one place the count of a grid by step is derived
+    (:meth:`PositionGrid.from_step`, and the robot file's default sweep).
+    """
+    steps = [float(step)] * len(bounds) if np.ndim(step) == 0 else [float(h) for h in step]
+    return [
+        math.floor((hi - lo) / h * (1 + 1e-12) + 1e-9) + 1
+        for (lo, hi), h in zip(bounds, steps, strict=True)
+    ]
 
 
 @dataclass(frozen=True)
@@ -94,12 +110,13 @@ class PositionGrid:
         """
         b = _check_bounds(bounds)
         steps = _per_axis(step, len(b), "step", float)
-        axes = []
-        for (lo, hi), h in zip(b, steps, strict=True):
+        for h in steps:
             if not (math.isfinite(h) and h > 0):
                 raise ConfigError(None, "resolution", f"expected a step > 0 m, got {h}")
-            k = math.floor((hi - lo) / h * (1 + 1e-12) + 1e-9) + 1
-            axes.append(lo + h * np.arange(k))
+        axes = [
+            lo + h * np.arange(k)
+            for (lo, _), h, k in zip(b, steps, grid_counts(b, steps), strict=True)
+        ]
         return cls(axes=tuple(axes), bounds=b, step=tuple(steps))
 
     @classmethod
@@ -113,6 +130,13 @@ class PositionGrid:
                 raise ConfigError(None, "count", f"expected a count ≥ 1 per axis, got {k}")
             axes.append(np.array([(lo + hi) / 2.0]) if k == 1 else np.linspace(lo, hi, k))
         return cls(axes=tuple(axes), bounds=b, count=tuple(counts))
+
+    @classmethod
+    def from_axes(cls, axes) -> PositionGrid:
+        """The grid of given coordinates per axis (e.g. a results dataset's ``x, y[, z]``)."""
+        axes = tuple(np.asarray(a, dtype=float).reshape(-1) for a in axes)
+        bounds = tuple((float(a[0]), float(a[-1])) for a in axes)
+        return cls(axes=axes, bounds=bounds)
 
     @property
     def dim(self) -> int:
@@ -132,13 +156,21 @@ class PositionGrid:
         return math.prod(self.shape)
 
     @property
+    def spacing(self) -> tuple[float | None, ...]:
+        """The grid step per axis, m (``axes[d][1] − axes[d][0]``); None on a flat axis.
+
+        The one place the spacing of a grid is derived: the summary's area or volume
+        (:attr:`cell_measure`) and the outputs' point sizes read it, also for a grid rebuilt
+        from a results dataset (:meth:`from_axes`).
+        """
+        return tuple(float(a[1] - a[0]) if len(a) > 1 else None for a in self.axes)
+
+    @property
     def cell_measure(self) -> float | None:
         """Area (planar) or volume (spatial) of one grid cell, m² or m³; None if an axis is flat."""
-        spacing = []
-        for a in self.axes:
-            if len(a) < 2:
-                return None
-            spacing.append(float(a[1] - a[0]))
+        spacing = self.spacing
+        if any(h is None for h in spacing):
+            return None
         return math.prod(spacing)
 
     def block(self, slices: tuple[slice, ...]) -> np.ndarray:

@@ -45,9 +45,10 @@ from typing import Any
 import numpy as np
 from numba import njit, prange
 
-from . import tolerances as tol
-from .basis import pivoted_basis
-from .closure import regular_simplex, simplex_inradius
+from ..cone import tolerances as tol
+from ..cone.basis import pivoted_basis
+from ..cone.closure import regular_simplex, simplex_inradius
+from .contacts import contact_list
 
 __all__ = [
     "KIND_CODES",
@@ -977,9 +978,7 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
     mu, mu_spin : ndarray, shape (m,)
         0.0 where the kind takes none.
     """
-    from .grasp import _contact_list
-
-    contacts = _contact_list(contacts)
+    contacts = contact_list(contacts)
     m = len(contacts)
     kinds = np.array([KIND_CODES[c.kind] for c in contacts], dtype=np.int64)
     Q = np.array([c.position for c in contacts], dtype=np.float64).reshape(m, 3)

@@ -60,9 +60,18 @@ import numpy as np
 import xarray as xr
 import zarr
 
-from .errors import OutputError
+from ..criteria import DEFAULT
+from ..errors import OutputError
 
-__all__ = ["DONE_DIR", "IDENTITY_ATTRS", "ResultsStore", "is_url", "open_results", "zarr_store"]
+__all__ = [
+    "DONE_DIR",
+    "IDENTITY_ATTRS",
+    "ResultsStore",
+    "is_url",
+    "open_results",
+    "url_filesystem",
+    "zarr_store",
+]
 
 #: Directory of per-chunk completion markers inside the store.
 DONE_DIR = "_chunks_done"
@@ -81,7 +90,7 @@ def _storage_options(url: str) -> dict[str, Any]:
     return {"auto_mkdir": True} if protocol in ("file", "local") else {}
 
 
-def _url_fs(url: str):
+def url_filesystem(url: str):
     """(fsspec filesystem, root path inside it) of a store URL."""
     import fsspec
 
@@ -107,7 +116,7 @@ def _consolidate(path: str | Path) -> None:
 def open_results(path: str | Path) -> xr.Dataset:
     """Open a results store lazily (``xarray.open_zarr``), checking it is one."""
     if is_url(path):
-        fs, root = _url_fs(str(path))
+        fs, root = url_filesystem(str(path))
         if not fs.isfile(f"{root}/zarr.json"):
             raise OutputError(f"{path}: not a results store (no zarr.json)")
         return xr.open_zarr(zarr_store(path))
@@ -139,7 +148,7 @@ class ResultsStore:
 
     def _remote(self):
         if self._fs is None:
-            self._fs = _url_fs(self.path)
+            self._fs = url_filesystem(self.path)
         return self._fs
 
     def __getstate__(self):  # the fsspec filesystem is rebuilt where the store is unpickled
@@ -216,7 +225,7 @@ class ResultsStore:
         url = url.rstrip("/")
         fs = root = existing = None
         try:
-            fs, root = _url_fs(url)
+            fs, root = url_filesystem(url)
         except (ImportError, ValueError) as exc:  # unknown protocol, or its library missing
             raise OutputError(f"{url}: cannot be opened ({exc})") from None
         try:
@@ -438,6 +447,10 @@ def _mismatch(existing: dict, wanted: dict) -> str | None:
     if existing.get("robot_hash") != wanted.get("robot_hash"):
         a, b = str(existing.get("robot_hash", ""))[:12], str(wanted.get("robot_hash", ""))[:12]
         return f"another robot (file hash {a}… in the store, {b}… now)"
+    # a store without the attribute was written for wrench closure (before criteria existed)
+    crit_old, crit_new = existing.get("criterion", DEFAULT), wanted.get("criterion", DEFAULT)
+    if crit_old != crit_new:
+        return f"another criterion ({crit_old} in the store, {crit_new} now)"
     try:
         old, new = json.loads(existing.get("sweep", "")), json.loads(wanted["sweep"])
     except (TypeError, ValueError):

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from .cone import ConeDistance, as_support_set, cone_distance
+from .distance import ConeDistance, as_support_set, cone_distance
 
 __all__ = [
     "ClosureResult",

@@ -85,7 +85,8 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from .errors import ConfigError
+from ..errors import ConfigError
+from ..poses import PositionGrid, grid_counts
 from .orientation import OrientationSet
 
 __all__ = [
@@ -131,23 +132,16 @@ class DefaultSweep:
 
     def axis_counts(self) -> list[int]:
         """Grid points per axis (arithmetic only: nothing is allocated, whatever the size)."""
-        return [
-            math.floor((hi - lo) / self.resolution * (1 + 1e-12) + 1e-9) + 1
-            for lo, hi in self.bounds
-        ]
+        return grid_counts(self.bounds, self.resolution)
 
-    def axis_values(self) -> list[np.ndarray]:
-        """Grid coordinates per axis: ``lo, lo + h, …`` up to ``hi`` (included when on the grid)."""
-        return [
-            lo + self.resolution * np.arange(k)
-            for (lo, _), k in zip(self.bounds, self.axis_counts(), strict=True)
-        ]
+    def grid(self) -> PositionGrid:
+        """The position grid (:meth:`cablespan.poses.PositionGrid.from_step`)."""
+        return PositionGrid.from_step(self.bounds, self.resolution)
 
     def positions(self) -> np.ndarray:
         """All grid positions, shape (P, len(axes)), the last axis varying fastest."""
-        vals = self.axis_values()
-        grid = np.meshgrid(*vals, indexing="ij")
-        return np.stack([g.reshape(-1) for g in grid], axis=1)
+        grid = self.grid()
+        return grid.block(tuple(slice(None) for _ in grid.axes))
 
     @property
     def n_positions(self) -> int:

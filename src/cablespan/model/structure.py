@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from . import tolerances as tol
+from ..cone import tolerances as tol
 from .orientation import rotation_about_z
 
 if TYPE_CHECKING:
@@ -205,3 +205,10 @@ def structure_matrices(
     else:
         W = np.concatenate([u, np.cross(r, u)], axis=2)
     return np.ascontiguousarray(W.transpose(0, 2, 1)), valid
+
+
+# Public names of the per-pose argument normalisers, for the criteria (cablespan.criteria), which
+# import no private names: the criteria take positions and orientations the way these do.
+pose_positions = _positions
+pose_rotations = _rotations
+pose_thetas = _thetas

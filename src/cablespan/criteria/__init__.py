@@ -1,0 +1,45 @@
+"""Workspace criteria: one module a criterion, each described by a :class:`Criterion`.
+
+* :mod:`cablespan.criteria.base` — the seam (:class:`Criterion`, :class:`Variable`,
+  :class:`Label`) and the registry (:func:`get`, :func:`register`);
+* :mod:`cablespan.criteria.workspace` — wrench closure at many poses (:func:`wrench_closure`);
+* :mod:`cablespan.criteria.closure` — its description, :data:`WRENCH_CLOSURE`.
+
+A new criterion is a new module here that builds a :class:`Criterion` and registers it.
+"""
+
+from .base import (
+    DEFAULT,
+    LABEL_HOLDS,
+    LABEL_INVALID,
+    LABEL_NOT,
+    NEEDS,
+    Criterion,
+    Label,
+    Variable,
+    criterion_of,
+    get,
+    names,
+    register,
+)
+from .closure import WRENCH_CLOSURE
+from .workspace import METHODS, WrenchClosure, wrench_closure
+
+__all__ = [
+    "DEFAULT",
+    "LABEL_HOLDS",
+    "LABEL_INVALID",
+    "LABEL_NOT",
+    "METHODS",
+    "NEEDS",
+    "WRENCH_CLOSURE",
+    "Criterion",
+    "Label",
+    "Variable",
+    "WrenchClosure",
+    "criterion_of",
+    "get",
+    "names",
+    "register",
+    "wrench_closure",
+]

@@ -1,0 +1,58 @@
+"""Grasps: contacts and their kinds, grasp files, and the force-closure test (seed §IV).
+
+* :mod:`cablespan.grasp.contacts` — the contact kinds (FPC, PCwF, SFCl, SFCe), :class:`Contact`,
+  :class:`Grasp`, the grasp file (:func:`load_grasp`) and :func:`force_closure`;
+* :mod:`cablespan.grasp.kernel` — the compiled force-closure test (``method="kernel"``).
+"""
+
+from . import contacts, kernel
+from .contacts import (
+    CONTACT_KINDS,
+    NORMAL_TOLERANCE,
+    SOFT_FINGER_MODELS,
+    Contact,
+    Grasp,
+    PointContactWithFriction,
+    SoftFingerElliptic,
+    SoftFingerLinear,
+    contact_list,
+    force_closure,
+    grasp_matrix,
+    load_grasp,
+    parse_grasp,
+    wrench_set,
+)
+from .kernel import (
+    KIND_CODES,
+    CompiledClosure,
+    CompiledClosureBatch,
+    force_closure_batch,
+    force_closure_compiled,
+    pack_contacts,
+)
+
+# force_closure(method="kernel"): the compiled test, by name (contacts does not import the kernel)
+contacts.METHODS["kernel"] = kernel.force_closure_compiled
+
+__all__ = [
+    "CONTACT_KINDS",
+    "KIND_CODES",
+    "NORMAL_TOLERANCE",
+    "SOFT_FINGER_MODELS",
+    "CompiledClosure",
+    "CompiledClosureBatch",
+    "Contact",
+    "Grasp",
+    "PointContactWithFriction",
+    "SoftFingerElliptic",
+    "SoftFingerLinear",
+    "contact_list",
+    "force_closure",
+    "force_closure_batch",
+    "force_closure_compiled",
+    "grasp_matrix",
+    "load_grasp",
+    "pack_contacts",
+    "parse_grasp",
+    "wrench_set",
+]

@@ -1,0 +1,44 @@
+"""Outputs: rerun recordings (``.rrd``) and matplotlib figures of a results dataset.
+
+The only subpackage that imports rerun or matplotlib. Each output format is one module, and
+none imports another:
+
+* :mod:`cablespan.outputs.rerun` — :func:`write_sweep_recording`,
+  :func:`write_trajectory_recording`;
+* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions.
+
+What they draw comes from :mod:`cablespan.results.views`.
+"""
+
+from .figures import (
+    FORMATS,
+    MAX_PANELS,
+    new_figure,
+    plot_closed_region_3d,
+    plot_distance,
+    plot_orientation_workspace,
+    plot_orientations,
+    plot_poses,
+    plot_robot,
+    plot_slices,
+    plot_workspace,
+    write_sweep_figures,
+)
+from .rerun import write_sweep_recording, write_trajectory_recording
+
+__all__ = [
+    "FORMATS",
+    "MAX_PANELS",
+    "new_figure",
+    "plot_closed_region_3d",
+    "plot_distance",
+    "plot_orientation_workspace",
+    "plot_orientations",
+    "plot_poses",
+    "plot_robot",
+    "plot_slices",
+    "plot_workspace",
+    "write_sweep_figures",
+    "write_sweep_recording",
+    "write_trajectory_recording",
+]

@@ -1,0 +1,69 @@
+"""Results: the store, backend-neutral views of a results dataset, reductions and the summary.
+
+* :mod:`cablespan.results.store` — the chunked, resumable Zarr store (:class:`ResultsStore`,
+  :func:`open_results`);
+* :mod:`cablespan.results.summary` — reductions over orientations and :func:`summary`;
+* :mod:`cablespan.results.views` — labels, :class:`SweepView`, the reference pose: what every
+  output draws, with numpy and xarray only.
+
+All read the dataset's criterion (:func:`cablespan.criteria.criterion_of`) and hard-wire none.
+"""
+
+from .store import DONE_DIR, IDENTITY_ATTRS, ResultsStore, is_url, open_results, zarr_store
+from .summary import (
+    SweepSummary,
+    constant_workspace,
+    grid_of,
+    maximal_workspace,
+    orientation_workspace,
+    summary,
+    total_workspace,
+    verdict,
+)
+from .views import (
+    LABEL_CLOSED,
+    LABEL_COLORS,
+    LABEL_INVALID,
+    LABEL_NAMES,
+    LABEL_OPEN,
+    SweepView,
+    distance_to_closure,
+    label_names,
+    label_palette,
+    labels,
+    reduce_orientations,
+    reduction_kind,
+    reference_pose,
+    sweep_view,
+)
+
+__all__ = [
+    "DONE_DIR",
+    "IDENTITY_ATTRS",
+    "LABEL_CLOSED",
+    "LABEL_COLORS",
+    "LABEL_INVALID",
+    "LABEL_NAMES",
+    "LABEL_OPEN",
+    "ResultsStore",
+    "SweepSummary",
+    "SweepView",
+    "constant_workspace",
+    "distance_to_closure",
+    "grid_of",
+    "is_url",
+    "label_names",
+    "label_palette",
+    "labels",
+    "maximal_workspace",
+    "open_results",
+    "orientation_workspace",
+    "reduce_orientations",
+    "reduction_kind",
+    "reference_pose",
+    "summary",
+    "sweep_view",
+    "total_workspace",
+    "verdict",
+    "zarr_store",
+]

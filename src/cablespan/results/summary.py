@@ -1,0 +1,189 @@
+"""Reductions over orientations and the summary of a sweep's results, for any criterion.
+
+The reductions are derived, never stored: :func:`total_workspace` (the criterion holds at every
+orientation), :func:`maximal_workspace` (at one at least), :func:`orientation_workspace` (at
+which orientations, at one position), and :func:`summary` (counts, fraction, area or volume,
+speed). The verdict variable and its reductions are the dataset's criterion's
+(:func:`cablespan.criteria.criterion_of`; wrench closure: ``closure``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import xarray as xr
+
+from ..criteria import criterion_of
+from ..poses import PositionGrid
+
+__all__ = [
+    "SweepSummary",
+    "constant_workspace",
+    "grid_of",
+    "maximal_workspace",
+    "orientation_workspace",
+    "summary",
+    "total_workspace",
+    "verdict",
+]
+
+
+def grid_of(ds) -> PositionGrid | None:
+    """The position grid of a results dataset (its ``x, y[, z]`` dims), None for a pose list."""
+    if "pose" in ds.dims:
+        return None
+    axes = [a for a in ("x", "y", "z") if a in ds.dims]
+    if not axes:
+        return None
+    return PositionGrid.from_axes([np.asarray(ds[a].values, dtype=float) for a in axes])
+
+
+def verdict(ds: xr.Dataset) -> xr.DataArray:
+    """The criterion's verdict per pose (wrench closure: ``closure``)."""
+    return ds[criterion_of(ds).verdict.name]
+
+
+def total_workspace(ds: xr.Dataset) -> xr.DataArray:
+    """Positions closed for every orientation of the set: ``closure.all("orientation")``.
+
+    For another criterion, its own ``total`` reduction of its verdict.
+    """
+    return criterion_of(ds).reduce(verdict(ds), "total")
+
+
+def maximal_workspace(ds: xr.Dataset) -> xr.DataArray:
+    """Positions closed for at least one orientation: ``closure.any("orientation")``."""
+    return criterion_of(ds).reduce(verdict(ds), "maximal")
+
+
+def constant_workspace(ds: xr.Dataset, orientation: int = 0) -> xr.DataArray:
+    """The constant-orientation workspace of orientation index ``orientation``."""
+    return verdict(ds).isel(orientation=orientation)
+
+
+def orientation_workspace(ds: xr.Dataset, position=None) -> xr.DataArray:
+    """Which orientations are closed at ``position`` (the nearest swept one), along "orientation".
+
+    Parameters
+    ----------
+    ds : Dataset of a sweep
+    position : array_like, shape (2,) or (3,), optional
+        Default: the only position of an orientation-workspace sweep.
+    """
+    closure = verdict(ds)
+    pos_dims = [d for d in closure.dims if d != "orientation"]
+    if position is None:
+        if math.prod(ds.sizes[d] for d in pos_dims) != 1:
+            raise ValueError("orientation_workspace: give a position (the sweep has several)")
+        return closure.isel(dict.fromkeys(pos_dims, 0))
+    p = np.asarray(position, dtype=float).reshape(-1)
+    axes = [a for a in ("x", "y", "z") if a in ds.coords]
+    if len(p) != len(axes):
+        raise ValueError(f"orientation_workspace: expected {len(axes)} coordinates, got {len(p)}")
+    if "pose" in ds.dims:
+        pts = np.stack([ds[a].values for a in axes], axis=1)
+        i = int(np.argmin(np.sum((pts - p) ** 2, axis=1)))
+        return closure.isel(pose=i)
+    return closure.sel(dict(zip(axes, p, strict=True)), method="nearest")
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """Counts of a sweep for its kind (see :func:`summary`)."""
+
+    robot: str
+    motion: str
+    kind: str
+    positions: int
+    orientations: int
+    poses: int
+    closed: int
+    of: int
+    closed_poses: int
+    invalid_poses: int
+    measure: float | None
+    measure_unit: str
+    elapsed: float | None
+    computed_poses: int | None
+    complete: bool
+
+    @property
+    def fraction(self) -> float:
+        return self.closed / self.of if self.of else 0.0
+
+    @property
+    def poses_per_s(self) -> float | None:
+        if not self.elapsed or self.computed_poses is None:
+            return None
+        return self.computed_poses / self.elapsed
+
+    def __str__(self) -> str:
+        what = "orientations" if self.kind == "orientation" else "positions"
+        lines = [
+            f"robot      {self.robot} ({self.motion}), {self.kind} workspace"
+            + ("" if self.complete else " (INCOMPLETE store)"),
+            f"poses      {self.poses} = {self.positions} positions × {self.orientations} "
+            f"orientation{'s' if self.orientations != 1 else ''}",
+            f"closed     {self.closed} of {self.of} {what} ({100.0 * self.fraction:.2f} %); "
+            f"closed poses {self.closed_poses}, invalid poses {self.invalid_poses}",
+        ]
+        if self.measure is not None:
+            lines.append(f"{self.measure_unit:<10} {self.measure:.6g}")
+        if self.elapsed is not None:
+            rate = self.poses_per_s
+            rate_text = f"{rate:.0f} poses/s" if rate else "nothing computed"
+            lines.append(
+                f"time       {self.elapsed:.2f} s, {rate_text} "
+                f"({self.computed_poses} poses computed this run)"
+            )
+        return "\n".join(lines)
+
+
+def summary(ds: xr.Dataset, elapsed: float | None = None, computed_poses: int | None = None):
+    """Poses, closed count and fraction for the sweep's kind, area/volume, time and speed.
+
+    The closed count is taken over positions for ``constant`` (orientation 0), ``total`` and
+    ``maximal``, and over orientations for ``orientation``. The area (planar) or volume (spatial)
+    is the closed positions times the grid's cell area/volume (grids only).
+    """
+    kind = str(ds.attrs.get("kind", "constant"))
+    crit = criterion_of(ds)
+    closure = ds[crit.verdict.name]
+    n_orient = int(ds.sizes["orientation"])
+    n_pos = int(closure.size // max(n_orient, 1))
+    if kind == "orientation":
+        reduced = closure.any([d for d in closure.dims if d != "orientation"])
+        of = n_orient
+    elif kind == "maximal":
+        reduced, of = maximal_workspace(ds), n_pos
+    elif kind == "total":
+        reduced, of = total_workspace(ds), n_pos
+    else:
+        reduced, of = constant_workspace(ds, 0), n_pos
+    closed = int(reduced.sum())
+    motion = str(ds.attrs.get("motion", ""))
+    measure = None
+    unit = "area m²" if motion.startswith("planar") else "volume m³"
+    grid = grid_of(ds)
+    if grid is not None and kind != "orientation":
+        cell = grid.cell_measure
+        measure = None if cell is None else closed * cell
+    return SweepSummary(
+        robot=str(ds.attrs.get("robot_name", "")),
+        motion=motion,
+        kind=kind,
+        positions=n_pos,
+        orientations=n_orient,
+        poses=int(closure.size),
+        closed=closed,
+        of=of,
+        closed_poses=int(closure.sum()),
+        invalid_poses=int((~ds[crit.valid.name]).sum()),
+        measure=measure,
+        measure_unit=unit,
+        elapsed=elapsed,
+        computed_poses=computed_poses,
+        complete=bool(ds.attrs.get("complete", False)),
+    )

@@ -1,0 +1,68 @@
+"""Fixtures shared by several test modules."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from cablespan.criteria import wrench_closure
+
+
+def make_sweep(robot, axes, orientations=None, *, distances=True, kind=None):
+    """A sweep Dataset in the layout of the sweep CONTRACT, computed with ``wrench_closure``.
+
+    ``orientations``: θ values (planar) or rotation matrices (k, 3, 3) (spatial); None = identity.
+    """
+    planar = robot.motion.startswith("planar")
+    dims = ["x", "y"] if planar else ["x", "y", "z"]
+    grids = np.meshgrid(*axes, indexing="ij")
+    pos = np.column_stack([g.ravel() for g in grids])
+    if orientations is None:
+        orientations = np.zeros(1) if planar else np.eye(3)[None]
+    shape = [len(a) for a in axes]
+    results = []
+    for o in orientations:
+        if not robot.rigid:
+            arg = None
+        elif planar:
+            arg = np.full(len(pos), float(o))
+        else:
+            arg = np.broadcast_to(o, (len(pos), 3, 3))
+        results.append(wrench_closure(robot, pos, arg, distances=distances))
+    k = len(results)
+
+    def stack(name, extra=()):
+        return np.stack([getattr(r, name).reshape(*shape, *extra) for r in results], axis=len(dims))
+
+    data = {
+        "closure": ([*dims, "orientation"], stack("closure")),
+        "valid": ([*dims, "orientation"], stack("valid")),
+        "iterations": ([*dims, "orientation"], stack("iterations").astype(np.int32)),
+    }
+    if distances:
+        data["distance"] = ([*dims, "orientation", "target"], stack("distances", (robot.n + 1,)))
+    coords = {d: np.asarray(a, float) for d, a in zip(dims, axes, strict=True)}
+    coords["orientation"] = np.arange(k)
+    if planar:
+        coords["theta"] = ("orientation", np.asarray(orientations, float))
+    attrs = {
+        "robot_name": robot.name,
+        "robot_file": str(robot.path or ""),
+        "robot_hash": robot.source_hash,
+        "motion": robot.motion,
+        "n": robot.n,
+        "kind": kind or ("constant" if k == 1 else "total"),
+        "sweep": json.dumps({"resolution": float(np.diff(axes[0])[0]), "orientations": k}),
+        "versions": json.dumps({"cablespan": "test"}),
+        "complete": True,
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+@pytest.fixture(scope="session", name="make_sweep")
+def make_sweep_fixture():
+    """:func:`make_sweep`: a sweep Dataset built directly with ``wrench_closure``."""
+    return make_sweep
