@@ -1,6 +1,6 @@
 # cablespan: two commands do all the set-up on a fresh clone.
 #   make demo   create/refresh .venv, then run the main job (writes into out/)
-#   make test   create/refresh .venv, then lint and run the whole test suite
+#   make test   create/refresh .venv, then lint (ruff, import contracts) and run the whole test suite
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -26,6 +26,7 @@ demo: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check src tests scripts
 	$(VENV)/bin/ruff format --check src tests scripts
+	$(VENV)/bin/lint-imports
 
 test: lint
 	$(PY) -m pytest
