@@ -789,6 +789,12 @@ def _invalid(T, want_dist, drow):
             drow[tv] = _norm(T[tv], T.shape[1])
 
 
+# The two per-chunk loops, _chunk_matrices (structure matrices given) and _chunk_poses (geometry
+# fused in), are kept apart on purpose, each with its own ~12-line tail that labels a pose
+# (closure, iterations, distances, warm start). Sharing that tail as one inlined _label step
+# measured 25 % slower (IPAnema 1, 1.03 M poses: 1.55 M against 2.03 M poses/s, old and new
+# processes alternated three times), and was reverted in commit 3761e39. Do not fold them
+# without an A/B of scripts/bench.py.
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
     n = W.shape[1]
