@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..criteria import criterion_of
 from ..errors import CablespanError
-from ..outputs.figures import FORMATS, write_sweep_figures
+from ..outputs import FORMATS, write
 from ..results import open_results
 from .info import load_quietly
 
@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
     if want and getattr(robot, "source_hash", want) != want:
         print(f"note: {robot_file} has changed since the sweep (hash differs); drawing anyway")
     out = Path(args.out) if args.out else store.parent
-    paths = write_sweep_figures(robot, ds, out, fmt=args.format, prefix=store_stem(store))
+    paths = write("figures", robot, ds, out, fmt=args.format, prefix=store_stem(store))
     for p in paths:
         print(p)
     return 0

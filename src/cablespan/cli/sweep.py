@@ -339,20 +339,18 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         print(f"store      {args.out}  (xarray.open_zarr)")
     rrd, plots = rrd_path, plots_dir
-    if rrd is not None:
-        from ..outputs.rerun import write_sweep_recording
+    if rrd is not None or plots is not None:
+        from ..outputs import write  # the writers, by name (imports rerun and matplotlib)
 
-        print(
-            f"recording  {write_sweep_recording(robot, outcome.dataset, rrd)}  (open: rerun FILE)"
-        )
-    if plots is not None:
-        from ..outputs.figures import write_sweep_figures
-
-        prefix = store_stem(args.out) if args.out else None
-        for fig in write_sweep_figures(
-            robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
-        ):
-            print(f"figure     {fig}")
+        if rrd is not None:
+            for path in write("rerun", robot, outcome.dataset, rrd):
+                print(f"recording  {path}  (open: rerun FILE)")
+        if plots is not None:
+            prefix = store_stem(args.out) if args.out else None
+            for fig in write(
+                "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
+            ):
+                print(f"figure     {fig}")
     return 0
 
 

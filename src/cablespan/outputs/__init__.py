@@ -7,7 +7,9 @@ none imports another:
   :func:`write_trajectory_recording`;
 * :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions.
 
-What they draw comes from :mod:`cablespan.results.views`.
+What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
+:mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
+``write("figures", robot, ds, directory, fmt="svg")``), which is how the command line writes them.
 """
 
 from .figures import (
@@ -24,11 +26,13 @@ from .figures import (
     plot_workspace,
     write_sweep_figures,
 )
+from .registry import SweepWriter, register_writer, write, writer, writer_for, writers
 from .rerun import write_sweep_recording, write_trajectory_recording
 
 __all__ = [
     "FORMATS",
     "MAX_PANELS",
+    "SweepWriter",
     "new_figure",
     "plot_closed_region_3d",
     "plot_distance",
@@ -38,7 +42,12 @@ __all__ = [
     "plot_robot",
     "plot_slices",
     "plot_workspace",
+    "register_writer",
+    "write",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",
+    "writer",
+    "writer_for",
+    "writers",
 ]

@@ -57,6 +57,7 @@ from ..results.views import (
     sweep_title,
     sweep_view,
 )
+from .registry import register_writer
 
 __all__ = [
     "FORMATS",
@@ -716,3 +717,12 @@ def write_sweep_figures(
         ax = plot_distance(robot, ds)
         written.append(_save(ax.figure, out / f"{name}_distance.{fmt}"))
     return written
+
+
+register_writer(
+    "figures",
+    tuple(f".{fmt}" for fmt in FORMATS),
+    write_sweep_figures,
+    target="directory",
+    description="matplotlib figures of the sweep (options: fmt, prefix)",
+)

@@ -73,6 +73,7 @@ from ..results.views import (
     sweep_title,
     sweep_view,
 )
+from .registry import register_writer
 
 __all__ = ["APPLICATION_ID", "BATCH_POINTS", "write_sweep_recording", "write_trajectory_recording"]
 
@@ -689,3 +690,15 @@ def write_trajectory_recording(
         columns=rr.TextLog.columns(text=texts, level=levels),
     )
     return _close(rec, path)
+
+
+def _write_sweep(robot: Any, ds: Any, path: str | Path) -> list[Path]:
+    return [write_sweep_recording(robot, ds, path)]
+
+
+register_writer(
+    "rerun",
+    (".rrd",),
+    _write_sweep,
+    description="rerun recording of the sweep (open: rerun FILE)",
+)
