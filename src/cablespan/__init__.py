@@ -24,7 +24,7 @@ from .cone import (
     seed_simplex,
 )
 from .criteria import WrenchClosure, wrench_closure
-from .errors import CablespanError, ConfigError, OutputError
+from .errors import ArgumentError, CablespanError, ConfigError, OutputError
 from .model import CableRobot, load_robot
 from .poses import Orientations, PositionGrid, PositionList
 from .results import open_results
@@ -33,6 +33,7 @@ from .version import __version__
 compat.install()  # the old module paths (cablespan.kernel, cablespan.robot, ...) as aliases
 
 __all__ = [
+    "ArgumentError",
     "CableRobot",
     "CablespanError",
     "ClosureResult",

@@ -23,5 +23,19 @@ class ConfigError(CablespanError, ValueError):
         super().__init__(": ".join(parts))
 
 
+class ArgumentError(ConfigError):
+    """A value passed as an argument (no file involved) is invalid: ``location: message``.
+
+    ``location`` names the parameter (``bounds.x``, ``count``, ``kind``); the message says what was
+    expected and what came. A :class:`ConfigError` (with ``path`` None) and so a ``ValueError``.
+    """
+
+    def __init__(self, location: str | None, message: str):
+        self.path = None
+        self.location = location
+        self.message = message
+        CablespanError.__init__(self, f"{location}: {message}" if location else message)
+
+
 class OutputError(CablespanError, OSError):
     """An output path cannot be written."""

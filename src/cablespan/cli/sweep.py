@@ -29,7 +29,7 @@ import signal
 import sys
 from pathlib import Path
 
-from ..errors import CablespanError, ConfigError
+from ..errors import CablespanError
 from ..poses import Orientations, PositionGrid, PositionList
 from ..results import is_url
 from ..sweeps import (
@@ -285,19 +285,14 @@ def run(args: argparse.Namespace) -> int:
         chunk_size = _stored_chunk_size(args.out) if args.out and not args.force else None
     if chunk_size is None:
         chunk_size = default_chunk_size(cluster=scheduler is not None)
-    try:
-        spec = make_spec(
-            robot,
-            _positions(args, robot),
-            _orientations(args, robot),
-            kind=args.kind,
-            distances=args.distances,
-            chunk_size=chunk_size,
-        )
-    except ConfigError as exc:
-        if exc.path is None:  # a value given on the command line
-            raise CablespanError(f"{exc.location}: {exc.message}") from None
-        raise
+    spec = make_spec(  # an ArgumentError names the parameter: one line, as any CablespanError
+        robot,
+        _positions(args, robot),
+        _orientations(args, robot),
+        kind=args.kind,
+        distances=args.distances,
+        chunk_size=chunk_size,
+    )
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "
         f"({', '.join(spec.dims)}), kind {spec.kind}, {spec.n_chunks} chunks of ≤ "

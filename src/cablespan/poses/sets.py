@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ConfigError
+from ..errors import ArgumentError, ConfigError
 
 __all__ = [
     "MOTIONS",
@@ -112,7 +112,7 @@ class PositionGrid:
         steps = _per_axis(step, len(b), "step", float)
         for h in steps:
             if not (math.isfinite(h) and h > 0):
-                raise ConfigError(None, "resolution", f"expected a step > 0 m, got {h}")
+                raise ArgumentError("resolution", f"expected a step > 0 m, got {h}")
         axes = [
             lo + h * np.arange(k)
             for (lo, _), h, k in zip(b, steps, grid_counts(b, steps), strict=True)
@@ -127,7 +127,7 @@ class PositionGrid:
         axes = []
         for (lo, hi), k in zip(b, counts, strict=True):
             if k < 1:
-                raise ConfigError(None, "count", f"expected a count ≥ 1 per axis, got {k}")
+                raise ArgumentError("count", f"expected a count ≥ 1 per axis, got {k}")
             axes.append(np.array([(lo + hi) / 2.0]) if k == 1 else np.linspace(lo, hi, k))
         return cls(axes=tuple(axes), bounds=b, count=tuple(counts))
 
@@ -348,12 +348,12 @@ def _check_bounds(bounds) -> tuple[tuple[float, float], ...]:
     try:
         b = tuple((float(lo), float(hi)) for lo, hi in bounds)
     except (TypeError, ValueError):
-        raise ConfigError(None, "bounds", f"expected (min, max) per axis, got {bounds!r}") from None
+        raise ArgumentError("bounds", f"expected (min, max) per axis, got {bounds!r}") from None
     if len(b) not in (2, 3):
-        raise ConfigError(None, "bounds", f"expected 2 or 3 axes, got {len(b)}")
+        raise ArgumentError("bounds", f"expected 2 or 3 axes, got {len(b)}")
     for name, (lo, hi) in zip("xyz", b, strict=False):
         if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
-            raise ConfigError(None, f"bounds.{name}", f"expected finite min ≤ max, got {lo}, {hi}")
+            raise ArgumentError(f"bounds.{name}", f"expected finite min ≤ max, got {lo}, {hi}")
     return b
 
 
@@ -362,7 +362,7 @@ def _per_axis(value, dim: int, what: str, kind):
         return [kind(value)] * dim
     values = [kind(v) for v in value]
     if len(values) != dim:
-        raise ConfigError(None, what, f"expected one value or {dim}, got {len(values)}")
+        raise ArgumentError(what, f"expected one value or {dim}, got {len(values)}")
     return values
 
 
@@ -425,7 +425,7 @@ class Orientations:
         """``count`` planar angles evenly spaced over [lo, hi] rad, both ends included."""
         count = int(count)
         if count < 1:
-            raise ConfigError(None, "theta", f"expected a count ≥ 1, got {count}")
+            raise ArgumentError("theta", f"expected a count ≥ 1, got {count}")
         t = np.linspace(float(lo), float(hi), count)
         spec = {"type": "theta", "range": [float(lo), float(hi)], "count": count}
         if count == 1:
@@ -456,7 +456,7 @@ class Orientations:
         for name, r in zip(("roll", "pitch", "yaw"), (roll, pitch, yaw), strict=True):
             lo, hi, k = float(r[0]), float(r[1]), int(r[2])
             if k < 1:
-                raise ConfigError(None, name, f"expected a count ≥ 1, got {k}")
+                raise ArgumentError(name, f"expected a count ≥ 1, got {k}")
             axes.append(np.linspace(lo, hi, k))
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         R = np.array([pin.rpy.rpyToMatrix(*map(float, g)) for g in grid])
@@ -479,7 +479,7 @@ class Orientations:
         """
         count = int(count)
         if count < 1:
-            raise ConfigError(None, "so3", f"expected a count ≥ 1, got {count}")
+            raise ArgumentError("so3", f"expected a count ≥ 1, got {count}")
         s = np.arange(count) + 0.5
         r, Rr = np.sqrt(s / count), np.sqrt(1.0 - s / count)
         alpha, beta = 2 * np.pi * s / _SF_PHI, 2 * np.pi * s / _SF_PSI
@@ -507,7 +507,7 @@ class Orientations:
         """
         count, max_tilt = int(count), float(max_tilt)
         if count < 1:
-            raise ConfigError(None, "tilt", f"expected a count ≥ 1, got {count}")
+            raise ArgumentError("tilt", f"expected a count ≥ 1, got {count}")
         if not 0.0 <= max_tilt <= math.pi:
             raise ConfigError(
                 None, "tilt", f"expected a maximal tilt in [0°, 180°], got {max_tilt}"

@@ -32,7 +32,7 @@ import numpy as np
 
 from ..criteria import DEFAULT, Criterion
 from ..criteria import get as get_criterion
-from ..errors import ConfigError
+from ..errors import ArgumentError, ConfigError
 from ..poses import Orientations, PositionGrid, PositionList, position_dim
 
 __all__ = [
@@ -221,7 +221,6 @@ def make_spec(
     motion = robot.motion
     d = position_dim(motion)
     default = getattr(robot, "default_sweep", None)
-    where = None  # errors below are about the arguments, not the robot file
     if positions is None:
         if default is None:
             raise ConfigError(
@@ -231,8 +230,7 @@ def make_spec(
     elif not isinstance(positions, PositionGrid | PositionList):
         positions = PositionList(np.asarray(positions, dtype=float).reshape(-1, d))
     if positions.dim != d:
-        raise ConfigError(
-            where,
+        raise ArgumentError(
             "positions",
             f"expected {d} coordinates per position for motion {motion!r}, got {positions.dim}",
         )
@@ -243,41 +241,38 @@ def make_spec(
         else:
             orientations = Orientations.identity(motion)
     if not rigid and (len(orientations) != 1 or orientations.spec.get("type") != "identity"):
-        raise ConfigError(
-            where, "orientations", f"a point-mass robot (motion {motion!r}) has no orientation"
+        raise ArgumentError(
+            "orientations", f"a point-mass robot (motion {motion!r}) has no orientation"
         )
     if rigid:
         want = "planar" if motion == "planar" else "spatial"
         if orientations.motion != want:
-            raise ConfigError(
-                where,
+            raise ArgumentError(
                 "orientations",
                 f"expected {want} orientations for motion {motion!r}, got {orientations.motion}",
             )
     if kind is None:
         kind = "constant" if len(orientations) == 1 else "total"
     if kind not in KINDS:
-        raise ConfigError(where, "kind", f"expected one of {', '.join(KINDS)}, got {kind!r}")
+        raise ArgumentError("kind", f"expected one of {', '.join(KINDS)}, got {kind!r}")
     if kind == "constant" and len(orientations) != 1:
-        raise ConfigError(
-            where,
+        raise ArgumentError(
             "kind",
             f"a constant-orientation workspace needs one orientation, got {len(orientations)}; "
             "use kind total or maximal for an orientation set",
         )
     if kind == "orientation" and positions.size != 1:
-        raise ConfigError(
-            where,
+        raise ArgumentError(
             "kind",
             f"an orientation workspace is taken at one position, got {positions.size}",
         )
     try:
         crit = get_criterion(criterion)
     except ValueError as exc:
-        raise ConfigError(where, "criterion", str(exc).removeprefix("criterion: ")) from None
+        raise ArgumentError("criterion", str(exc).removeprefix("criterion: ")) from None
     chunk_size = default_chunk_size() if chunk_size is None else int(chunk_size)
     if chunk_size < 1:
-        raise ConfigError(where, "chunk_size", f"expected ≥ 1 pose per chunk, got {chunk_size}")
+        raise ArgumentError("chunk_size", f"expected ≥ 1 pose per chunk, got {chunk_size}")
     return SweepSpec(
         motion=motion,
         n=int(robot.n),
