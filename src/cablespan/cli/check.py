@@ -9,7 +9,7 @@ import math
 import numpy as np
 
 from ..cone.closure import regular_simplex, simplex_inradius
-from ..criteria import wrench_closure
+from ..criteria import get as get_criterion
 from ..errors import CablespanError
 from ..model.orientation import from_rpy
 from ..model.structure import cable_vectors
@@ -62,7 +62,8 @@ def run(args: argparse.Namespace) -> int:
     else:
         orientation = None
     P = np.asarray([args.position], dtype=float)
-    res = wrench_closure(robot, P, orientation, distances=True)
+    crit = get_criterion()  # wrench closure: its distances and margin are printed below
+    res = crit.evaluate(robot, P, orientation, metric=True)
     L, _ = cable_vectors(robot, P, orientation)
     lengths = np.linalg.norm(L[0], axis=1)
     directions = np.divide(
@@ -75,11 +76,11 @@ def run(args: argparse.Namespace) -> int:
         "position": args.position,
         "rpy_deg": args.rpy_deg,
         "theta_deg": args.theta_deg,
-        "closed": bool(res.closure[0]),
-        "valid": bool(res.valid[0]),
-        "distances": res.distances[0].tolist(),
+        "closed": bool(res[crit.verdict.name][0]),
+        "valid": bool(res[crit.valid.name][0]),
+        "distances": np.asarray(res[crit.metric.name][0]).tolist(),
         "margin": margin,
-        "iterations": int(res.iterations[0]),
+        "iterations": int(res["iterations"][0]),
         "cables": [
             {"name": name, "length": float(length), "direction": u[:d].tolist()}
             for name, length, u in zip(robot.cable_names, lengths, directions, strict=True)
@@ -94,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
     if args.theta_deg is not None:
         pose += f" θ {args.theta_deg:g} deg"
-    verdict = "wrench-closure" if out["closed"] else "NOT wrench-closure"
+    verdict = crit.title if out["closed"] else f"NOT {crit.title}"
     if not out["valid"]:
         verdict += " (invalid pose: a cable has zero length)"
     print(f"{robot.name} at {pose}: {verdict}")

@@ -9,8 +9,9 @@ starting with ``#`` are skipped):
   identity / θ = 0;
 * ``t``: time in seconds — optional; adds a ``time`` timeline beside ``step``.
 
-Each row is one step of the ``step`` timeline; the verdict of :func:`cablespan.wrench_closure`
-(with distances) is logged at each step (see :mod:`cablespan.record`).
+Each row is one step of the ``step`` timeline; the verdict of the criterion (wrench closure,
+:func:`cablespan.wrench_closure`) with its distances is logged at each step (see
+:mod:`cablespan.outputs.rerun`).
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..criteria import wrench_closure
+from ..criteria import get as get_criterion
 from ..errors import CablespanError, ConfigError
 from ..model.orientation import from_rpy, rotation_about_z
 from ..outputs.rerun import write_trajectory_recording
@@ -123,20 +124,21 @@ def run(args: argparse.Namespace) -> int:
     if out.is_dir():
         raise CablespanError(f"{out}: expected a file path for the recording, found a directory")
     poses = read_poses(args.poses, robot.motion)
-    result = wrench_closure(robot, poses["positions"], poses["orientations"], distances=True)
+    crit = get_criterion()  # wrench closure
+    result = crit.evaluate(robot, poses["positions"], poses["orientations"], metric=True)
+    verdict = np.asarray(result[crit.verdict.name], dtype=bool)
     write_trajectory_recording(
         robot,
         poses["positions"],
         poses["rotations"],
-        result.closure,
-        result.valid,
+        verdict,
+        np.asarray(result[crit.valid.name], dtype=bool),
         out,
-        distance=result.distances,
+        distance=None if crit.metric is None else result[crit.metric.name],
         times=poses["times"],
         source=str(args.poses),
     )
     for note in notes:
         print(f"note: {note}")
-    T = len(result.closure)
-    print(f"{robot.name}: {int(result.closure.sum())} of {T} poses wrench-closure; wrote {out}")
+    print(f"{robot.name}: {int(verdict.sum())} of {len(verdict)} poses {crit.title}; wrote {out}")
     return 0
