@@ -153,146 +153,134 @@ def test_good_file_loads(tmp_path):
     assert g.contacts[1].kind == "SFCe"
 
 
-def test_wrong_length(tmp_path):
-    bad = GOOD.replace("normal = [0.0, 0.0, -1.0]", "normal = [0.0, -1.0]")
-    expect(tmp_path, bad, "contacts[2] (C3).normal: expected 3 numbers, got 2")
+def _edit(old, new):
+    assert old in GOOD
+    return GOOD.replace(old, new)
 
 
-def test_missing_key(tmp_path):
-    bad = GOOD.replace("position = [0.0, 1.0, 0.0]\n", "")
-    expect(tmp_path, bad, "contacts[1] (C2).position: missing key: expected 3 numbers")
-
-
-def test_missing_kind(tmp_path):
-    bad = GOOD.replace('kind = "FPC"\n', "")
-    expect(
-        tmp_path,
-        bad,
-        "contacts[2] (C3).kind: missing key: expected one of FPC, PCwF, SFCl, SFCe, SFC",
-    )
-
-
-def test_unknown_contact_key(tmp_path):
-    bad = GOOD.replace('name = "C1"', 'name = "C1"\nfriction = 0.4')
-    expect(
-        tmp_path,
-        bad,
-        "contacts[0] (C1).friction: unknown key: "
-        "expected one of kind, mu, mu_spin, name, normal, position",
-    )
-
-
-def test_unknown_top_key(tmp_path):
-    expect(
-        tmp_path,
-        "colour = 3\n" + GOOD,
-        "colour: unknown key: "
-        "expected one of contacts, description, mu, mu_spin, name, soft_finger_model",
-    )
-
-
-def test_nan(tmp_path):
-    bad = GOOD.replace("position = [0.0, -1.0, 0.0]", "position = [0.0, nan, 0.0]")
-    expect(tmp_path, bad, "contacts[0] (C1).position[1]: expected a finite number, got nan")
-
-
-def test_string_in_vector(tmp_path):
-    bad = GOOD.replace("position = [0.0, -1.0, 0.0]", 'position = [0.0, "-1", 0.0]')
-    expect(tmp_path, bad, "contacts[0] (C1).position[1]: expected a number, got the string '-1'")
-
-
-def test_string_vector(tmp_path):
-    bad = GOOD.replace("position = [0.0, -1.0, 0.0]", 'position = "0 -1 0"')
-    expect(tmp_path, bad, "contacts[0] (C1).position: expected 3 numbers, got the string '0 -1 0'")
-
-
-def test_bad_kind(tmp_path):
-    bad = GOOD.replace('kind = "PCwF"', 'kind = "soft"')
-    expect(
-        tmp_path,
-        bad,
-        "contacts[0] (C1).kind: expected one of FPC, PCwF, SFCl, SFCe, SFC, got 'soft'",
-    )
-
-
-def test_mu_not_positive(tmp_path):
-    bad = GOOD.replace('kind = "PCwF"', 'kind = "PCwF"\nmu = 0')
-    expect(tmp_path, bad, "contacts[0] (C1).mu: expected a finite number > 0, got 0")
-    expect(
-        tmp_path,
-        GOOD.replace("mu = 0.5", "mu = -0.5"),
-        "mu: expected a finite number > 0, got -0.5",
-    )
-
-
-def test_mu_spin_not_positive(tmp_path):
-    expect(
-        tmp_path,
-        GOOD.replace("mu_spin = 0.03", "mu_spin = 0.0"),
-        "mu_spin: expected a finite number > 0, got 0.0",
-    )
-
-
-def test_mu_string(tmp_path):
-    expect(
-        tmp_path,
-        GOOD.replace("mu = 0.5", 'mu = "0.5"'),
-        "mu: expected a number > 0, got the string '0.5'",
-    )
-
-
-def test_mu_on_fpc(tmp_path):
-    bad = GOOD.replace('kind = "FPC"', 'kind = "FPC"\nmu = 0.3')
-    expect(tmp_path, bad, "contacts[2] (C3).mu: expected no mu for FPC, got 0.3")
-
-
-def test_mu_spin_on_pcwf(tmp_path):
-    bad = GOOD.replace('kind = "PCwF"', 'kind = "PCwF"\nmu_spin = 0.1')
-    expect(tmp_path, bad, "contacts[0] (C1).mu_spin: expected no mu_spin for PCwF, got 0.1")
-
-
-def test_missing_mu_without_default(tmp_path):
-    expect(
-        tmp_path,
-        GOOD.replace("mu = 0.5\n", ""),
-        "contacts[0] (C1).mu: missing key: PCwF needs mu (or a top-level mu)",
-    )
-
-
-def test_missing_mu_spin_without_default(tmp_path):
-    expect(
-        tmp_path,
-        GOOD.replace("mu_spin = 0.03\n", ""),
-        "contacts[1] (C2).mu_spin: missing key: SFCl needs mu_spin (or a top-level mu_spin)",
-    )
-
-
-def test_non_unit_normal(tmp_path):
-    bad = GOOD.replace("normal = [0.0, 1.0, 0.0]", "normal = [0.0, 1.0, 1.0]")
-    expect(
-        tmp_path,
-        bad,
-        "contacts[0] (C1).normal: "
-        "expected a unit vector (length within 1e-06 of 1), got length 1.41421356",
-    )
-
-
-def test_bad_soft_finger_model(tmp_path):
-    expect(
-        tmp_path,
-        'soft_finger_model = "ellipse"\n' + GOOD,
-        "soft_finger_model: expected 'linear' or 'elliptic', got 'ellipse'",
-    )
-
-
-def test_no_contacts(tmp_path):
-    expect(tmp_path, "mu = 0.5\n", "contacts: missing key: expected [[contacts]] tables")
-    expect(tmp_path, "contacts = []\n", "contacts: expected at least one contact, got none")
-    expect(tmp_path, "contacts = 3\n", "contacts: expected an array of tables [[contacts]], got 3")
-
-
-def test_empty_file(tmp_path):
-    expect(tmp_path, "  \n", "expected a grasp ([[contacts]] tables), got an empty file")
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        pytest.param(
+            _edit("normal = [0.0, 0.0, -1.0]", "normal = [0.0, -1.0]"),
+            "contacts[2] (C3).normal: expected 3 numbers, got 2",
+            id="wrong-length",
+        ),
+        pytest.param(
+            _edit("position = [0.0, 1.0, 0.0]\n", ""),
+            "contacts[1] (C2).position: missing key: expected 3 numbers",
+            id="missing-key",
+        ),
+        pytest.param(
+            _edit('kind = "FPC"\n', ""),
+            "contacts[2] (C3).kind: missing key: expected one of FPC, PCwF, SFCl, SFCe, SFC",
+            id="missing-kind",
+        ),
+        pytest.param(
+            _edit('name = "C1"', 'name = "C1"\nfriction = 0.4'),
+            "contacts[0] (C1).friction: unknown key: "
+            "expected one of kind, mu, mu_spin, name, normal, position",
+            id="unknown-contact-key",
+        ),
+        pytest.param(
+            "colour = 3\n" + GOOD,
+            "colour: unknown key: "
+            "expected one of contacts, description, mu, mu_spin, name, soft_finger_model",
+            id="unknown-top-key",
+        ),
+        pytest.param(
+            _edit("position = [0.0, -1.0, 0.0]", "position = [0.0, nan, 0.0]"),
+            "contacts[0] (C1).position[1]: expected a finite number, got nan",
+            id="nan",
+        ),
+        pytest.param(
+            _edit("position = [0.0, -1.0, 0.0]", 'position = [0.0, "-1", 0.0]'),
+            "contacts[0] (C1).position[1]: expected a number, got the string '-1'",
+            id="string-in-vector",
+        ),
+        pytest.param(
+            _edit("position = [0.0, -1.0, 0.0]", 'position = "0 -1 0"'),
+            "contacts[0] (C1).position: expected 3 numbers, got the string '0 -1 0'",
+            id="string-vector",
+        ),
+        pytest.param(
+            _edit('kind = "PCwF"', 'kind = "soft"'),
+            "contacts[0] (C1).kind: expected one of FPC, PCwF, SFCl, SFCe, SFC, got 'soft'",
+            id="bad-kind",
+        ),
+        pytest.param(
+            _edit('kind = "PCwF"', 'kind = "PCwF"\nmu = 0'),
+            "contacts[0] (C1).mu: expected a finite number > 0, got 0",
+            id="contact-mu-not-positive",
+        ),
+        pytest.param(
+            _edit("mu = 0.5", "mu = -0.5"),
+            "mu: expected a finite number > 0, got -0.5",
+            id="mu-not-positive",
+        ),
+        pytest.param(
+            _edit("mu_spin = 0.03", "mu_spin = 0.0"),
+            "mu_spin: expected a finite number > 0, got 0.0",
+            id="mu-spin-not-positive",
+        ),
+        pytest.param(
+            _edit("mu = 0.5", 'mu = "0.5"'),
+            "mu: expected a number > 0, got the string '0.5'",
+            id="mu-string",
+        ),
+        pytest.param(
+            _edit('kind = "FPC"', 'kind = "FPC"\nmu = 0.3'),
+            "contacts[2] (C3).mu: expected no mu for FPC, got 0.3",
+            id="mu-on-fpc",
+        ),
+        pytest.param(
+            _edit('kind = "PCwF"', 'kind = "PCwF"\nmu_spin = 0.1'),
+            "contacts[0] (C1).mu_spin: expected no mu_spin for PCwF, got 0.1",
+            id="mu-spin-on-pcwf",
+        ),
+        pytest.param(
+            _edit("mu = 0.5\n", ""),
+            "contacts[0] (C1).mu: missing key: PCwF needs mu (or a top-level mu)",
+            id="missing-mu-without-default",
+        ),
+        pytest.param(
+            _edit("mu_spin = 0.03\n", ""),
+            "contacts[1] (C2).mu_spin: missing key: SFCl needs mu_spin (or a top-level mu_spin)",
+            id="missing-mu-spin-without-default",
+        ),
+        pytest.param(
+            _edit("normal = [0.0, 1.0, 0.0]", "normal = [0.0, 1.0, 1.0]"),
+            "contacts[0] (C1).normal: "
+            "expected a unit vector (length within 1e-06 of 1), got length 1.41421356",
+            id="non-unit-normal",
+        ),
+        pytest.param(
+            'soft_finger_model = "ellipse"\n' + GOOD,
+            "soft_finger_model: expected 'linear' or 'elliptic', got 'ellipse'",
+            id="bad-soft-finger-model",
+        ),
+        pytest.param(
+            "mu = 0.5\n", "contacts: missing key: expected [[contacts]] tables", id="no-contacts"
+        ),
+        pytest.param(
+            "contacts = []\n",
+            "contacts: expected at least one contact, got none",
+            id="empty-contacts",
+        ),
+        pytest.param(
+            "contacts = 3\n",
+            "contacts: expected an array of tables [[contacts]], got 3",
+            id="contacts-not-tables",
+        ),
+        pytest.param(
+            "  \n",
+            "expected a grasp ([[contacts]] tables), got an empty file",
+            id="empty-file",
+        ),
+    ],
+)
+def test_file_errors_name_the_file_and_the_field(tmp_path, text, message):
+    expect(tmp_path, text, message)
 
 
 def test_invalid_toml(tmp_path):
