@@ -8,9 +8,11 @@
 from . import contacts, kernel
 from .contacts import (
     CONTACT_KINDS,
+    KINDS,
     NORMAL_TOLERANCE,
     SOFT_FINGER_MODELS,
     Contact,
+    ContactKind,
     Grasp,
     PointContactWithFriction,
     SoftFingerElliptic,
@@ -36,12 +38,14 @@ contacts.METHODS["kernel"] = kernel.force_closure_compiled
 
 __all__ = [
     "CONTACT_KINDS",
+    "KINDS",
     "KIND_CODES",
     "NORMAL_TOLERANCE",
     "SOFT_FINGER_MODELS",
     "CompiledClosure",
     "CompiledClosureBatch",
     "Contact",
+    "ContactKind",
     "Grasp",
     "PointContactWithFriction",
     "SoftFingerElliptic",

@@ -45,8 +45,10 @@ from ..errors import ConfigError
 
 __all__ = [
     "CONTACT_KINDS",
+    "KINDS",
     "NORMAL_TOLERANCE",
     "Contact",
+    "ContactKind",
     "Grasp",
     "PointContactWithFriction",
     "SoftFingerElliptic",
@@ -59,8 +61,46 @@ __all__ = [
     "wrench_set",
 ]
 
+
+@dataclass(frozen=True)
+class ContactKind:
+    """One contact kind of the seed, §IV-A: everything the code says about it, in one place.
+
+    Attributes
+    ----------
+    name : str
+        ``"FPC"``, ``"PCwF"``, ``"SFCl"``, ``"SFCe"``.
+    components : int
+        Components of the contact force (columns of ``G_i``: 1, 3 or 4).
+    mu, mu_spin : bool
+        Whether the kind takes a friction coefficient μ / a spin coefficient μ_s.
+    code : int
+        Its code in the compiled kernel's packed arrays (:mod:`cablespan.grasp.kernel`).
+    soft_finger_model : str or None
+        The file's ``soft_finger_model`` that selects it for a ``kind = "SFC"`` contact.
+    """
+
+    name: str
+    components: int
+    mu: bool
+    mu_spin: bool
+    code: int
+    soft_finger_model: str | None = None
+
+
+#: The contact kinds, the one table: every other table of kinds is derived from it.
+KINDS: dict[str, ContactKind] = {
+    k.name: k
+    for k in (
+        ContactKind("FPC", 1, mu=False, mu_spin=False, code=0),
+        ContactKind("PCwF", 3, mu=True, mu_spin=False, code=1),
+        ContactKind("SFCl", 4, mu=True, mu_spin=True, code=2, soft_finger_model="linear"),
+        ContactKind("SFCe", 4, mu=True, mu_spin=True, code=3, soft_finger_model="elliptic"),
+    )
+}
+
 #: The contact kinds of the seed, §IV-A, with the number of components of the contact force.
-CONTACT_KINDS: dict[str, int] = {"FPC": 1, "PCwF": 3, "SFCl": 4, "SFCe": 4}
+CONTACT_KINDS: dict[str, int] = {name: k.components for name, k in KINDS.items()}
 
 #: A normal is accepted when ``| |n| − 1 | ≤ NORMAL_TOLERANCE`` and is then renormalised to unit
 #: length; anything further from unit length is rejected (it is more likely a typo than rounding).
@@ -71,8 +111,8 @@ NORMAL_TOLERANCE: float = 1e-6
 METHODS: dict[str, Any] = {}
 
 #: Which contact kinds take which coefficients.
-_USES_MU = {"PCwF", "SFCl", "SFCe"}
-_USES_MU_SPIN = {"SFCl", "SFCe"}
+_USES_MU = {name for name, k in KINDS.items() if k.mu}
+_USES_MU_SPIN = {name for name, k in KINDS.items() if k.mu_spin}
 
 
 # --------------------------------------------------------------------------------------------------
@@ -394,7 +434,7 @@ def contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
 # Grasp files
 # --------------------------------------------------------------------------------------------------
 #: Soft-finger models: the file field ``soft_finger_model`` and the CLI flag ``--soft-model``.
-SOFT_FINGER_MODELS = {"linear": "SFCl", "elliptic": "SFCe"}
+SOFT_FINGER_MODELS = {k.soft_finger_model: name for name, k in KINDS.items() if k.soft_finger_model}
 
 _TOP_KEYS = {"name", "description", "mu", "mu_spin", "soft_finger_model", "contacts"}
 _CONTACT_KEYS = {"name", "kind", "position", "normal", "mu", "mu_spin"}

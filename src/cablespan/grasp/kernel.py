@@ -48,7 +48,7 @@ from numba import njit, prange
 from ..cone import tolerances as tol
 from ..cone.basis import pivoted_basis
 from ..cone.closure import regular_simplex, simplex_inradius
-from .contacts import contact_list
+from .contacts import KINDS, contact_list
 
 __all__ = [
     "KIND_CODES",
@@ -58,8 +58,8 @@ __all__ = [
     "pack_contacts",
 ]
 
-#: Kind codes of the packed contact arrays.
-KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
+#: Kind codes of the packed contact arrays (:data:`cablespan.grasp.contacts.KINDS`).
+KIND_CODES: dict[str, int] = {name: k.code for name, k in KINDS.items()}
 
 # Stop codes per target (the reference's ``status``).
 (
