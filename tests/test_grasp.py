@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from cablespan.closure import regular_simplex, seed_simplex
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
-from cablespan.cone import regular_simplex, seed_simplex
 from cablespan.grasp import (
     Contact,
     PointContactWithFriction,
@@ -360,6 +360,6 @@ def test_just_below_threshold_is_open(grasp_a):
 
 
 def test_raw_closure_test_just_below_threshold_is_open(grasp_a):
-    from cablespan.cone import closure_test
+    from cablespan.closure import closure_test
 
     assert not closure_test(wrench_set(with_mu(grasp_a.contacts, 0.577))).closed

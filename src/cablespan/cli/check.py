@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -63,7 +64,13 @@ def run(args: argparse.Namespace) -> int:
         orientation = None
     P = np.asarray([args.position], dtype=float)
     crit = get_criterion()  # wrench closure: its distances and margin are printed below
-    res = crit.evaluate(robot, P, orientation, metric=True)
+    values = crit.evaluate(robot, P, orientation, metric=True)
+    res = SimpleNamespace(
+        closure=values[crit.verdict.name],
+        valid=values[crit.valid.name],
+        distances=np.asarray(values[crit.metric.name]),
+        iterations=values["iterations"],
+    )
     L, _ = cable_vectors(robot, P, orientation)
     lengths = np.linalg.norm(L[0], axis=1)
     directions = np.divide(
@@ -76,11 +83,11 @@ def run(args: argparse.Namespace) -> int:
         "position": args.position,
         "rpy_deg": args.rpy_deg,
         "theta_deg": args.theta_deg,
-        "closed": bool(res[crit.verdict.name][0]),
-        "valid": bool(res[crit.valid.name][0]),
-        "distances": np.asarray(res[crit.metric.name][0]).tolist(),
+        "closed": bool(res.closure[0]),
+        "valid": bool(res.valid[0]),
+        "distances": res.distances[0].tolist(),
         "margin": margin,
-        "iterations": int(res["iterations"][0]),
+        "iterations": int(res.iterations[0]),
         "cables": [
             {"name": name, "length": float(length), "direction": u[:d].tolist()}
             for name, length, u in zip(robot.cable_names, lengths, directions, strict=True)

@@ -372,7 +372,7 @@ def wrench_set(contacts: Iterable[Contact]) -> SupportSet:
     Labels reported by the cone distance are ``(contact index, label in W_i)``; the inner label is
     the primitive contact force (a tuple) for PCwF/SFC and ``0`` for an FPC.
     """
-    contacts = contact_list(contacts)
+    contacts = _contact_list(contacts)
     return Union(*[c.wrench_set for c in contacts])
 
 
@@ -416,7 +416,7 @@ def force_closure(
     return closure_test(wrench_set(contacts), targets)
 
 
-def contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
+def _contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
     if isinstance(contacts, Grasp):
         contacts = contacts.contacts
     if isinstance(contacts, Contact):
@@ -428,6 +428,11 @@ def contact_list(contacts: Iterable[Contact] | Grasp) -> list[Contact]:
         if not isinstance(c, Contact):
             raise ValueError(f"contacts[{i}]: expected a Contact, got {type(c).__name__}")
     return contacts
+
+
+#: The contacts of a Grasp or of a sequence, checked (at least one, all Contact); public for the
+#: compiled kernel (cablespan.grasp.kernel), which imports no private name.
+contact_list = _contact_list
 
 
 # --------------------------------------------------------------------------------------------------
