@@ -19,8 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from cablespan.closure import seed_simplex
 
+from cablespan.closure import seed_simplex
 from cablespan.grasp import force_closure, load_grasp
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"

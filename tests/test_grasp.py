@@ -7,11 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cablespan.closure import regular_simplex, seed_simplex
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
+from cablespan.closure import regular_simplex, seed_simplex
 from cablespan.grasp import (
     Contact,
     PointContactWithFriction,
