@@ -10,6 +10,7 @@ and attachments, independent of the pipeline.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -27,6 +28,7 @@ from cablespan.criteria import (
     Label,
     Variable,
     criterion_of,
+    provides,
     register,
 )
 from cablespan.errors import OutputError
@@ -130,9 +132,14 @@ def test_sweep_store_summary_and_resume(robot, tmp_path):
     xr.testing.assert_identical(open_results(out).compute(), ds.compute())
 
 
-def test_unknown_criterion_is_refused(robot):
+def test_unknown_criterion_and_missing_needs_are_refused(robot):
+    grid = PositionGrid.from_count([(0, 1), (0, 1)], 3)
     with pytest.raises(ValueError, match=r"criterion: expected one of .*short_cables"):
-        make_spec(robot, PositionGrid.from_count([(0, 1), (0, 1)], 3), criterion="nope")
+        make_spec(robot, grid, criterion="nope")
+    heavy = dataclasses.replace(SHORT_CABLES, name="heavy_short", needs=("geometry", "mass"))
+    assert "mass" not in provides(robot) and heavy.missing(robot) == ("mass",)
+    with pytest.raises(ValueError, match="criterion: heavy_short needs the robot's mass"):
+        make_spec(robot, grid, criterion=heavy)
 
 
 def test_recording_and_figures(robot, tmp_path):

@@ -20,6 +20,7 @@ from .base import (
     criterion_of,
     get,
     names,
+    provides,
     register,
 )
 from .closure import WRENCH_CLOSURE
@@ -40,6 +41,7 @@ __all__ = [
     "criterion_of",
     "get",
     "names",
+    "provides",
     "register",
     "wrench_closure",
 ]

@@ -40,6 +40,7 @@ __all__ = [
     "criterion_of",
     "get",
     "names",
+    "provides",
     "register",
 ]
 
@@ -150,6 +151,11 @@ class Criterion:
         if len(self.labels) != 3:
             raise ValueError(f"labels: expected 3 (invalid, not, holds), got {len(self.labels)}")
 
+    def missing(self, robot: Any) -> tuple[str, ...]:
+        """What the criterion needs and ``robot`` does not give (see :func:`provides`)."""
+        have = provides(robot)
+        return tuple(need for need in self.needs if need not in have)
+
     def variables(self, metric: bool) -> tuple[Variable, ...]:
         """The variables a sweep writes (with the metric when ``metric``)."""
         out = (self.verdict, self.valid, *self.extras)
@@ -174,6 +180,21 @@ class Criterion:
     def reduce_metric(self, metric: Any, kind: str, dim: str = "orientation") -> Any:
         """The metric reduced like the verdict: the largest (``all``) or smallest (``any``)."""
         return metric.max(dim) if self.reductions.get(kind) == "all" else metric.min(dim)
+
+
+def provides(robot: Any) -> set[str]:
+    """What a robot gives a criterion, among :data:`NEEDS`.
+
+    Always its ``geometry`` (anchors and attachments); ``tension_limits`` when some cable has a
+    finite upper limit; ``mass`` when the platform's mass is given.
+    """
+    out = {"geometry"}
+    limits = getattr(robot, "tension_limits", None)
+    if limits is not None and np.size(limits) and np.isfinite(np.asarray(limits)[..., -1]).any():
+        out.add("tension_limits")
+    if getattr(getattr(robot, "platform", None), "mass", None) is not None:
+        out.add("mass")
+    return out
 
 
 _REGISTRY: dict[str, Criterion] = {}

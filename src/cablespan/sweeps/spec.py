@@ -270,6 +270,13 @@ def make_spec(
         crit = get_criterion(criterion)
     except ValueError as exc:
         raise ArgumentError("criterion", str(exc).removeprefix("criterion: ")) from None
+    missing = crit.missing(robot)
+    if missing:
+        raise ArgumentError(
+            "criterion",
+            f"{crit.name} needs the robot's {' and '.join(missing)}, which {robot.name} "
+            "does not give",
+        )
     chunk_size = default_chunk_size() if chunk_size is None else int(chunk_size)
     if chunk_size < 1:
         raise ArgumentError("chunk_size", f"expected ≥ 1 pose per chunk, got {chunk_size}")
