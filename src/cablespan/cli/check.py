@@ -5,14 +5,15 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
-from ..closure import regular_simplex, simplex_inradius
+from ..cone.closure import regular_simplex, simplex_inradius
+from ..criteria import get as get_criterion
 from ..errors import CablespanError
-from ..orientation import from_rpy
-from ..structure import cable_vectors
-from ..workspace import wrench_closure
+from ..model.orientation import from_rpy
+from ..model.structure import cable_vectors
 from .info import load_quietly
 
 HELP = "Check one pose of a robot for wrench closure (verdict, n+1 distances, cables)."
@@ -62,7 +63,14 @@ def run(args: argparse.Namespace) -> int:
     else:
         orientation = None
     P = np.asarray([args.position], dtype=float)
-    res = wrench_closure(robot, P, orientation, distances=True)
+    crit = get_criterion()  # wrench closure: its distances and margin are printed below
+    values = crit.evaluate(robot, P, orientation, metric=True)
+    res = SimpleNamespace(
+        closure=values[crit.verdict.name],
+        valid=values[crit.valid.name],
+        distances=np.asarray(values[crit.metric.name]),
+        iterations=values["iterations"],
+    )
     L, _ = cable_vectors(robot, P, orientation)
     lengths = np.linalg.norm(L[0], axis=1)
     directions = np.divide(
@@ -95,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
         pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
     if args.theta_deg is not None:
         pose += f" θ {args.theta_deg:g} deg"
-    verdict = "wrench-closure" if out["closed"] else "NOT wrench-closure"
+    verdict = crit.title if out["closed"] else f"NOT {crit.title}"
     if not out["valid"]:
         verdict += " (invalid pose: a cable has zero length)"
     print(f"{robot.name} at {pose}: {verdict}")

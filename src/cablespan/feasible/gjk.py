@@ -61,8 +61,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import tolerances as tol
-from .zonotope import _check_W, check_limits
+from ..cone import tolerances as tol
+from .zonotope import check_structure, check_limits
 
 __all__ = ["ITERATION_CAP", "AWSDistance", "aws_distance", "feasible_tensions"]
 
@@ -122,7 +122,7 @@ def aws_distance(W, t_min, t_max, x) -> AWSDistance:
     x : array_like, shape (n,)
         The point; for a balance question, ``x = −w_e``.
     """
-    W = _check_W(W)
+    W = check_structure(W)
     n, m = W.shape
     lo, hi = check_limits(t_min, t_max, m)
     x = np.asarray(x, dtype=float).reshape(n)
@@ -185,6 +185,6 @@ def feasible_tensions(W, t_min, t_max, w_e) -> np.ndarray | None:
     (hence in the box) whose image is within the rounding floor of ``−w_e``. None when the point
     is not in AWS at working precision.
     """
-    W = _check_W(W)
+    W = check_structure(W)
     r = aws_distance(W, t_min, t_max, -np.asarray(w_e, dtype=float).reshape(W.shape[0]))
     return r.tensions if r.feasible else None

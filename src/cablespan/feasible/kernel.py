@@ -52,7 +52,7 @@ from itertools import combinations
 import numpy as np
 from numba import njit, prange
 
-from .. import tolerances as tol
+from ..cone import tolerances as tol
 from .zonotope import FACET_PIVOT, FLAT_SINE, check_limits
 
 __all__ = [

@@ -77,7 +77,7 @@ from itertools import combinations
 
 import numpy as np
 
-from .. import tolerances as tol
+from ..cone import tolerances as tol
 
 __all__ = [
     "FACET_PIVOT",
@@ -151,7 +151,7 @@ def check_limits(t_min, t_max, m: int) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
-def _check_W(W) -> np.ndarray:
+def check_structure(W) -> np.ndarray:
     W = np.asarray(W, dtype=float)
     if W.ndim != 2 or not 1 <= W.shape[0] <= 6 or W.shape[1] < 1:
         raise ValueError(f"W: expected an array of shape (n ≤ 6, m ≥ 1), got shape {W.shape}")
@@ -198,7 +198,7 @@ def aws_facets(W, t_min, t_max) -> Facets:
     -------
     Facets
     """
-    W = _check_W(W)
+    W = check_structure(W)
     n, m = W.shape
     lo, hi = check_limits(t_min, t_max, m)
     centre = W @ ((lo + hi) / 2.0)
@@ -267,7 +267,7 @@ def capacity_margin(W, t_min, t_max, wrenches, *, facets: Facets | None = None) 
 
 def margin_floor(W, t_min, t_max, wrenches) -> float:
     """Absolute rounding floor of :func:`capacity_margin`: ``γ n u (max|x| + |z₀| + Σ_j |g_j|)``."""
-    W = _check_W(W)
+    W = check_structure(W)
     n, m = W.shape
     lo, hi = check_limits(t_min, t_max, m)
     x = _wrenches(wrenches, n)
@@ -286,7 +286,7 @@ def feasible(W, t_min, t_max, wrenches) -> bool:
 
 def aws_vertices(W, t_min, t_max) -> np.ndarray:
     """All 2^m images ``W t`` of the box's corners, shape (2^m, n) (for qhull; small m only)."""
-    W = _check_W(W)
+    W = check_structure(W)
     m = W.shape[1]
     lo, hi = check_limits(t_min, t_max, m)
     bits = (np.arange(2**m)[:, None] >> np.arange(m)[None, :]) & 1

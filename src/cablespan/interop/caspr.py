@@ -61,7 +61,7 @@ from xml.parsers.expat import XML_PARAM_ENTITY_PARSING_NEVER
 from xml.sax.saxutils import escape, quoteattr
 
 from ..errors import ConfigError, OutputError
-from ..robot import MOTIONS, CableRobot, load_robot
+from ..model.robot import MOTIONS, CableRobot, load_robot
 
 __all__ = [
     "EXPORT_JOINTS",

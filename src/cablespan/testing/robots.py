@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..robot import MOTIONS, CableRobot
+from ..model.robot import MOTIONS, CableRobot
 
 __all__ = ["random_poses", "random_robot", "scaled"]
 

@@ -52,7 +52,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from . import tolerances as tol
+from ..cone import tolerances as tol
 from .orientation import rotation_about_z
 
 if TYPE_CHECKING:
@@ -236,3 +236,10 @@ def structure_matrices(
     if normalized and robot.rigid:
         W[..., 2 if motion == "planar" else 3 :] /= robot.moment_length  # the moment rows
     return np.ascontiguousarray(W.transpose(0, 2, 1)), valid
+
+
+# Public names of the per-pose argument normalisers, for the criteria (cablespan.criteria), which
+# import no private names: the criteria take positions and orientations the way these do.
+pose_positions = _positions
+pose_rotations = _rotations
+pose_thetas = _thetas

@@ -45,9 +45,10 @@ from typing import Any
 import numpy as np
 from numba import njit, prange
 
-from . import tolerances as tol
-from .basis import pivoted_basis
-from .closure import regular_simplex, simplex_inradius
+from ..cone import tolerances as tol
+from ..cone.basis import pivoted_basis
+from ..cone.closure import regular_simplex, simplex_inradius
+from .contacts import KINDS, contact_list, moment_length
 
 __all__ = [
     "KIND_CODES",
@@ -57,8 +58,8 @@ __all__ = [
     "pack_contacts",
 ]
 
-#: Kind codes of the packed contact arrays.
-KIND_CODES: dict[str, int] = {"FPC": 0, "PCwF": 1, "SFCl": 2, "SFCe": 3}
+#: Kind codes of the packed contact arrays (:data:`cablespan.grasp.contacts.KINDS`).
+KIND_CODES: dict[str, int] = {name: k.code for name, k in KINDS.items()}
 
 # Stop codes per target (the reference's ``status``).
 (
@@ -980,9 +981,7 @@ def pack_contacts(contacts: Iterable[Any]) -> tuple[np.ndarray, np.ndarray, np.n
     mu, mu_spin : ndarray, shape (m,)
         0.0 where the kind takes none.
     """
-    from .grasp import _contact_list, moment_length
-
-    contacts = _contact_list(contacts)
+    contacts = contact_list(contacts)
     m = len(contacts)
     kinds = np.array([KIND_CODES[c.kind] for c in contacts], dtype=np.int64)
     Q = np.array([c.position for c in contacts], dtype=np.float64).reshape(m, 3)
