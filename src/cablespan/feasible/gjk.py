@@ -62,7 +62,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..cone import tolerances as tol
-from .zonotope import check_structure, check_limits
+from .zonotope import check_limits, check_structure
 
 __all__ = ["ITERATION_CAP", "AWSDistance", "aws_distance", "feasible_tensions"]
 
