@@ -44,3 +44,13 @@ def test_quick_start_commands_exist():
     makefile = (ROOT / "Makefile").read_text()
     assert re.search(r"^demo:", makefile, re.M) and re.search(r"^test:", makefile, re.M)
     assert "make test" in (ROOT / ".ci" / "run").read_text()
+
+
+def test_files_the_readme_names_exist():
+    """Every repository path the README points a reader to (src/…, scripts/…, robots/…) exists."""
+    named = set(
+        re.findall(r"`((?:src|scripts|robots|tests)/[\w./-]+\.(?:py|toml|md|json))`", README)
+    )
+    assert named
+    missing = sorted(p for p in named if not (ROOT / p).exists())
+    assert not missing, f"README names files that do not exist: {missing}"

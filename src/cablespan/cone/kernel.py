@@ -1034,9 +1034,9 @@ def closure_batch(
         columns are skipped). A pose with a non-finite entry is treated as invalid (the reference
         raises ``ValueError`` on it instead). The rows are used as given: pass matrices whose
         rows are of one scale, e.g. ``structure_matrices(robot, ..., normalized=True)`` (moment
-        rows divided by the moment length, :mod:`cablespan.structure`); physical moment rows of
-        a platform much smaller than the unit of length make the cone flat, and closed poses can
-        then be called open.
+        rows divided by the moment length, :mod:`cablespan.model.structure`); physical moment
+        rows of a platform much smaller than the unit of length make the cone flat, and closed
+        poses can then be called open.
     valid : ndarray of bool, shape (N,), optional
         Invalid poses are not closed, with 0 iterations and distances ``|w_v|``.
     targets : ndarray, shape (k, n), optional
@@ -1151,10 +1151,10 @@ def closure_poses(
         ``CABLE_LENGTH_REL * robot.scale`` to match :func:`cablespan.structure.structure_matrices`.
     moment_length : float, optional
         The length L (metres) that the moment rows are divided by: the test runs on the
-        normalised wrenches ``[u ; (R b) × u / L]`` (:mod:`cablespan.structure` proves that this
-        changes no label and makes the test independent of the unit of length). Default: the
-        largest attachment radius ``max |b_i|`` (1 if every ``b_i`` is 0), which is what
-        :attr:`cablespan.robot.CableRobot.moment_length` is.
+        normalised wrenches ``[u ; (R b) × u / L]`` (:mod:`cablespan.model.structure` proves
+        that this changes no label and makes the test independent of the unit of length). The
+        default is the largest attachment radius ``max |b_i|`` (1 if every ``b_i`` is 0), which
+        is what :attr:`cablespan.model.robot.CableRobot.moment_length` is.
 
     Returns
     -------

@@ -6,7 +6,7 @@ holds iff every vertex of a regular n-simplex around the origin lies in the cone
 i.e. has cone distance 0 (:mod:`cablespan.closure`). Poses on the boundary of the workspace and
 invalid poses (a zero-length cable) are not closed. The test runs on the structure matrix with
 its moment rows divided by ``robot.moment_length``, which changes no label and makes the labels
-independent of the unit of length (proof in :mod:`cablespan.structure`).
+independent of the unit of length (proof in :mod:`cablespan.model.structure`).
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ class WrenchClosure:
     distances : ndarray, shape (N, n + 1), or None
         Cone distance of each regular-simplex target (0 = inside); only with ``distances=True``.
         Measured in the normalised wrench space, moment rows divided by ``robot.moment_length``
-        (see :mod:`cablespan.structure`), so they do not depend on the unit of length.
+        (see :mod:`cablespan.model.structure`), so they do not depend on the unit of length.
     """
 
     closure: np.ndarray

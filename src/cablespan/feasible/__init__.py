@@ -9,7 +9,7 @@
 
 All functions work on structure matrices in the caller's wrench space: divide the moment rows of
 W and of the wrenches by the same characteristic length L (``moment_length``), as
-:mod:`cablespan.structure` does for closure.
+:mod:`cablespan.model.structure` does for closure.
 """
 
 from .gjk import AWSDistance, aws_distance, feasible_tensions

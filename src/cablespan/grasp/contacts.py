@@ -31,8 +31,8 @@ Theorem 1(b) ``h_{DW}(r) = h_W(Dᵀ r)`` keeps the support mappings exact. Scali
 grasp by s > 0 (the points ``q_i`` and the spin coefficients μ_s, which are lengths) multiplies
 the moments and L by s alike, so ``D W`` is unchanged: an object 1 mm across gets the verdict
 and the distances of the same grasp at 1 m, and the moment rows never make the cone flat
-(:mod:`cablespan.structure` gives the same argument for cable robots). Distances are measured in
-this normalised wrench space.
+(:mod:`cablespan.model.structure` gives the same argument for cable robots). Distances are
+measured in this normalised wrench space.
 
 Grasps are also read from TOML files (:func:`load_grasp`); see ``robots/gold_ingot_a.toml`` for the
 format.

@@ -531,7 +531,7 @@ class CableRobot:
         ``max |b_i|`` for a rigid body (``scale`` if every ``b_i`` is 0, and for point masses,
         which have no moment rows). The closure test divides the moment rows by it, which
         changes no label and makes labels independent of the unit of length (see
-        :mod:`cablespan.structure`); distances are measured in that normalised wrench space.
+        :mod:`cablespan.model.structure`); distances are measured in that normalised wrench space.
     model : pin.Model
         The platform joint (free-flyer / planar / translation / two prismatic joints) with one
         frame per attachment, named after the cable.
@@ -743,7 +743,7 @@ class CableRobot:
 
         Column i is the unit cable wrench ``[u_i ; (R b_i) × u_i]`` reduced to the robot's wrench
         space: (fx, fy) planar point, (fx, fy, mz) planar, f spatial point, (f, m) spatial.
-        A zero-length cable gives a zero column (see :mod:`cablespan.structure`).
+        A zero-length cable gives a zero column (see :mod:`cablespan.model.structure`).
         """
         from .structure import structure_matrix_pinocchio
 

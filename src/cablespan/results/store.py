@@ -13,7 +13,7 @@ Layout (a contract: plots and rerun recordings read it). ``xarray.open_zarr(path
   (float64, only when distances were asked).
 * attrs: ``robot_name``, ``robot_file``, ``robot_hash``, ``moment_length`` (m: the closure test
   divides the moment rows by it, and ``distance`` is measured in that normalised wrench space, see
-  :mod:`cablespan.structure`), ``motion``, ``n``, ``kind``, ``sweep`` (JSON of the sweep
+  :mod:`cablespan.model.structure`), ``motion``, ``n``, ``kind``, ``sweep`` (JSON of the sweep
   parameters, with the ``wrench_space``), ``versions`` (JSON), ``complete`` (bool).
 
 Durability and resume
