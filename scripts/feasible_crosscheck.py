@@ -18,11 +18,12 @@ import time
 from pathlib import Path
 
 import numpy as np
-from scipy.optimize import linprog
 
 import cablespan
 from cablespan.feasible import feasible_poses, gravity_wrench
-from cablespan.structure import structure_matrices
+from cablespan.model.orientation import rotation_about_z
+from cablespan.model.structure import structure_matrices
+from cablespan.testing.lp import lp_feasible
 from cablespan.testing.robots import random_poses, random_robot
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,16 +47,6 @@ SHIPPED = [
     ("point_xz_4cables", 1.0, (0.0, 0.0, 0.0), 0.2),
     ("spatial_point_4cables", 1.0, (0.0, 0.0, 0.0), 0.2),
 ]
-
-
-def lp_ok(W, lo, hi, pts) -> bool:
-    box = list(zip(lo, hi, strict=True))
-    for x in pts:
-        res = linprog(np.zeros(W.shape[1]), A_eq=W, b_eq=x, bounds=box, method="highs")
-        assert res.status in (0, 2), res.message
-        if res.status != 0:
-            return False
-    return True
 
 
 def check(robot, lo, hi, mass, com, P, R, box_half):
@@ -85,15 +76,14 @@ def check(robot, lo, hi, mass, com, P, R, box_half):
             if not valid[p]:
                 continue
             if robot.motion == "planar":
-                c, s = np.cos(R[p]), np.sin(R[p])
-                Rp = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+                Rp = rotation_about_z(R[p])
             else:
                 Rp = R[p] if robot.motion == "spatial" else None
             w_g = gravity_wrench(mass, com, gravity, Rp, motion, L)
             if abs(full.margin[p]) <= 1e-9 * scale:
                 band += 1
                 continue
-            truth = lp_ok(W[p], lo, hi, -(Xn + w_g))
+            truth = all(lp_feasible(W[p], lo, hi, w) for w in Xn + w_g)
             bad += int(truth != fast.feasible[p]) + int(truth != full.feasible[p])
         rows.append((X is None, fast.feasible.mean(), bad, band, time.perf_counter() - t0))
     return rows

@@ -24,7 +24,6 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
 from cablespan import load_robot
@@ -38,22 +37,14 @@ from cablespan.feasible import (
     gravity_wrench,
 )
 from cablespan.feasible.kernel import aws_distance_batch, feasible_batch, feasible_poses
-from cablespan.structure import structure_matrices
+from cablespan.model.orientation import rotation_about_z
+from cablespan.model.structure import structure_matrices
 from cablespan.testing.robots import random_poses, random_robot, scaled
-from lp_reference import lp_closed
+from lp_reference import lp_closed, lp_feasible
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 SETTINGS = settings(database=None, derandomize=True, deadline=None, max_examples=60)
 BAND = 1e-9
-
-
-def lp_feasible(W, lo, hi, w_e) -> bool:
-    """HiGHS: is there t in [lo, hi] with W t = −w_e?"""
-    m = W.shape[1]
-    box = list(zip(lo, hi, strict=True))
-    res = linprog(np.zeros(m), A_eq=W, b_eq=-np.asarray(w_e), bounds=box, method="highs")
-    assert res.status in (0, 2), res.message
-    return res.status == 0
 
 
 def qhull_margin(W, lo, hi, x) -> float:
@@ -339,14 +330,16 @@ def test_fused_kernel_equals_reference_and_lp(seed, motion):
     np.testing.assert_array_equal(out.valid, valid)
     for p in np.flatnonzero(valid):
         if robot.motion == "planar":
-            c, s = np.cos(R[p]), np.sin(R[p])
-            Rp = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+            Rp = rotation_about_z(R[p])
         else:
             Rp = R[p] if robot.motion == "spatial" else None
         w_g = gravity_wrench(mass, com, gravity, Rp, kmotion, L)
         s = capacity_margin(W[p], lo, hi, Xn + w_g)
         scale = float(hi.sum() * np.abs(W[p]).max() + np.abs(w_g).sum())
-        assert abs(out.margin[p] - s) <= 1e-10 * scale, (p, out.margin[p], s)
+        if np.isinf(s):  # a flat AWS: −inf on both sides (inf − inf would be NaN)
+            assert out.margin[p] == s, (p, out.margin[p], s)
+        else:
+            assert abs(out.margin[p] - s) <= 1e-10 * scale, (p, out.margin[p], s)
         if abs(s) > BAND * scale:
             assert out.feasible[p] == (s >= 0) == fast.feasible[p]
             truth = all(lp_feasible(W[p], lo, hi, xe + w_g) for xe in Xn)

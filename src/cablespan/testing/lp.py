@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import linprog
 
-__all__ = ["lp_closed", "separation_depth", "tension_factor"]
+__all__ = ["lp_closed", "lp_feasible", "separation_depth", "tension_factor"]
 
 
 def lp_closed(W: np.ndarray) -> bool:
@@ -47,3 +47,12 @@ def separation_depth(W: np.ndarray) -> float:
     bounds = [(-1.0, 1.0)] * n + [(0.0, 10.0)]
     res = linprog(c, A_ub=A_ub, b_ub=np.zeros(m), bounds=bounds, method="highs")
     return float(-res.fun) if res.status == 0 else 0.0
+
+
+def lp_feasible(W: np.ndarray, lo: np.ndarray, hi: np.ndarray, w_e: np.ndarray) -> bool:
+    """Wrench feasibility by HiGHS: is there t with lo ≤ t ≤ hi and W t = −w_e?"""
+    box = list(zip(lo, hi, strict=True))
+    res = linprog(np.zeros(W.shape[1]), A_eq=W, b_eq=-np.asarray(w_e), bounds=box, method="highs")
+    if res.status not in (0, 2):  # solved or proven infeasible, nothing else
+        raise RuntimeError(f"HiGHS: {res.message}")
+    return res.status == 0
