@@ -32,7 +32,7 @@ from cablespan.criteria import (
     register,
 )
 from cablespan.errors import OutputError
-from cablespan.model import cable_vectors, load_robot
+from cablespan.model import CableRobot, cable_vectors, load_robot
 from cablespan.outputs import write_sweep_figures, write_sweep_recording
 from cablespan.poses import Orientations, PositionGrid
 from cablespan.results import labels, open_results, summary, total_workspace
@@ -137,9 +137,11 @@ def test_unknown_criterion_and_missing_needs_are_refused(robot):
     with pytest.raises(ValueError, match=r"criterion: expected one of .*short_cables"):
         make_spec(robot, grid, criterion="nope")
     heavy = dataclasses.replace(SHORT_CABLES, name="heavy_short", needs=("geometry", "mass"))
-    assert "mass" not in provides(robot) and heavy.missing(robot) == ("mass",)
+    assert "mass" in provides(robot) and heavy.missing(robot) == ()
+    massless = CableRobot.from_arrays(robot.motion, robot.anchors, robot.attachments)
+    assert "mass" not in provides(massless) and heavy.missing(massless) == ("mass",)
     with pytest.raises(ValueError, match="criterion: heavy_short needs the robot's mass"):
-        make_spec(robot, grid, criterion=heavy)
+        make_spec(massless, grid, criterion=heavy)
 
 
 def test_recording_and_figures(robot, tmp_path):

@@ -23,7 +23,7 @@ from .cone import (
     regular_simplex,
     seed_simplex,
 )
-from .criteria import WrenchClosure, wrench_closure
+from .criteria import WrenchClosure, WrenchFeasible, wrench_closure, wrench_feasible
 from .errors import ArgumentError, CablespanError, ConfigError, OutputError
 from .model import CableRobot, load_robot
 from .poses import Orientations, PositionGrid, PositionList
@@ -48,6 +48,7 @@ __all__ = [
     "SupportSet",
     "Union",
     "WrenchClosure",
+    "WrenchFeasible",
     "__version__",
     "closure_test",
     "cone_distance",
@@ -57,6 +58,7 @@ __all__ = [
     "seed_simplex",
     "sweep",
     "wrench_closure",
+    "wrench_feasible",
 ]
 
 

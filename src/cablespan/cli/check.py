@@ -1,4 +1,10 @@
-"""``cablespan check FILE --position X Y [Z]``: wrench closure of one pose, with the evidence."""
+"""``cablespan check FILE --position X Y [Z]``: one pose against a criterion, with the evidence.
+
+Wrench closure (default): the verdict, the n + 1 simplex-target distances and the cables. With
+``--criterion feasible`` or ``static``: the verdict, the capacity margin and, for each required
+wrench (gravity included), tensions within the limits that balance it — a certificate anyone can
+check (``W t + w_e = 0``).
+"""
 
 from __future__ import annotations
 
@@ -16,7 +22,10 @@ from ..model.orientation import from_rpy
 from ..model.structure import cable_vectors
 from .info import load_quietly
 
-HELP = "Check one pose of a robot for wrench closure (verdict, n+1 distances, cables)."
+HELP = (
+    "Check one pose of a robot: wrench closure (verdict, n+1 distances, cables), or wrench "
+    "feasibility / static (verdict, capacity margin, tensions)."
+)
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -38,6 +47,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="spatial orientation, roll-pitch-yaw in degrees (R = Rz(Y) Ry(P) Rx(R))",
     )
     group.add_argument("--theta-deg", type=float, metavar="T", help="planar orientation, degrees")
+    parser.add_argument(
+        "--criterion",
+        choices=("closure", "feasible", "static"),
+        help="wrench closure, wrench feasibility (tension limits, gravity, the file's "
+        "[requirements]) or static (tension limits and gravity); default: the file's [sweep] "
+        "criterion, else closure",
+    )
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
 
 
@@ -63,7 +79,10 @@ def run(args: argparse.Namespace) -> int:
     else:
         orientation = None
     P = np.asarray([args.position], dtype=float)
-    crit = get_criterion()  # wrench closure: its distances and margin are printed below
+    default = robot.default_sweep.criterion if robot.default_sweep is not None else None
+    crit = get_criterion(args.criterion or default or "closure")
+    if crit.name != "wrench_closure":
+        return _feasibility(args, robot, notes, crit, P, orientation, d)
     values = crit.evaluate(robot, P, orientation, metric=True)
     res = SimpleNamespace(
         closure=values[crit.verdict.name],
@@ -118,6 +137,75 @@ def run(args: argparse.Namespace) -> int:
     for c in out["cables"]:
         u = ", ".join(f"{x:+.4f}" for x in c["direction"])
         print(f"  {c['name']:<8} length {c['length']:.4f} m  direction ({u})")
+    for w in notes:
+        print(f"  warning: {w}")
+    return 0
+
+
+def _feasibility(args, robot, notes, crit, P, orientation, d) -> int:
+    """``--criterion feasible|static``: verdict, capacity margin, one tension vector a wrench."""
+    from ..criteria import feasible as wf
+
+    static = crit.name == "static"
+    if static and (robot.platform is None or robot.platform.mass is None):
+        raise CablespanError(
+            f"{args.file}: platform.mass: criterion static needs the platform's mass (kg) in a "
+            "[platform] table"
+        )
+    wrenches = np.zeros((1, robot.n)) if static else None
+    res = wf.wrench_feasible(robot, P, orientation, wrenches, margin=True)
+    pairs = wf.certificate(robot, P[0], orientation, wrenches)
+    mass, _, g = wf.gravity_of(robot)
+    out = {
+        "robot": robot.name,
+        "motion": robot.motion,
+        "criterion": crit.name,
+        "position": args.position,
+        "rpy_deg": args.rpy_deg,
+        "theta_deg": args.theta_deg,
+        "feasible": bool(res.feasible[0]),
+        "valid": bool(res.valid[0]),
+        "margin": float(res.margin[0]),
+        "margin_length": float(res.moment_length),
+        "mass": mass,
+        "gravity": g.tolist() if mass else None,
+        "tension_limits": robot.tension_limits.tolist(),
+        "wrenches": [
+            {"external": we.tolist(), "tensions": None if t is None else t.tolist()}
+            for we, t in pairs
+        ],
+        "warnings": notes,
+    }
+    if args.json:
+        print(json.dumps(out, allow_nan=True))
+        return 0
+    pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
+    if args.rpy_deg is not None:
+        pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
+    if args.theta_deg is not None:
+        pose += f" θ {args.theta_deg:g} deg"
+    verdict = crit.title if out["feasible"] else f"NOT {crit.title}"
+    if not out["valid"]:
+        verdict += " (invalid pose: a cable has zero length)"
+    print(f"{robot.name} at {pose}: {verdict}")
+    print(
+        f"  capacity margin {out['margin']:.6g} N (≥ 0 iff it holds; moments divided by "
+        f"{res.moment_length:.4g} m)"
+    )
+    if mass:
+        print(f"  gravity: {mass:g} kg, g = ({', '.join(f'{x:g}' for x in g[:d])}) m/s²")
+    k = len(pairs)
+    print(f"  required external wrenches: {k}" + (" (gravity only)" if static else ""))
+    shown = pairs if k <= 4 else pairs[:1]
+    for we, t in shown:
+        w = ", ".join(f"{x:.4g}" for x in we)
+        if t is None:
+            print(f"  w_e = ({w}): no tensions within the limits balance it")
+            continue
+        ts = ", ".join(f"{x:.4g}" for x in t)
+        print(f"  w_e = ({w}): tensions ({ts}) N balance it (W t + w_e = 0)")
+    if k > len(shown):
+        print(f"  ({k - len(shown)} more required wrenches: see --json)")
     for w in notes:
         print(f"  warning: {w}")
     return 0

@@ -106,7 +106,19 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         choices=KINDS,
         help="workspace kind (default: constant for one orientation, total for a set)",
     )
-    parser.add_argument("--distances", action="store_true", help="keep the n+1 distances per pose")
+    parser.add_argument(
+        "--criterion",
+        choices=("closure", "feasible", "static"),
+        help="what a pose must satisfy: wrench closure, wrench feasibility (tension limits, "
+        "gravity, the file's [requirements]) or static (tension limits and gravity); default: "
+        "the file's [sweep] criterion, else closure",
+    )
+    parser.add_argument(
+        "--distances",
+        action="store_true",
+        help="closure: keep the n+1 distances per pose (feasible and static always keep the "
+        "capacity margin)",
+    )
     parser.add_argument(
         "--workers",
         type=int,
@@ -263,6 +275,24 @@ def _orientations(args, robot):
     return Orientations.rpy_grid(*ranges)
 
 
+def _criterion(args: argparse.Namespace, robot) -> str:
+    """``--criterion``, else the file's ``[sweep] criterion``, else closure; checked up front."""
+    from ..criteria import get as get_criterion
+    from ..criteria import provides
+    from ..criteria.feasible import check_finite_limits
+
+    default = robot.default_sweep.criterion if robot.default_sweep is not None else None
+    crit = get_criterion(args.criterion or default or "closure")
+    if "tension_limits" in crit.needs:
+        check_finite_limits(robot, f"criterion {crit.name}")
+    if "mass" in crit.needs and "mass" not in provides(robot):
+        raise CablespanError(
+            f"{args.file}: platform.mass: criterion {crit.name} needs the platform's mass (kg) in "
+            "a [platform] table"
+        )
+    return crit.name
+
+
 def _count(value: float, opt: str) -> int:
     if value != int(value) or value < 1:
         raise CablespanError(f"{opt}: expected a whole count N ≥ 1, got {value:g}")
@@ -292,6 +322,7 @@ def run(args: argparse.Namespace) -> int:
         kind=args.kind,
         distances=args.distances,
         chunk_size=chunk_size,
+        criterion=_criterion(args, robot),
     )
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "

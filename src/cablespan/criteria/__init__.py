@@ -3,7 +3,10 @@
 * :mod:`cablespan.criteria.base` — the seam (:class:`Criterion`, :class:`Variable`,
   :class:`Label`) and the registry (:func:`get`, :func:`register`);
 * :mod:`cablespan.criteria.workspace` — wrench closure at many poses (:func:`wrench_closure`);
-* :mod:`cablespan.criteria.closure` — its description, :data:`WRENCH_CLOSURE`.
+* :mod:`cablespan.criteria.closure` — its description, :data:`WRENCH_CLOSURE`;
+* :mod:`cablespan.criteria.feasible` — wrench feasibility (:func:`wrench_feasible`,
+  :data:`WRENCH_FEASIBLE`) and the static workspace (:data:`STATIC`), on the capacity margin of
+  :mod:`cablespan.feasible`.
 
 A new criterion is a new module here that builds a :class:`Criterion` and registers it.
 """
@@ -24,6 +27,7 @@ from .base import (
     register,
 )
 from .closure import WRENCH_CLOSURE
+from .feasible import STATIC, WRENCH_FEASIBLE, WrenchFeasible, wrench_feasible
 from .workspace import METHODS, WrenchClosure, wrench_closure
 
 __all__ = [
@@ -33,15 +37,19 @@ __all__ = [
     "LABEL_NOT",
     "METHODS",
     "NEEDS",
+    "STATIC",
     "WRENCH_CLOSURE",
+    "WRENCH_FEASIBLE",
     "Criterion",
     "Label",
     "Variable",
     "WrenchClosure",
+    "WrenchFeasible",
     "criterion_of",
     "get",
     "names",
     "provides",
     "register",
     "wrench_closure",
+    "wrench_feasible",
 ]

@@ -112,8 +112,19 @@ class Criterion:
     extras : tuple of Variable
         Further per-pose variables, always written (wrench closure: ``iterations``).
     metric : Variable or None
-        The optional per-pose metric, written when a sweep asks for it (``distances=True``):
-        0 where the condition holds, larger further from it.
+        The optional per-pose metric, written when a sweep asks for it (``distances=True``) or
+        always (:attr:`metric_always`); its sense is :attr:`metric_kind`.
+    metric_kind : {"distance", "margin"}
+        ``"distance"``: 0 where the condition holds, larger further from it (wrench closure's
+        cone distances). ``"margin"``: signed, ≥ 0 exactly where the condition holds and larger
+        deeper inside (wrench feasibility's capacity margin).
+    metric_always : bool
+        Write the metric in every sweep (it is the criterion's main number, not an extra).
+    aliases : tuple of str
+        Other names :func:`get` accepts (``"closure"`` for ``"wrench_closure"``).
+    describe : callable or None
+        ``describe(robot) -> dict`` of further root attributes of a results store: the
+        parameters the verdict depends on beyond the geometry (required wrenches, gravity).
     extra_size : callable
         ``extra_size(n)``: entries of the metric's trailing dim for wrench dimension n.
     metric_name : str
@@ -133,6 +144,10 @@ class Criterion:
     valid: Variable
     extras: tuple[Variable, ...] = ()
     metric: Variable | None = None
+    metric_kind: str = "distance"
+    metric_always: bool = False
+    aliases: tuple[str, ...] = ()
+    describe: Callable[[Any], Mapping[str, Any]] | None = None
     extra_size: Callable[[int], int] = lambda n: n + 1
     metric_name: str = "metric"
     labels: tuple[Label, Label, Label] = (
@@ -148,6 +163,8 @@ class Criterion:
         unknown = [w for w in self.needs if w not in NEEDS]
         if unknown:
             raise ValueError(f"needs: expected some of {', '.join(NEEDS)}, got {unknown}")
+        if self.metric_kind not in ("distance", "margin"):
+            raise ValueError(f"metric_kind: expected distance or margin, got {self.metric_kind!r}")
         if len(self.labels) != 3:
             raise ValueError(f"labels: expected 3 (invalid, not, holds), got {len(self.labels)}")
 
@@ -157,9 +174,11 @@ class Criterion:
         return tuple(need for need in self.needs if need not in have)
 
     def variables(self, metric: bool) -> tuple[Variable, ...]:
-        """The variables a sweep writes (with the metric when ``metric``)."""
+        """The variables a sweep writes (with the metric when ``metric`` or
+        :attr:`metric_always`)."""
         out = (self.verdict, self.valid, *self.extras)
-        return (*out, self.metric) if metric and self.metric is not None else out
+        want = metric or self.metric_always
+        return (*out, self.metric) if want and self.metric is not None else out
 
     @property
     def label_names(self) -> tuple[str, ...]:
@@ -178,19 +197,23 @@ class Criterion:
         return verdict.all(dim) if how == "all" else verdict.any(dim)
 
     def reduce_metric(self, metric: Any, kind: str, dim: str = "orientation") -> Any:
-        """The metric reduced like the verdict: the largest (``all``) or smallest (``any``)."""
-        return metric.max(dim) if self.reductions.get(kind) == "all" else metric.min(dim)
+        """The metric reduced like the verdict: the worst orientation (``all``) or the best
+        (``any``); for a distance the worst is the largest, for a margin the smallest."""
+        worst = self.reductions.get(kind) == "all"
+        if self.metric_kind == "margin":
+            return metric.min(dim) if worst else metric.max(dim)
+        return metric.max(dim) if worst else metric.min(dim)
 
 
 def provides(robot: Any) -> set[str]:
     """What a robot gives a criterion, among :data:`NEEDS`.
 
-    Always its ``geometry`` (anchors and attachments); ``tension_limits`` when some cable has a
+    Always its ``geometry`` (anchors and attachments); ``tension_limits`` when every cable has a
     finite upper limit; ``mass`` when the platform's mass is given.
     """
     out = {"geometry"}
     limits = getattr(robot, "tension_limits", None)
-    if limits is not None and np.size(limits) and np.isfinite(np.asarray(limits)[..., -1]).any():
+    if limits is not None and np.size(limits) and np.isfinite(np.asarray(limits)[..., -1]).all():
         out.add("tension_limits")
     if getattr(getattr(robot, "platform", None), "mass", None) is not None:
         out.add("mass")
@@ -198,11 +221,14 @@ def provides(robot: Any) -> set[str]:
 
 
 _REGISTRY: dict[str, Criterion] = {}
+_ALIASES: dict[str, str] = {}
 
 
 def register(criterion: Criterion) -> Criterion:
-    """Make ``criterion`` known by its name (replacing one of the same name)."""
+    """Make ``criterion`` known by its name and aliases (replacing one of the same name)."""
     _REGISTRY[criterion.name] = criterion
+    for alias in criterion.aliases:
+        _ALIASES[alias] = criterion.name
     return criterion
 
 
@@ -216,12 +242,12 @@ def get(criterion: str | Criterion | None = None) -> Criterion:
     if isinstance(criterion, Criterion):
         return criterion
     name = DEFAULT if criterion is None else str(criterion)
+    name = _ALIASES.get(name, name)
     try:
         return _REGISTRY[name]
     except KeyError:
-        raise ValueError(
-            f"criterion: expected one of {', '.join(sorted(_REGISTRY))}, got {name!r}"
-        ) from None
+        known = sorted({*_REGISTRY, *_ALIASES})
+        raise ValueError(f"criterion: expected one of {', '.join(known)}, got {name!r}") from None
 
 
 def criterion_of(ds: Any) -> Criterion:

@@ -61,6 +61,7 @@ WRENCH_CLOSURE = register(
         ),
         extra_size=lambda n: n + 1,
         metric_name="distance to closure",
+        aliases=("closure",),
         labels=(
             Label("invalid", (214, 39, 40, 255)),
             Label("open", (205, 205, 205, 255)),

@@ -21,10 +21,20 @@ Schema
     cable_set = "original"
     notes = "free text: what was changed when transcribing"
 
-    [platform]                               # optional; used by later (static/gravity) analyses
+    bodies = "data/.../IPAnema_1_bodies.xml" #   the file the [platform] values come from
+
+    [platform]                               # optional; the static / wrench-feasible criteria
     mass = 10.0                              #   kg, > 0
     com = [0.0, 0.0, 0.0]                    #   centre of mass in P, 3 numbers
     inertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # about the com, in P; symmetric 3×3, kg m²
+
+    gravity = [0.0, 0.0, -9.81]              # optional, m/s² in W: 3 numbers (spatial), 2
+                                             #   (planar); default (0, 0, −9.81) for spatial
+                                             #   robots, none for planar ones
+    [requirements]                           # optional: the required wrench set of the
+    force = [10.0, 10.0, 10.0]               #   wrench-feasible criterion: box half-widths (N),
+    moment = [1.0, 1.0, 1.0]                 #   (N·m), and/or wrench vertices (n numbers each);
+    wrenches = [[0, 0, -50, 0, 0, 0]]        #   see cablespan.model.requirements
 
     [[cables]]                               # one table per cable, at least one
     name = "c1"                              #   required, unique
@@ -39,6 +49,8 @@ Schema
     y = [-1.5, 1.5]                          #   x, y always, z for spatial motions only
     z = [0.0, 2.0]
     resolution = 0.05                        #   grid step in m, > 0 (the same on every axis)
+    criterion = "closure"                    #   optional: "closure" (default), "feasible" or
+                                             #   "static" (`cablespan sweep --criterion`)
     # orientation: at most one of the following (none = identity / θ = 0)
     rpy_deg = [0.0, 0.0, 0.0]                #   spatial: one orientation, roll-pitch-yaw (degrees)
     theta_deg = 0.0                          #   planar: one orientation θ (degrees)
@@ -88,12 +100,14 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..errors import ConfigError
 from ..poses import PositionGrid, grid_counts
 from .orientation import OrientationSet
+from .requirements import FORCE_MOMENT, Requirements, default_gravity
 
 __all__ = [
     "MOTIONS",
     "CableRobot",
     "DefaultSweep",
     "PlatformInertia",
+    "Requirements",
     "load_robot",
 ]
 
@@ -123,12 +137,15 @@ class DefaultSweep:
         Grid step in metres (the same on every axis).
     orientations : OrientationSet
         Orientation(s) at every position (radians inside).
+    criterion : str or None
+        The criterion of ``cablespan sweep FILE`` (``[sweep] criterion``; None: closure).
     """
 
     axes: tuple[str, ...]
     bounds: tuple[tuple[float, float], ...]
     resolution: float
     orientations: OrientationSet = field(default_factory=OrientationSet)
+    criterion: str | None = None
 
     def axis_counts(self) -> list[int]:
         """Grid points per axis (arithmetic only: nothing is allocated, whatever the size)."""
@@ -175,6 +192,7 @@ class _Source(BaseModel):
     commit: str | None = None
     file: str | None = None
     cable_set: str | None = None
+    bodies: str | None = None
     notes: str | None = None
 
 
@@ -240,6 +258,14 @@ class _Sweep(BaseModel):
     rpy_deg: list[Num] | None = None
     theta_deg: Num | None = None
     orientations: _Orientations | None = None
+    criterion: Literal["closure", "feasible", "static"] | None = None
+
+
+class _Requirements(BaseModel):
+    model_config = _STRICT
+    force: list[Num] | None = None
+    moment: list[Num] | None = None
+    wrenches: list[list[Num]] | None = None
 
 
 class _Config(BaseModel):
@@ -249,6 +275,8 @@ class _Config(BaseModel):
     motion: Literal["planar-point", "planar", "spatial-point", "spatial"]
     source: _Source | None = None
     platform: _Platform | None = None
+    gravity: list[Num] | None = None
+    requirements: _Requirements | None = None
     cables: list[_Cable] = Field(min_length=1)
     sweep: _Sweep | None = None
 
@@ -467,6 +495,7 @@ def _check_sweep(cfg: _Config, ck: _Checker) -> DefaultSweep | None:
         bounds=bounds,
         resolution=float(sw.resolution),
         orientations=_check_orientations(cfg, sw, ck),
+        criterion=sw.criterion,
     )
 
 
@@ -487,6 +516,35 @@ def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
             ck.fail("platform.inertia", "expected a symmetric matrix")
         inertia = tuple(tuple(r) for r in I3.tolist())
     return PlatformInertia(mass=p.mass, com=com, inertia=inertia)
+
+
+def _check_gravity(cfg: _Config, ck: _Checker) -> tuple[float, float, float] | None:
+    d = MOTIONS[cfg.motion][1]
+    if cfg.gravity is None:
+        return default_gravity(cfg.motion)
+    g = ck.vector(cfg.gravity, d, "gravity")
+    return (float(g[0]), float(g[1]), float(g[2]) if d == 3 else 0.0)
+
+
+def _check_requirements(cfg: _Config, ck: _Checker) -> Requirements:
+    r = cfg.requirements
+    if r is None:
+        return Requirements()
+    nf, nm = FORCE_MOMENT[cfg.motion]
+    if r.moment is not None and nm == 0:
+        ck.fail("requirements.moment", f"a point mass (motion {cfg.motion!r}) takes no moment")
+    force = () if r.force is None else tuple(ck.vector(r.force, nf, "requirements.force"))
+    moment = () if r.moment is None else tuple(ck.vector(r.moment, nm, "requirements.moment"))
+    for where, h in (("force", force), ("moment", moment)):
+        if any(x < 0 for x in h):
+            ck.fail(f"requirements.{where}", f"expected half-widths ≥ 0, got {list(h)}")
+    wrenches = tuple(
+        tuple(float(x) for x in ck.vector(w, nf + nm, f"requirements.wrenches[{i}]"))
+        for i, w in enumerate(r.wrenches or ())
+    )
+    return Requirements(
+        force=tuple(map(float, force)), moment=tuple(map(float, moment)), wrenches=wrenches
+    )
 
 
 # --------------------------------------------------------------------------------------------------
@@ -514,6 +572,12 @@ class CableRobot:
     tension_limits : ndarray, shape (m, 2)
         ``[min, max]`` per cable in N; ``[0, inf]`` where the config gives none.
     platform : PlatformInertia or None
+    gravity : tuple of 3 float or None
+        Gravity (m/s², W; planar robots: z = 0); None: no gravity. A file without ``gravity``
+        gets (0, 0, −9.81) for spatial motions and None for planar ones, as does
+        :meth:`from_arrays`.
+    requirements : Requirements
+        The required external wrench set (``[requirements]``); empty: only balancing gravity.
     default_sweep : DefaultSweep or None
     source : dict
         The ``[source]`` table (repository, commit, file, cable_set, notes), possibly empty.
@@ -550,6 +614,8 @@ class CableRobot:
         name: str = "robot",
         description: str = "",
         platform: PlatformInertia | None = None,
+        gravity: Any = "default",
+        requirements: Requirements | None = None,
         default_sweep: DefaultSweep | None = None,
         source: dict | None = None,
         path: Path | None = None,
@@ -571,6 +637,10 @@ class CableRobot:
         self.name = name
         self.description = description
         self.platform = platform
+        if isinstance(gravity, str) and gravity == "default":
+            gravity = default_gravity(motion)
+        self.gravity = None if gravity is None else _gravity3(gravity, self._d)
+        self.requirements = Requirements() if requirements is None else requirements
         self.default_sweep = default_sweep
         self.source = dict(source or {})
         self.path = path
@@ -599,6 +669,9 @@ class CableRobot:
         *,
         cable_names: Any = None,
         tension_limits: Any = None,
+        platform: PlatformInertia | None = None,
+        gravity: Any = "default",
+        requirements: Requirements | None = None,
     ) -> CableRobot:
         """A robot from arrays.
 
@@ -612,6 +685,12 @@ class CableRobot:
         name : str, optional
         cable_names : sequence of str, optional (default ``c1 … cm``)
         tension_limits : array_like, shape (m, 2), optional
+        platform : PlatformInertia, optional
+            Mass, centre of mass and inertia (the static / wrench-feasible criteria).
+        gravity : array_like, shape (d,) or (3,), or None, optional
+            m/s² in W; default (0, 0, −9.81) for spatial motions, none for planar ones.
+        requirements : Requirements, optional
+            The required external wrench set (default: none beyond gravity).
 
         Raises
         ------
@@ -652,6 +731,15 @@ class CableRobot:
         digest = hashlib.sha256(motion.encode())
         for arr in (A, B):
             digest.update(np.ascontiguousarray(arr, dtype="<f8").tobytes())
+        # what the feasibility criteria read, when given (a robot without them keeps its hash)
+        for key, value in (
+            ("tension_limits", limits),
+            ("platform", platform),
+            ("gravity", None if isinstance(gravity, str) else gravity),
+            ("requirements", requirements),
+        ):
+            if value is not None:
+                digest.update(f"{key}={np.asarray(value, dtype=object).tolist()!r}".encode())
         # a default sweep over the anchors' bounding box: ~50 steps per axis planar, ~20 spatial
         lo, hi = A[:, :d].min(axis=0), A[:, :d].max(axis=0)
         step = float(np.max(hi - lo)) / (50 if d == 2 else 20) or 0.1
@@ -667,6 +755,9 @@ class CableRobot:
             cable_names=names,
             tension_limits=limits,
             name=name or "robot",
+            platform=platform,
+            gravity=gravity,
+            requirements=requirements,
             default_sweep=sweep,
             source_hash=digest.hexdigest(),
         )
@@ -770,6 +861,19 @@ def _as_points(values: Any, d: int, what: str) -> np.ndarray:
     return out
 
 
+def _gravity3(g: Any, d: int) -> tuple[float, float, float]:
+    v = np.asarray(g, dtype=float).ravel()
+    if (
+        v.shape not in ((d,), (3,))
+        or not np.all(np.isfinite(v))
+        or (d == 2 and v.size == 3 and v[2] != 0)
+    ):
+        raise ValueError(f"gravity: expected {d} finite numbers (m/s², world frame), got {g!r}")
+    out = np.zeros(3)
+    out[: v.size] = v
+    return (float(out[0]), float(out[1]), float(out[2]))
+
+
 def load_robot(path: str | Path) -> CableRobot:
     """Load and validate a robot config (TOML); see the module docstring for the schema.
 
@@ -809,6 +913,8 @@ def load_robot(path: str | Path) -> CableRobot:
         name=cfg.name,
         description=cfg.description,
         platform=_check_platform(cfg, ck),
+        gravity=_check_gravity(cfg, ck),
+        requirements=_check_requirements(cfg, ck),
         default_sweep=_check_sweep(cfg, ck),
         source=cfg.source.model_dump(exclude_none=True) if cfg.source else {},
         path=path,

@@ -108,6 +108,9 @@ class SweepSummary:
     elapsed: float | None
     computed_poses: int | None
     complete: bool
+    label: str = "closed"
+    criterion: str = "wrench-closure"
+    margin: tuple[float, float] | None = None
 
     @property
     def fraction(self) -> float:
@@ -123,12 +126,18 @@ class SweepSummary:
         what = "orientations" if self.kind == "orientation" else "positions"
         lines = [
             f"robot      {self.robot} ({self.motion}), {self.kind} workspace"
+            + ("" if self.criterion == "wrench-closure" else f", {self.criterion}")
             + ("" if self.complete else " (INCOMPLETE store)"),
             f"poses      {self.poses} = {self.positions} positions × {self.orientations} "
             f"orientation{'s' if self.orientations != 1 else ''}",
-            f"closed     {self.closed} of {self.of} {what} ({100.0 * self.fraction:.2f} %); "
-            f"closed poses {self.closed_poses}, invalid poses {self.invalid_poses}",
+            f"{self.label:<10} {self.closed} of {self.of} {what} ({100.0 * self.fraction:.2f} %); "
+            f"{self.label} poses {self.closed_poses}, invalid poses {self.invalid_poses}",
         ]
+        if self.margin is not None:
+            lines.append(
+                f"margin N   {self.margin[0]:.6g} … {self.margin[1]:.6g} over the finite poses "
+                "(≥ 0 where it holds)"
+            )
         if self.measure is not None:
             lines.append(f"{self.measure_unit:<10} {self.measure:.6g}")
         if self.elapsed is not None:
@@ -186,4 +195,16 @@ def summary(ds: xr.Dataset, elapsed: float | None = None, computed_poses: int | 
         elapsed=elapsed,
         computed_poses=computed_poses,
         complete=bool(ds.attrs.get("complete", False)),
+        label=crit.labels[2].name,
+        criterion=crit.title,
+        margin=_margin_range(ds, crit),
     )
+
+
+def _margin_range(ds: xr.Dataset, crit) -> tuple[float, float] | None:
+    """The smallest and largest finite capacity margin, for a criterion whose metric is one."""
+    if crit.metric_kind != "margin" or crit.metric is None or crit.metric.name not in ds:
+        return None
+    values = np.asarray(ds[crit.metric.name].values, dtype=float)
+    finite = values[np.isfinite(values)]
+    return (float(finite.min()), float(finite.max())) if finite.size else None

@@ -61,6 +61,9 @@ def attrs(robot, spec: SweepSpec) -> dict[str, Any]:
     }
     if spec.criterion != DEFAULT:  # absent: wrench closure (the stores written before criteria)
         out["criterion"] = spec.criterion
+    crit = spec.criterion_spec
+    if crit.describe is not None:
+        out.update(crit.describe(robot))
     return out
 
 

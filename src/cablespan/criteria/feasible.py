@@ -1,0 +1,352 @@
+"""Wrench feasibility and the static workspace, the second and third workspace criteria.
+
+At a pose with structure matrix W (n × m) and tensions in the box ``t_min ≤ t ≤ t_max`` (each
+cable's ``tension = [min, max]``), the cables produce the *available wrench set*
+``AWS = {W t}``, a zonotope. With the platform's gravity wrench
+``w_g = [m g ; (R c) × m g]`` (mass m, centre of mass c in P, gravity g in W; force first, then
+the moment about the platform origin, world frame):
+
+* the pose is in the **static workspace** when ``−w_g ∈ AWS``: some tensions within the limits
+  hold the platform still;
+* it is **wrench-feasible** when ``−(w_g + w) ∈ AWS`` for every w of the required wrench set
+  (``[requirements]``: a box of forces and moments, and/or wrench vertices;
+  :class:`~cablespan.model.requirements.Requirements`). The set is convex and the condition is
+  convex in w, so its vertices decide.
+
+The number is the **capacity margin** (Guay, Cardou, Ruiz-Hidalgo & Caro 2014): the smallest
+signed Euclidean distance of the points ``−(w_g + w_i)`` to the facets of AWS, positive inside;
+the pose is feasible iff it is ≥ 0. The facets come from hyperplane shifting over the
+(n − 1)-subsets of the cables (Bouchard, Gosselin & Moore 2010; Gouttefarde & Krut 2010), exact,
+with no linearisation and no sampled direction: :mod:`cablespan.feasible` (numpy reference
+:func:`cablespan.feasible.capacity_margin`, compiled :func:`cablespan.feasible.feasible_poses`).
+
+Units. The test runs in the normalised wrench space of wrench closure: moment rows (of W, of
+``w_g`` and of the required wrenches) divided by the characteristic length L (default
+``robot.moment_length``, the largest attachment radius), so that the margin is in newtons on
+every axis and the verdicts do not depend on the unit of length (L rescales the moment axes, an
+invertible linear map that carries AWS and the points together). Stores record L in the
+``margin_length`` attribute.
+
+Tension limits must be finite: an upper limit of ``inf`` makes AWS unbounded, and the margin
+is then not defined; such a robot gets one error naming the cable.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..feasible import feasible_poses, feasible_tensions, gravity_wrench
+from ..model.orientation import rotation_about_z
+from ..model.structure import CABLE_LENGTH_REL, structure_matrices
+from ..model.structure import pose_positions as _positions
+from ..model.structure import pose_rotations as _rotations
+from ..model.structure import pose_thetas as _thetas
+from .base import Criterion, Label, Variable, register
+
+if TYPE_CHECKING:
+    from ..model.robot import CableRobot
+
+__all__ = [
+    "STATIC",
+    "WRENCH_FEASIBLE",
+    "WrenchFeasible",
+    "certificate",
+    "check_finite_limits",
+    "gravity_of",
+    "required_wrenches",
+    "wrench_feasible",
+]
+
+_KERNEL_MOTION = {
+    "planar-point": "planar_point",
+    "planar": "planar_rigid",
+    "spatial-point": "spatial_point",
+    "spatial": "spatial_rigid",
+}
+
+
+@dataclass(frozen=True)
+class WrenchFeasible:
+    """Per-pose outcome of :func:`wrench_feasible`.
+
+    Attributes
+    ----------
+    feasible : ndarray of bool, shape (N,)
+        True where every required wrench, gravity included, can be balanced within the limits.
+    valid : ndarray of bool, shape (N,)
+        False where a cable has zero length (not feasible, margin −inf).
+    margin : ndarray, shape (N,), or None
+        Capacity margin (N, in the normalised wrench space, moments divided by
+        :attr:`moment_length`): ≥ 0 exactly where feasible; −inf where AWS is flat or the pose
+        invalid. Only with ``margin=True``.
+    wrenches : ndarray, shape (k, n)
+        The required external wrenches checked (physical units, without gravity).
+    moment_length : float
+        L, in m.
+    """
+
+    feasible: np.ndarray
+    valid: np.ndarray
+    margin: np.ndarray | None
+    wrenches: np.ndarray
+    moment_length: float
+
+
+def check_finite_limits(robot: CableRobot, criterion: str = "wrench feasibility") -> None:
+    """Raise a one-line :class:`ConfigError` if some cable has no finite upper tension limit."""
+    hi = np.asarray(robot.tension_limits)[:, 1]
+    bad = np.flatnonzero(~np.isfinite(hi))
+    if bad.size:
+        i = int(bad[0])
+        raise ConfigError(
+            getattr(robot, "path", None),
+            f"cables[{i}] ({robot.cable_names[i]!r}).tension",
+            f"{criterion} needs finite tension limits [min, max] (N) on every cable, got "
+            f"[{robot.tension_limits[i, 0]:g}, inf]",
+        )
+
+
+def gravity_of(robot: CableRobot) -> tuple[float, np.ndarray, np.ndarray]:
+    """(mass, com (3,), gravity (3,)) of the robot; mass 0 when it has none."""
+    p = getattr(robot, "platform", None)
+    mass = 0.0 if p is None or p.mass is None else float(p.mass)
+    com = np.zeros(3) if p is None or p.com is None else np.asarray(p.com, dtype=float)
+    g = getattr(robot, "gravity", None)
+    return mass, com, np.zeros(3) if g is None else np.asarray(g, dtype=float)
+
+
+def required_wrenches(robot: CableRobot, wrenches: Any = None) -> np.ndarray:
+    """The required external wrenches, shape (k, n): ``wrenches`` or the file's requirements."""
+    if wrenches is None:
+        return robot.requirements.vertices(robot.motion)
+    W = np.asarray(wrenches, dtype=float)
+    if W.ndim == 1:
+        W = W[None]
+    if W.ndim != 2 or W.shape[1] != robot.n or W.shape[0] < 1:
+        raise ValueError(
+            f"wrenches: expected shape (k ≥ 1, {robot.n}) for motion {robot.motion!r}, "
+            f"got {W.shape}"
+        )
+    if not np.all(np.isfinite(W)):
+        raise ValueError("wrenches: expected finite numbers, got NaN or infinity")
+    return W
+
+
+def wrench_feasible(
+    robot: CableRobot,
+    positions: Any,
+    orientations: Any = None,
+    wrenches: Any = None,
+    *,
+    margin: bool = False,
+    gravity: bool = True,
+    moment_length: float | None = None,
+) -> WrenchFeasible:
+    """Wrench feasibility of ``robot`` at each pose (compiled, parallel over poses).
+
+    Parameters
+    ----------
+    robot : CableRobot
+        With finite tension limits on every cable.
+    positions : array_like, shape (N, 2) or (N, 3)
+        Platform origins in W.
+    orientations : optional
+        As :func:`cablespan.wrench_closure`: (3, 3) or (N, 3, 3) rotations, planar θ (rad).
+    wrenches : array_like, shape (k, n), optional
+        Required external wrenches (force N first, then moment N·m about the platform origin, in
+        W), gravity excluded. None: the file's ``[requirements]`` (only the zero wrench if it
+        has none: the static workspace). Pass ``np.zeros((1, n))`` for the static workspace.
+    margin : bool
+        Also return the capacity margin (slower: no early exit).
+    gravity : bool
+        Add the platform's gravity wrench (its ``[platform]`` mass and com, the file's
+        ``gravity``); a robot without a mass has none.
+    moment_length : float, optional
+        L (m): the moment rows are divided by it (default ``robot.moment_length``).
+
+    Returns
+    -------
+    WrenchFeasible
+
+    Raises
+    ------
+    ConfigError
+        A cable without a finite upper tension limit.
+    ValueError
+        Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
+    """
+    check_finite_limits(robot)
+    X = required_wrenches(robot, wrenches)
+    L = float(robot.moment_length if moment_length is None else moment_length)
+    P = _positions(robot, positions)
+    N = P.shape[0]
+    if robot.motion in ("planar", "planar-point"):
+        thetas, R = _thetas(N, orientations), None
+    else:
+        thetas, R = None, np.ascontiguousarray(_rotations(robot, N, orientations))
+    mass, com, g = gravity_of(robot) if gravity else (0.0, np.zeros(3), np.zeros(3))
+    res = feasible_poses(
+        _KERNEL_MOTION[robot.motion],
+        robot.anchors,
+        robot.attachments,
+        P,
+        robot.tension_limits[:, 0],
+        robot.tension_limits[:, 1],
+        X,
+        rotations=R if robot.motion == "spatial" else None,
+        thetas=thetas if robot.motion == "planar" else None,
+        mass=mass,
+        com=com,
+        gravity=g,
+        margin=margin,
+        min_length=CABLE_LENGTH_REL * robot.scale,
+        moment_length=L,
+    )
+    valid = np.asarray(res.valid, dtype=bool)
+    return WrenchFeasible(
+        feasible=np.asarray(res.feasible, dtype=bool) & valid,
+        valid=valid,
+        margin=None if res.margin is None else np.asarray(res.margin),
+        wrenches=X,
+        moment_length=L,
+    )
+
+
+def certificate(robot: CableRobot, position: Any, orientation: Any = None, wrenches: Any = None):
+    """One tension vector per required wrench at one pose, or None where there is none.
+
+    Returns a list of ``(w_e, t)``: the external wrench ``w_e = w_g + w_i`` (physical units) and
+    tensions t within the limits with ``W t + w_e = 0`` to the rounding floor (t None if the
+    wrench cannot be balanced). Anyone can check it: :func:`cablespan.structure_matrices` gives
+    W (physical units, ``normalized=False``).
+    """
+    check_finite_limits(robot)
+    X = required_wrenches(robot, wrenches)
+    W, valid = structure_matrices(robot, np.atleast_2d(position), orientation, normalized=True)
+    L = float(robot.moment_length)
+    mass, com, g = gravity_of(robot)
+    motion = _KERNEL_MOTION[robot.motion]
+    if robot.motion == "spatial":
+        Rm = _rotations(robot, 1, orientation)[0]
+    elif robot.motion == "planar":
+        Rm = rotation_about_z(float(_thetas(1, orientation)[0]))
+    else:
+        Rm = np.eye(3)
+    wg = gravity_wrench(mass, com, g, Rm, motion, 1.0)
+    scale = np.ones(robot.n)
+    if robot.motion == "planar":
+        scale[2] = L
+    elif robot.motion == "spatial":
+        scale[3:] = L
+    out = []
+    for w in X:
+        we = wg + w
+        t = None
+        if bool(valid[0]):
+            t = feasible_tensions(
+                W[0], robot.tension_limits[:, 0], robot.tension_limits[:, 1], we / scale
+            )
+        out.append((we, t))
+    return out
+
+
+def _evaluate(static: bool):
+    def evaluate(robot: Any, positions: Any, orientations: Any, metric: bool = False) -> dict:
+        n = robot.n
+        res = wrench_feasible(
+            robot, positions, orientations, np.zeros((1, n)) if static else None, margin=True
+        )
+        return {"feasible": res.feasible, "valid": res.valid, "margin": res.margin}
+
+    return evaluate
+
+
+def _describe(static: bool):
+    def describe(robot: Any) -> dict:
+        mass, com, g = gravity_of(robot)
+        X = np.zeros((1, robot.n)) if static else required_wrenches(robot)
+        return {
+            "margin_length": float(robot.moment_length),
+            "required_wrenches": json.dumps(X.tolist()),
+            "platform_mass": mass,
+            "platform_com": json.dumps(com.tolist()),
+            "gravity": json.dumps(g.tolist()),
+            "tension_limits": json.dumps(np.asarray(robot.tension_limits).tolist()),
+        }
+
+    return describe
+
+
+def _margin_variable(what: str) -> Variable:
+    return Variable(
+        "margin",
+        "float64",
+        {
+            "long_name": f"capacity margin of {what} (≥ 0 exactly where it holds): the smallest "
+            "signed distance of −(w_g + w_i) to a facet of the available wrench set, in the "
+            "normalised wrench space (force rows in N, moment rows divided by the store's "
+            "margin_length attribute); -inf where the set is flat or the pose invalid",
+            "units": "N",
+        },
+    )
+
+
+_LABELS = (
+    Label("invalid", (214, 39, 40, 255)),
+    Label("infeasible", (205, 205, 205, 255)),
+    Label("feasible", (44, 160, 44, 255)),
+)
+
+_VALID = Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"})
+
+WRENCH_FEASIBLE = register(
+    Criterion(
+        name="wrench_feasible",
+        title="wrench-feasible",
+        needs=("geometry", "tension_limits"),
+        evaluate=_evaluate(static=False),
+        verdict=Variable(
+            "feasible",
+            "bool",
+            {
+                "long_name": "wrench-feasible: every required wrench, gravity included, balanced "
+                "by tensions within the limits"
+            },
+        ),
+        valid=_VALID,
+        metric=_margin_variable("the required wrench set"),
+        metric_kind="margin",
+        metric_always=True,
+        metric_name="capacity margin (N)",
+        labels=_LABELS,
+        aliases=("feasible",),
+        describe=_describe(static=False),
+    )
+)
+
+STATIC = register(
+    Criterion(
+        name="static",
+        title="static (holds its weight)",
+        needs=("geometry", "tension_limits", "mass"),
+        evaluate=_evaluate(static=True),
+        verdict=Variable(
+            "feasible",
+            "bool",
+            {"long_name": "static: gravity balanced by tensions within the limits"},
+        ),
+        valid=_VALID,
+        metric=_margin_variable("gravity alone"),
+        metric_kind="margin",
+        metric_always=True,
+        metric_name="capacity margin (N)",
+        labels=_LABELS,
+        aliases=("static_workspace",),
+        describe=_describe(static=True),
+    )
+)
