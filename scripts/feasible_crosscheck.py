@@ -4,8 +4,10 @@
 
 For each robot: random poses (:func:`cablespan.testing.robots.random_poses`, half of them outside
 the anchors' box), the static criterion (gravity only; planar robots take gravity along −y) and a
-small required wrench box plus gravity. The kernel's verdicts (the fast path, certificates and
-early exits on) and margins are compared with one ``linprog`` per pose and required wrench.
+small required wrench box plus gravity. :func:`cablespan.wrench_feasible` (the public API: the
+fast path, certificates and early exits on; and with ``margin=True``) is compared with one
+``linprog`` per pose and required wrench, on W built independently by pinocchio
+(:func:`cablespan.model.structure.structure_matrices`).
 A disagreement is counted only where ``|margin| > 1e-9 · Σ t_max`` (the issue's criterion);
 the number of poses inside that band is printed too.
 """
@@ -20,7 +22,8 @@ from pathlib import Path
 import numpy as np
 
 import cablespan
-from cablespan.feasible import feasible_poses, gravity_wrench
+from cablespan.feasible import gravity_wrench
+from cablespan.model.robot import PlatformInertia
 from cablespan.model.orientation import rotation_about_z
 from cablespan.model.structure import structure_matrices
 from cablespan.testing.lp import lp_feasible
@@ -49,22 +52,34 @@ SHIPPED = [
 ]
 
 
+def loaded(robot, mass, com, gravity):
+    """The robot with this platform mass, centre of mass and gravity (through the public API)."""
+    d = 2 if robot.motion.startswith("planar") else 3
+    return cablespan.CableRobot.from_arrays(
+        robot.motion,
+        robot.anchors[:, :d],
+        robot.attachments[:, :d] if robot.rigid else None,
+        name=robot.name,
+        tension_limits=robot.tension_limits,
+        platform=PlatformInertia(mass=mass, com=tuple(float(c) for c in com)),
+        gravity=gravity[:d],
+    )
+
+
 def check(robot, lo, hi, mass, com, P, R, box_half):
     motion = KMOTION[robot.motion]
     n = robot.n
     gravity = [0.0, -9.81, 0.0] if robot.motion.startswith("planar") else [0.0, 0.0, -9.81]
-    L = robot.moment_length if robot.rigid else 1.0
+    robot = loaded(robot, mass, com, gravity)
+    L = robot.moment_length
     W, valid = structure_matrices(robot, P, R, normalized=True)
     rows = []
     signs = np.array(list(itertools.product([-1.0, 1.0], repeat=n)))
     for X in (None, signs * box_half):
-        kw = dict(rotations=R if robot.motion == "spatial" else None)
-        kw["thetas"] = R if robot.motion == "planar" else None
-        args = (motion, robot.anchors, robot.attachments, P, lo, hi, X)
-        common = dict(mass=mass, com=com, gravity=gravity, **kw)
-        fast = feasible_poses(*args, **common)
-        full = feasible_poses(*args, margin=True, **common)
-        Xn = np.zeros((1, n)) if X is None else X.copy()
+        X0 = np.zeros((1, n)) if X is None else X
+        fast = cablespan.wrench_feasible(robot, P, R, X0)
+        full = cablespan.wrench_feasible(robot, P, R, X0, margin=True)
+        Xn = X0.copy()
         if robot.motion == "planar":
             Xn[:, 2] /= L
         elif robot.motion == "spatial":
