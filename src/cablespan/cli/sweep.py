@@ -310,6 +310,7 @@ def run(args: argparse.Namespace) -> int:
         import_distributed()  # the missing extra: one line, before any work
     elif getattr(args, "retries", None) is not None:
         raise CablespanError("--retries: only with --scheduler")
+    criterion = _criterion(args, robot)  # what it needs from the robot, before anything else
     chunk_size = args.chunk_size
     if chunk_size is None:  # resume with the store's own chunking, wherever it was started
         chunk_size = _stored_chunk_size(args.out) if args.out and not args.force else None
@@ -322,7 +323,7 @@ def run(args: argparse.Namespace) -> int:
         kind=args.kind,
         distances=args.distances,
         chunk_size=chunk_size,
-        criterion=_criterion(args, robot),
+        criterion=criterion,
     )
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.robot import MOTIONS, CableRobot
+from ..model.requirements import FORCE_MOMENT, Requirements
+from ..model.robot import MOTIONS, CableRobot, PlatformInertia
 
 __all__ = ["random_poses", "random_robot", "scaled"]
 
@@ -149,12 +150,32 @@ def scaled(robot: CableRobot, s: float) -> CableRobot:
     Returns
     -------
     CableRobot
-        Same motion, cable names and tension limits; name ``"<name>×<s>"``. Poses map by scaling
-        the positions by ``s`` and keeping the orientations.
+        Same motion, cable names, tension limits, mass and gravity; name ``"<name>×<s>"``. The
+        centre of mass is scaled by ``s``, the inertia by ``s²``, and the required moments (a
+        length times a force) by ``s``; forces are kept. Poses map by scaling the positions by
+        ``s`` and keeping the orientations.
     """
     if not s > 0:
         raise ValueError(f"s: expected a positive factor, got {s}")
     _, d, rigid = MOTIONS[robot.motion]
+    p = robot.platform
+    if p is not None:
+        p = PlatformInertia(
+            mass=p.mass,
+            com=None if p.com is None else tuple(float(c) * s for c in p.com),
+            inertia=None
+            if p.inertia is None
+            else tuple(tuple(float(v) * s * s for v in row) for row in p.inertia),
+        )
+    req = robot.requirements
+    nf, _ = FORCE_MOMENT[robot.motion]
+    req = Requirements(
+        force=req.force,
+        moment=tuple(float(v) * s for v in req.moment),
+        wrenches=tuple(
+            tuple(float(v) * (s if j >= nf else 1.0) for j, v in enumerate(w)) for w in req.wrenches
+        ),
+    )
     return CableRobot.from_arrays(
         robot.motion,
         robot.anchors[:, :d] * s,
@@ -162,4 +183,7 @@ def scaled(robot: CableRobot, s: float) -> CableRobot:
         name=f"{robot.name}×{s:g}",
         cable_names=robot.cable_names,
         tension_limits=robot.tension_limits,
+        platform=p,
+        gravity=robot.gravity,
+        requirements=req,
     )
