@@ -357,6 +357,13 @@ def main(argv=None) -> int:
         args,
     )
 
+    print("\n## wrench feasibility (scripts/bench_feasible.py)")
+    import bench_feasible
+
+    bench_feasible.main(
+        ["--resolution", "0.2" if args.quick else "0.1", "--sample", "150" if args.quick else "400"]
+    )
+
     print("\n## memory")
     PN = grid(bounds, 10**6)
     tracemalloc.start()

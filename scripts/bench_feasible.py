@@ -4,8 +4,9 @@
 
 Two criteria, as issue 13 asks: *static* (gravity only: 10 kg at (0, 0, 0.5) in the platform frame,
 CASPR's IPAnema 2 body) and *feasible* (gravity plus the 64 vertices of a wrench box, ±10 N and
-±1 N·m). The kernel (:func:`cablespan.feasible.feasible_poses`, verdicts, then margins) runs on a
-grid over the robot's sweep box; HiGHS (one ``linprog`` per pose and required wrench, stopping at
+±1 N·m, the robot file's ``[requirements]``). The kernel, through the public API
+(:func:`cablespan.wrench_feasible`, verdicts, then margins), runs on a grid over the robot's
+sweep box; HiGHS (one ``linprog`` per pose and required wrench, stopping at
 the first infeasible one) and qhull (``ConvexHull`` of the 256 images of the tension box's corners,
 margin from its facet equations) run on an evenly spaced sample of the same poses. Labels of the
 sample are compared (kernel vs LP, kernel vs qhull) and the margins against qhull's. The feasible
@@ -27,7 +28,7 @@ from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 
 import cablespan
-from cablespan.feasible import aws_distance_batch, aws_vertices, feasible_poses, gravity_wrench
+from cablespan.feasible import aws_distance_batch, aws_vertices, gravity_wrench
 from cablespan.structure import structure_matrices
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -75,6 +76,9 @@ def main(argv=None) -> None:
     P = grid(robot, args.resolution)
     L = robot.moment_length
     box = np.array(list(itertools.product([-1.0, 1.0], repeat=6))) * [10, 10, 10, 1, 1, 1]
+    file_box = robot.requirements.vertices(robot.motion)
+    assert robot.platform.mass == MASS and np.array_equal(robot.platform.com, COM)
+    assert sorted(map(tuple, file_box)) == sorted(map(tuple, box)), "ipanema_2.toml changed"
     print(
         f"IPAnema 2: {len(P):,} poses (grid {args.resolution} m, identity orientation), "
         f"tensions [{lo.min():g}, {hi.max():g}] N, {MASS:g} kg at {COM.tolist()}, "
@@ -89,10 +93,8 @@ def main(argv=None) -> None:
     for name, X in (("static", None), ("64-vertex box+gravity", box)):
 
         def run(margin: bool, X=X):
-            return feasible_poses(
-                "spatial_rigid", robot.anchors, robot.attachments, P, lo, hi, X,
-                mass=MASS, com=COM, margin=margin,
-            )  # fmt: skip
+            X0 = np.zeros((1, 6)) if X is None else X
+            return cablespan.wrench_feasible(robot, P, None, X0, margin=margin)
 
         run(False)  # compile
         t_k, out = timed(lambda: run(False))

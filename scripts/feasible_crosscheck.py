@@ -23,8 +23,8 @@ import numpy as np
 
 import cablespan
 from cablespan.feasible import gravity_wrench
-from cablespan.model.robot import PlatformInertia
 from cablespan.model.orientation import rotation_about_z
+from cablespan.model.robot import PlatformInertia
 from cablespan.model.structure import structure_matrices
 from cablespan.testing.lp import lp_feasible
 from cablespan.testing.robots import random_poses, random_robot
