@@ -11,7 +11,10 @@ import numpy as np
 
 from ..model import CableRobot, load_robot
 
-HELP = "Summarise a cable robot config: motion, cables, default sweep, source, warnings."
+HELP = (
+    "Summarise a cable robot config: motion, cables, platform and gravity, required wrenches, "
+    "default sweep, source, warnings."
+)
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -59,6 +62,14 @@ def summary(robot: CableRobot) -> dict:
             )
         ],
         "source": robot.source,
+        "platform": None
+        if robot.platform is None
+        else {
+            "mass": robot.platform.mass,
+            "com": None if robot.platform.com is None else list(robot.platform.com),
+        },
+        "gravity": None if robot.gravity is None else list(robot.gravity)[:d],
+        "required_wrenches": robot.requirements.vertices(robot.motion).tolist(),
         "warnings": list(robot.warnings),
     }
     if sweep is not None:
@@ -69,6 +80,7 @@ def summary(robot: CableRobot) -> dict:
             "orientations": {"kind": o.kind, "count": len(o)},
             "positions": sweep.n_positions,
             "poses": sweep.n_poses,
+            "criterion": sweep.criterion or "closure",
         }
     return out
 
@@ -93,6 +105,20 @@ def run(args: argparse.Namespace) -> int:
         if robot.rigid:
             line += f" {_vec(b, d):<28}"
         print(line + f" [{lo:g}, {'inf' if hi is None else f'{hi:g}'}]")
+    p = s["platform"]
+    if p is not None and p["mass"] is not None:
+        com = "" if p["com"] is None else f" at {_vec(np.asarray(p['com']), 3)} m (P)"
+        g = "no gravity" if s["gravity"] is None else f"gravity {_vec(np.asarray(s['gravity']), d)}"
+        print(f"  platform  {p['mass']:g} kg{com}, {g} m/s²")
+    req = robot.requirements
+    if not req.empty:
+        k = len(s["required_wrenches"])
+        parts = [f"force ±{_vec(np.asarray(req.force), d)} N"] if any(req.force) else []
+        if any(req.moment):
+            parts.append(f"moment ±{_vec(np.asarray(req.moment), 3)} N·m")
+        if req.wrenches:
+            parts.append(f"{len(req.wrenches)} listed")
+        print(f"  required  {', '.join(parts)}: {k} wrenches to balance (--criterion feasible)")
     sweep = robot.default_sweep
     if sweep is None:
         print("  sweep     none (no [sweep] table)")
@@ -105,6 +131,7 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"            orientations: {o.kind} ({len(o)}); "
             f"{sweep.n_positions} positions, {sweep.n_poses} poses"
+            + (f"; criterion {sweep.criterion}" if sweep.criterion else "")
         )
     src = robot.source
     if src:
