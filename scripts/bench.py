@@ -194,17 +194,25 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     kl = labels[idx]
 
     rows = [
-        ("kernel closure_poses (fused)", r_k, N, 1.0, 1.0),
-        ("kernel closure_batch (W given)", r_b, nb, agree_b, r_k / r_b),
-        ("reference (numpy/Python)", r_ref, len(idx), np.mean(ref.closure == kl), r_k / r_ref),
-        ("HiGHS LP per pose", r_lp, nl, np.mean(lp == kl[:nl]), r_k / r_lp),
-        ("NNLS per pose (tol ρ/2)", r_nn, nl, np.mean(nn == kl[:nl]), r_k / r_nn),
+        ("kernel closure_poses (fused)", r_k, N, 1.0, 1.0, labels.mean()),
+        ("kernel closure_batch (W given)", r_b, nb, agree_b, r_k / r_b, labels[:nb].mean()),
+        (
+            "reference (numpy/Python)",
+            r_ref,
+            len(idx),
+            np.mean(ref.closure == kl),
+            r_k / r_ref,
+            kl.mean(),
+        ),
+        ("HiGHS LP per pose", r_lp, nl, np.mean(lp == kl[:nl]), r_k / r_lp, kl[:nl].mean()),
+        ("NNLS per pose (tol ρ/2)", r_nn, nl, np.mean(nn == kl[:nl]), r_k / r_nn, kl[:nl].mean()),
     ]
     print(
-        f"{'method':34s} {'poses/s':>14s} {'poses':>10s} {'labels = kernel':>16s} {'kernel ×':>10s}"
+        f"{'method':34s} {'poses/s':>14s} {'poses':>10s} {'closed':>7s} {'labels = kernel':>16s} "
+        f"{'kernel ×':>10s}"
     )
-    for label, r, cnt, agree, ratio in rows:
-        print(f"{label:34s} {r:14,.0f} {cnt:10,d} {agree:16.6f} {ratio:10.1f}")
+    for label, r, cnt, agree, ratio, closed in rows:
+        print(f"{label:34s} {r:14,.0f} {cnt:10,d} {closed:7.3f} {agree:16.6f} {ratio:10.1f}")
 
     # distances
     nd = min(N, args.batch_max)
@@ -329,8 +337,20 @@ def main(argv=None) -> int:
     A, B, bounds, src = robot_geometry("ipanema_1.toml")
     print(f"\nIPAnema 1 geometry from {src}; sweep box {bounds}")
     P = grid(bounds, main_n)
-    r_id = bench_case("IPAnema 1, identity orientation", "spatial_rigid", A, B, P, np.eye(3), args)
-    bench_case("IPAnema 1, 5° tilt about x", "spatial_rigid", A, B, P, rot_x(5.0), args)
+    r_id = bench_case(
+        "IPAnema 1, default sweep box, identity orientation", "spatial_rigid", A, B, P, np.eye(3),
+        args,
+    )  # fmt: skip
+    bench_case("IPAnema 1, default sweep box, 5° roll", "spatial_rigid", A, B, P, rot_x(5.0), args)
+    # where designers look: inside the frame (the anchors' bounding box), mostly closed
+    inside = np.random.default_rng(0).uniform(A.min(axis=0), A.max(axis=0), (len(P), 3))
+    print(f"\ninside the frame: {len(inside):,} random positions in the anchors' box")
+    bench_case(
+        "IPAnema 1, inside the frame, identity", "spatial_rigid", A, B, inside, np.eye(3), args
+    )
+    bench_case(
+        "IPAnema 1, inside the frame, 5° roll", "spatial_rigid", A, B, inside, rot_x(5.0), args
+    )
 
     print("\n## IPAnema 1 (identity): linear cost growth, fused kernel")
     print(f"{'poses':>12s} {'seconds':>10s} {'poses/s':>14s} {'ns/pose':>10s}")
