@@ -1,6 +1,6 @@
 """Wrench-feasibility verdicts of the compiled kernel against HiGHS, on shipped and random robots.
 
-    .venv/bin/python scripts/feasible_crosscheck.py [--poses 5000] [--seed 0]
+    .venv/bin/python scripts/feasible_crosscheck.py [--poses 5000] [--box-poses 500] [--seed 0]
 
 For each robot: random poses (:func:`cablespan.testing.robots.random_poses`, half of them outside
 the anchors' box), the static criterion (gravity only; planar robots take gravity along −y) and a
@@ -66,7 +66,7 @@ def loaded(robot, mass, com, gravity):
     )
 
 
-def check(robot, lo, hi, mass, com, P, R, box_half):
+def check(robot, lo, hi, mass, com, P, R, box_half, box_poses):
     motion = KMOTION[robot.motion]
     n = robot.n
     gravity = [0.0, -9.81, 0.0] if robot.motion.startswith("planar") else [0.0, 0.0, -9.81]
@@ -76,6 +76,9 @@ def check(robot, lo, hi, mass, com, P, R, box_half):
     rows = []
     signs = np.array(list(itertools.product([-1.0, 1.0], repeat=n)))
     for X in (None, signs * box_half):
+        if X is not None:  # one LP per vertex and pose: a smaller sample
+            P, valid = P[:box_poses], valid[:box_poses]
+            R = None if R is None else R[:box_poses]
         X0 = np.zeros((1, n)) if X is None else X
         fast = cablespan.wrench_feasible(robot, P, R, X0)
         full = cablespan.wrench_feasible(robot, P, R, X0, margin=True)
@@ -100,13 +103,16 @@ def check(robot, lo, hi, mass, com, P, R, box_half):
                 continue
             truth = all(lp_feasible(W[p], lo, hi, w) for w in Xn + w_g)
             bad += int(truth != fast.feasible[p]) + int(truth != full.feasible[p])
-        rows.append((X is None, fast.feasible.mean(), bad, band, time.perf_counter() - t0))
+        rows.append((X is None, len(P), fast.feasible.mean(), bad, band, time.perf_counter() - t0))
     return rows
 
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--poses", type=int, default=5000)
+    ap.add_argument("--poses", type=int, default=5000, help="poses per robot, static criterion")
+    ap.add_argument(
+        "--box-poses", type=int, default=500, help="of those, poses with the required box too"
+    )
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args(argv)
     rng = np.random.default_rng(args.seed)
@@ -124,7 +130,10 @@ def main(argv=None) -> None:
         )  # fmt: skip
         cases.append((robot.name, robot, 2.0, np.zeros(3), 0.2))
     total = bad_total = 0
-    print(f"{'robot':<26}{'criterion':<10}{'feasible':>9}{'disagree':>9}{'in band':>8}{'LP s':>8}")
+    print(
+        f"{'robot':<26}{'criterion':<10}{'poses':>7}{'feasible':>9}{'disagree':>9}{'in band':>8}"
+        f"{'LP s':>8}"
+    )
     for name, robot, mass, com, angle in cases:
         lo, hi = robot.tension_limits.T
         half = args.poses // 2
@@ -142,12 +151,13 @@ def main(argv=None) -> None:
             box_half[2] = force * robot.moment_length
         elif robot.motion == "spatial":
             box_half[3:] = force * robot.moment_length
-        for static, frac, bad, band, t in check(robot, lo, hi, mass, com, P, R, box_half):
-            crit = "static" if static else "box"
-            print(f"{name:<26}{crit:<10}{frac:>9.3f}{bad:>9d}{band:>8d}{t:>8.1f}")
-            total += len(P)
+        rows = check(robot, lo, hi, mass, com, P, R, box_half, args.box_poses)
+        for static, count, frac, bad, band, t in rows:
+            crit = "static" if static else f"box {2**robot.n}"
+            print(f"{name:<26}{crit:<10}{count:>7d}{frac:>9.3f}{bad:>9d}{band:>8d}{t:>8.1f}")
+            total += 2 * count
             bad_total += bad
-    print(f"{total:,} pose verdicts (each against the LP, fast and margin paths): "
+    print(f"{total:,} pose verdicts (fast and margin paths, each against the LP): "
           f"{bad_total} disagreements outside the 1e-9 band")  # fmt: skip
 
 
