@@ -10,16 +10,24 @@ from pathlib import Path
 
 from cablespan.cli import main
 from cablespan.results import DONE_DIR
+from cablespan.results.lock import LOCK_NAME
 
 #: The cablespan command, run in a real subprocess of this interpreter.
 CLI = [sys.executable, "-m", "cablespan"]
 
 
 def tree(path: Path) -> dict[str, bytes]:
-    """Every file of a store, relative path -> bytes (for byte-for-byte comparisons)."""
+    """Every file of a store, relative path -> bytes (for byte-for-byte comparisons).
+
+    The writer's lock file (``.lock``, empty once released) is bookkeeping, not content: a local
+    store has one, a store at an fsspec URL has none (cablespan.results.lock).
+    """
     out = {}
     for root, _dirs, files in os.walk(path):
         for f in files:
+            if f == LOCK_NAME and Path(root) == Path(path):
+                assert (Path(root) / f).stat().st_size == 0, "the lock file is emptied on release"
+                continue
             p = Path(root) / f
             out[str(p.relative_to(path))] = p.read_bytes()
     return out

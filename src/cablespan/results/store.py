@@ -29,7 +29,21 @@ and whose marker is absent; the next run recomputes it. The directory ``_chunks_
 and the metadata is consolidated again.
 
 A new store is built in a temporary directory beside the target and renamed into place, so a
-failure before the store exists leaves nothing behind.
+failure before the store exists leaves nothing behind; the rename never replaces a directory that
+is not empty (one that appeared meanwhile is someone else's: the run then starts over and finds it).
+
+One writer at a time, checked data
+----------------------------------
+A local store has one writer at a time: :mod:`cablespan.results.lock` (``flock`` on the store's
+``.lock`` file, held from before the store is created or resumed until the run ends, dropped by
+the kernel when its process dies). A second writer fails with one line naming the first. Leftover
+temporary directories of killed creations (``.NAME.zarr.tmp-*``, ``.NAME.zarr.old-*``) are removed
+once their lock is free.
+
+Each marker holds the sha256 of the chunk files it vouches for
+(:mod:`cablespan.results.integrity`); resume checks them and recomputes a chunk whose files do
+not match, and refuses, in one line naming the fault and ``--force``, a store whose metadata,
+arrays or markers do not fit the sweep.
 
 fsspec URLs
 -----------
@@ -50,6 +64,7 @@ or config files. ``file://`` URLs create missing parent directories (``auto_mkdi
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import shutil
@@ -64,6 +79,9 @@ import zarr
 
 from ..criteria import DEFAULT
 from ..errors import OutputError
+from . import integrity
+from .lock import LOCK_NAME, StoreLock, is_stale
+from .lock import acquire as acquire_lock
 
 __all__ = [
     "DONE_DIR",
@@ -135,12 +153,22 @@ class ResultsStore:
     safe to call from several processes at once for different chunks.
     """
 
-    def __init__(self, path: str | Path, n_chunks: int, created_parents: tuple[Path, ...] = ()):
+    def __init__(
+        self,
+        path: str | Path,
+        n_chunks: int,
+        created_parents: tuple[Path, ...] = (),
+        lock: StoreLock | None = None,
+    ):
         #: a local :class:`~pathlib.Path`, or the fsspec URL (str) of a remote store
         self.path: Path | str = str(path).rstrip("/") if is_url(path) else Path(path)
         self.n_chunks = int(n_chunks)
         #: parent directories this run created for a new store (removed with it by remove())
         self.created_parents = tuple(created_parents)
+        #: the writer's lock (None on a worker, or when opened only to read)
+        self.lock = lock
+        #: chunks found damaged when the store was resumed (their markers were dropped)
+        self.damaged: dict[int, str] = {}
         self._fs = None
 
     @property
@@ -156,7 +184,13 @@ class ResultsStore:
     def __getstate__(self):  # the fsspec filesystem is rebuilt where the store is unpickled
         state = dict(self.__dict__)
         state["_fs"] = None
+        state["lock"] = None  # the lock stays with the writer (a Dask client), never travels
         return state
+
+    def release(self) -> None:
+        """Drop the writer's lock (the end of a run)."""
+        if self.lock is not None:
+            self.lock.release()
 
     # ---- opening ----
     @classmethod
@@ -196,29 +230,111 @@ class ResultsStore:
         if is_url(path):
             return cls._create_or_resume_url(str(path), template, chunk_shapes, n_chunks, force)
         path = Path(path)
+        for _attempt in range(5):  # another process may create or replace the store meanwhile
+            opened = cls._open_local(path, template, chunk_shapes, n_chunks, force)
+            if opened is not None:
+                return opened
+        raise OutputError(f"{path}: keeps changing while being opened; is another sweep using it?")
+
+    @classmethod
+    def _open_local(cls, path: Path, template, chunk_shapes, n_chunks, force):
+        """One attempt of :meth:`create_or_resume` on a local path (None: start over)."""
+        old_lock = None
         if path.exists() or path.is_symlink():
             if not path.is_dir():
                 raise OutputError(f"{path}: exists and is not a directory; choose another --out")
             existing = _read_root_attrs(path)
             if existing is None:
-                if any(path.iterdir()):
+                if _is_cablespan_dir(path):
+                    old_lock = acquire_lock(path)  # a writer at work: say who, even with force
+                    if not force:
+                        old_lock.release()
+                        raise integrity.DamagedStoreError(
+                            f"{path}: damaged results store: its zarr.json is missing or "
+                            f"unreadable; {integrity.RECOVER}"
+                        )
+                elif any(path.iterdir()):
                     raise OutputError(
                         f"{path}: exists and is not a cablespan results store; "
                         "choose another --out (it is never overwritten)"
                     )
             else:
-                mismatch = _mismatch(existing, template.attrs)
-                if not mismatch:
-                    store = cls(path, n_chunks)
-                    store._cleanup_partials()
-                    return store, True
-                if not force:
-                    raise OutputError(
-                        f"{path}: holds a sweep of {mismatch}; "
-                        "use --force to replace it, or choose another --out"
-                    )
-        created = cls._create(path, template, chunk_shapes)
-        return cls(path, n_chunks, created), False
+                lock = acquire_lock(path)
+                try:
+                    if not lock.same_file(path / LOCK_NAME):
+                        lock.release()  # replaced between the check and the lock
+                        return None
+                    existing = _read_root_attrs(path)  # again, now that nobody else writes
+                    mismatch = "unreadable metadata" if existing is None else None
+                    mismatch = mismatch or _mismatch(existing, template.attrs)
+                    if not mismatch:
+                        store = cls(path, n_chunks, lock=lock)
+                        store._check_resumable(template, chunk_shapes, force)
+                        if store.lock is lock:  # not replaced by force
+                            store._cleanup_partials()
+                            return store, True
+                        return store, False
+                    if not force:
+                        raise OutputError(
+                            f"{path}: holds a sweep of {mismatch}; "
+                            "use --force to replace it, or choose another --out"
+                        )
+                    old_lock = lock
+                except BaseException:
+                    lock.release()
+                    raise
+        try:
+            made = cls._create(path, template, chunk_shapes, replace=old_lock is not None)
+        finally:
+            if old_lock is not None:
+                old_lock.release()
+        if made is None:
+            return None
+        created, lock = made
+        return cls(path, n_chunks, created, lock=lock), False
+
+    def _check_resumable(self, template, chunk_shapes, force: bool) -> None:
+        """Under the lock, before resuming: arrays, markers and checksums fit the sweep.
+
+        A damaged chunk loses its marker (it is recomputed; :attr:`damaged` says which); damaged
+        metadata or a stray marker is refused in one line (``--force`` replaces the store).
+        """
+        try:
+            group = integrity.open_group(self.path)
+            integrity.check_arrays(
+                group,
+                {
+                    name: (var.shape, var.dtype, chunk_shapes[name])
+                    for name, var in template.data_vars.items()
+                },
+            )
+            markers = self.marker_bytes()
+            stray = sorted(i for i in markers if not 0 <= i < self.n_chunks)
+            if stray:
+                raise integrity.DamagedStoreError(
+                    f"completion marker {stray[0]} names no chunk of this sweep "
+                    f"(0 … {self.n_chunks - 1})"
+                )
+        except integrity.DamagedStoreError as exc:
+            if force:
+                made = self._create(self.path, template, chunk_shapes, replace=True)
+                old, (self.created_parents, self.lock) = self.lock, made
+                old.release()
+                return
+            raise integrity.DamagedStoreError(
+                f"{self.path}: damaged results store: {exc}; {integrity.RECOVER}"
+            ) from None
+        first = next(iter(template.data_vars.values()))
+        shape, chunks = first.shape, chunk_shapes[first.name]
+        region_of = self.region_function(first.dims, chunks[: len(first.dims)], group, shape)
+        self.damaged = integrity.damaged_chunks(group, markers, region_of, self.read_key)
+        if self.damaged:
+            for i in self.damaged:
+                with contextlib.suppress(FileNotFoundError):
+                    (Path(self.path) / DONE_DIR / str(i)).unlink()
+            group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
+            group.attrs["complete"] = False
+            _consolidate(self.path)
 
     @classmethod
     def _create_or_resume_url(
@@ -273,7 +389,12 @@ class ResultsStore:
         return cls(url, n_chunks), False
 
     @classmethod
-    def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict) -> tuple[Path, ...]:
+    def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict, *, replace: bool):
+        """Build the store in a locked temporary directory and rename it into place.
+
+        ``replace``: the caller holds the lock of the store at ``path`` and it is swapped out.
+        Returns ``(created parents, lock)``, or None when ``path`` was taken meanwhile.
+        """
         parent = path.absolute().parent
         created: list[Path] = []
         try:
@@ -285,6 +406,7 @@ class ResultsStore:
             for d in reversed(missing):
                 d.mkdir()
                 created.append(d)
+            _remove_stale(parent, path.name)
             tmp = parent / f".{path.name}.tmp-{uuid.uuid4().hex[:8]}"
             tmp.mkdir()
         except OSError as exc:
@@ -292,22 +414,39 @@ class ResultsStore:
                 with contextlib.suppress(OSError):
                     d.rmdir()
             raise OutputError(f"{path}: cannot be written ({_reason(exc)})") from None
+        lock = None
         try:
+            lock = acquire_lock(tmp)  # taken before anything is written: is_stale() sees it
             _write_template(tmp, template, chunk_shapes)
-            if path.is_dir():  # an empty directory, or a store being replaced (--force)
+            if replace:  # the old store (locked by the caller) is swapped out, then deleted
                 old = parent / f".{path.name}.old-{uuid.uuid4().hex[:8]}"
                 path.rename(old)
-                tmp.rename(path)
+                try:
+                    tmp.rename(path)
+                except OSError:
+                    with contextlib.suppress(OSError):
+                        old.rename(path)
+                    raise
                 shutil.rmtree(old, ignore_errors=True)
             else:
-                tmp.rename(path)
-            return tuple(created)
+                try:
+                    os.rename(tmp, path)  # replaces an empty directory, never a full one
+                except OSError as exc:
+                    if exc.errno in (errno.ENOTEMPTY, errno.EEXIST, errno.ENOTDIR, errno.EISDIR):
+                        lock.release()
+                        shutil.rmtree(tmp, ignore_errors=True)
+                        return None  # taken meanwhile: the caller looks again
+                    raise
+            lock.path = path
+            return tuple(created), lock
         except BaseException as exc:
+            if lock is not None:
+                lock.release()
             shutil.rmtree(tmp, ignore_errors=True)
             for d in reversed(created):
                 with contextlib.suppress(OSError):
                     d.rmdir()
-            if isinstance(exc, OSError):
+            if isinstance(exc, OSError) and not isinstance(exc, OutputError):
                 raise OutputError(f"{path}: cannot be written ({_reason(exc)})") from None
             raise
 
@@ -320,6 +459,7 @@ class ResultsStore:
                 fs.rm(root, recursive=True)
             return
         shutil.rmtree(self.path, ignore_errors=True)
+        self.release()
         for d in reversed(self.created_parents):
             with contextlib.suppress(OSError):
                 d.rmdir()
@@ -351,7 +491,7 @@ class ResultsStore:
         return (self.path / DONE_DIR / str(int(index))).exists()
 
     def write_chunk(self, index: int, region: dict[str, tuple[slice, ...]], arrays: dict) -> None:
-        """Write one chunk's arrays, then its completion marker.
+        """Write one chunk's arrays, then its completion marker (with their checksums).
 
         Parameters
         ----------
@@ -363,21 +503,70 @@ class ResultsStore:
             Per variable, the chunk's values (the shape of the region).
 
         Idempotent: writing a chunk again (a retried task, a resumed sweep) writes the same bytes
-        into the same files.
+        into the same files. The marker holds the sha256 of the chunk files as written
+        (:mod:`cablespan.results.integrity`), and appears whole (written aside, then renamed).
         """
         try:
             group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
             for name, values in arrays.items():
                 group[name][region[name]] = np.asarray(values)
+            digest = integrity.chunk_digest(group, list(arrays), region, self.read_key)
+            marker = integrity.encode_marker(digest)
             if self.url:
                 fs, root = self._remote()
-                fs.pipe_file(f"{root}/{DONE_DIR}/{int(index)}", b"")
+                fs.pipe_file(f"{root}/{DONE_DIR}/{int(index)}", marker)
                 return
             marks = self.path / DONE_DIR
             marks.mkdir(exist_ok=True)
-            (marks / str(int(index))).touch()
+            tmp = marks / f".{int(index)}.{uuid.uuid4().hex[:8]}"
+            tmp.write_bytes(marker)
+            os.replace(tmp, marks / str(int(index)))
         except OSError as exc:
             raise OutputError(f"{self.path}: cannot write chunk {index} ({_reason(exc)})") from None
+
+    def read_key(self, key: str) -> bytes | None:
+        """The bytes stored under ``key`` (relative to the root), or None if there are none."""
+        try:
+            if self.url:
+                fs, root = self._remote()
+                return fs.cat_file(f"{root}/{key}")
+            return (self.path / key).read_bytes()
+        except FileNotFoundError:
+            return None
+
+    def marker_bytes(self) -> dict[int, bytes]:
+        """Every completion marker's content, by chunk index."""
+        out = {}
+        for i in self.done():
+            raw = self.read_key(f"{DONE_DIR}/{i}")
+            if raw is not None:
+                out[i] = raw
+        return out
+
+    @staticmethod
+    def region_function(dims, chunk_shape, group, shape=None):
+        """``index -> {variable: slices}`` of the chunks of a store (C order over the grid)."""
+        dims, chunk_shape = list(dims), [int(c) for c in chunk_shape]
+        if shape is None:
+            first = integrity.arrays(group)[0][1]
+            shape = first.shape
+        shape = [int(s) for s in shape[: len(dims)]]
+        grid = [-(-s // c) for s, c in zip(shape, chunk_shape, strict=True)]
+        ndims = {  # the data variables: their dims start with the sweep's
+            name: len(arr.shape)
+            for name, arr in integrity.arrays(group)
+            if list(arr.metadata.dimension_names or ())[: len(dims)] == dims
+        }
+
+        def region_of(index: int) -> dict[str, tuple[slice, ...]]:
+            multi = np.unravel_index(int(index), grid)
+            base = tuple(
+                slice(int(i) * c, min((int(i) + 1) * c, s))
+                for i, c, s in zip(multi, chunk_shape, shape, strict=True)
+            )
+            return {n: base + (slice(None),) * (k - len(dims)) for n, k in ndims.items()}
+
+        return region_of
 
     def is_complete(self) -> bool:
         return len(self.done()) >= self.n_chunks
@@ -395,12 +584,31 @@ class ResultsStore:
         return xr.open_zarr(zarr_store(self.path))
 
     def _cleanup_partials(self) -> None:
-        # a process killed inside a Zarr write leaves "<key>.<uuid>.partial" files: drop them
+        # a process killed inside a Zarr write leaves "<key>.<uuid>.partial" files, one killed
+        # inside a marker write ".<index>.<uuid>" in the markers' directory: drop them
         for root, _dirs, files in os.walk(self.path):
             for f in files:
-                if f.endswith(".partial"):
+                aside = f.startswith(".") and Path(root).name == DONE_DIR
+                if f.endswith(".partial") or aside:
                     with contextlib.suppress(OSError):
                         os.unlink(os.path.join(root, f))
+
+
+def _is_cablespan_dir(path: Path) -> bool:
+    """A directory that a cablespan store left (its markers or lock), whatever its metadata."""
+    return (path / DONE_DIR).is_dir() or (path / LOCK_NAME).is_file()
+
+
+def _remove_stale(parent: Path, name: str) -> None:
+    """Delete leftovers of killed creations of the store ``name`` whose creator is dead."""
+    try:
+        entries = list(parent.iterdir())
+    except OSError:
+        return
+    for entry in entries:
+        leftover = entry.name.startswith((f".{name}.tmp-", f".{name}.old-"))
+        if leftover and entry.is_dir() and not entry.is_symlink() and is_stale(entry):
+            shutil.rmtree(entry, ignore_errors=True)
 
 
 def _write_template(path: str | Path, template: xr.Dataset, chunk_shapes: dict) -> None:
@@ -409,7 +617,7 @@ def _write_template(path: str | Path, template: xr.Dataset, chunk_shapes: dict) 
     target = zarr_store(path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", category=UserWarning)
-        coords.to_zarr(target, mode="w", zarr_format=3, consolidated=False, compute=True)
+        coords.to_zarr(target, mode="a", zarr_format=3, consolidated=False, compute=True)
     group = zarr.open_group(target, mode="r+", use_consolidated=False)
     for name, var in template.data_vars.items():
         dtype = np.dtype(var.dtype)

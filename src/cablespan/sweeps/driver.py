@@ -52,6 +52,8 @@ class SweepOutcome:
     computed_chunks: int
     reused_chunks: int
     path: Path | str | None  # a local path, or the store's fsspec URL
+    #: chunks of a resumed store whose data did not match their checksum: recomputed, {i: why}
+    damaged_chunks: dict | None = None
 
 
 def _open_target(robot, spec: SweepSpec, out, force: bool):
@@ -91,6 +93,7 @@ def _outcome(spec, store, result, done, todo, computed, t0) -> SweepOutcome:
         computed_chunks=computed,
         reused_chunks=len(done),
         path=None if store is None else store.path,
+        damaged_chunks=None if store is None else dict(store.damaged),
     )
 
 
@@ -107,7 +110,8 @@ def execute(
 
     The chunks already marked done in the store are skipped; each chunk that comes back is
     written (unless the executor wrote it), and counted on the progress bar or log. A store
-    created by this run is removed again if the run fails before its first chunk.
+    created by this run is removed again if the run fails before its first chunk. The store's
+    lock (:mod:`cablespan.results.lock`) is held here, by the client, for the whole run.
 
     Raises
     ------
@@ -115,43 +119,56 @@ def execute(
         On SIGINT/SIGTERM; every chunk written so far stays, marked done.
     """
     t0 = time.monotonic()
-    with executor.session():
-        store, done, fresh, result = _open_target(robot, spec, out, force)
-        todo = [i for i in range(spec.n_chunks) if i not in done]
-        computed = 0
-        bar = None
-        try:
-            executor.prepare(robot, spec, store)
-            initial = sum(spec.chunk_poses(i) for i in done)
-            bar = Progress(progress, spec.size, initial, spec.n_chunks)
-            with (
-                graceful_signals() as stop,
-                contextlib.closing(executor.chunks(robot, spec, store, todo)) as finished,
-            ):
-                for i, arrays in finished:
-                    if arrays is not None:
-                        if store is not None:
-                            store.write_chunk(i, chunk_region(spec, i), arrays)
-                        else:
-                            _fill(result, spec, i, arrays)
-                    computed += 1
-                    fresh = False
-                    bar.update(spec.chunk_poses(i), len(done) + computed)
-                    if stop.signum is not None and computed < len(todo):
-                        raise SweepInterrupted(stop.signum)
-        except KeyboardInterrupt as exc:
-            _stop(executor, bar)
-            if store is not None and fresh:
-                store.remove()  # nothing computed yet: leave nothing behind
-            signum = exc.signum if isinstance(exc, SweepInterrupted) else signal.SIGINT
-            raise SweepInterrupted(signum, len(done) + computed, spec.n_chunks, out) from None
-        except BaseException:
-            _stop(executor, bar)
-            if store is not None and fresh:
-                store.remove()
-            raise
-        bar.close()
-    return _outcome(spec, store, result, done, todo, computed, t0)
+    store = None
+    try:
+        with executor.session():
+            store, done, fresh, result = _open_target(robot, spec, out, force)
+            todo = [i for i in range(spec.n_chunks) if i not in done]
+            computed = _run_chunks(
+                executor, robot, spec, store, result, done, todo, fresh, progress
+            )
+        return _outcome(spec, store, result, done, todo, computed, t0)
+    finally:
+        if store is not None:
+            store.release()  # the store's one-writer lock
+
+
+def _run_chunks(executor, robot, spec, store, result, done, todo, fresh, progress) -> int:
+    computed = 0
+    bar = None
+    try:
+        executor.prepare(robot, spec, store)
+        initial = sum(spec.chunk_poses(i) for i in done)
+        bar = Progress(progress, spec.size, initial, spec.n_chunks)
+        with (
+            graceful_signals() as stop,
+            contextlib.closing(executor.chunks(robot, spec, store, todo)) as finished,
+        ):
+            for i, arrays in finished:
+                if arrays is not None:
+                    if store is not None:
+                        store.write_chunk(i, chunk_region(spec, i), arrays)
+                    else:
+                        _fill(result, spec, i, arrays)
+                computed += 1
+                fresh = False
+                bar.update(spec.chunk_poses(i), len(done) + computed)
+                if stop.signum is not None and computed < len(todo):
+                    raise SweepInterrupted(stop.signum)
+    except KeyboardInterrupt as exc:
+        _stop(executor, bar)
+        if store is not None and fresh:
+            store.remove()  # nothing computed yet: leave nothing behind
+        signum = exc.signum if isinstance(exc, SweepInterrupted) else signal.SIGINT
+        out = None if store is None else store.path
+        raise SweepInterrupted(signum, len(done) + computed, spec.n_chunks, out) from None
+    except BaseException:
+        _stop(executor, bar)
+        if store is not None and fresh:
+            store.remove()
+        raise
+    bar.close()
+    return computed
 
 
 def _stop(executor: Executor, bar: Progress | None) -> None:
