@@ -61,7 +61,8 @@ def test_plot_refuses_incomplete_and_damaged_stores(store, tmp_path, capsys):
     shutil.copytree(store, damaged)
     (damaged / "zarr.json").write_text("garbage")
     code, _, err = _plot(capsys, damaged)
-    assert code == 1 and "not a readable results store" in err[-1]
+    assert code == 1 and f"{damaged}: damaged results store: zarr.json is unreadable" in err[-1]
+    assert "--force" in err[-1] and "Traceback" not in "\n".join(err)
 
 
 def test_record_refuses_to_overwrite_its_poses_and_reports_bad_csv(tmp_path, capsys):
@@ -70,7 +71,10 @@ def test_record_refuses_to_overwrite_its_poses_and_reports_bad_csv(tmp_path, cap
     robot = ROBOTS / "planar_basic.toml"
     assert main(["record", str(robot), "--poses", str(poses), "--out", str(poses)]) == 1
     err = capsys.readouterr().err.strip()
-    assert err.endswith("the recording would overwrite the poses file; pick --out")
+    assert err.endswith(
+        f"--out: {poses} is the --poses file ({poses}); an output never overwrites an input: "
+        "choose another path"
+    )
     assert poses.read_text() == "x,y\n0.5,0.5\n"
     binary = tmp_path / "b.csv"
     binary.write_bytes(bytes(range(128, 256)))

@@ -14,6 +14,7 @@ from ..criteria import get as get_criterion
 from ..errors import CablespanError
 from ..model.orientation import from_rpy
 from ..model.structure import cable_vectors
+from ..poses import MAX_LENGTH
 from .info import load_quietly
 
 HELP = "Check one pose of a robot for wrench closure (verdict, n+1 distances, cables)."
@@ -52,6 +53,14 @@ def run(args: argparse.Namespace) -> int:
         )
     if not all(math.isfinite(x) for x in args.position):
         raise CablespanError(f"--position: expected finite numbers, got {args.position}")
+    if any(abs(x) > MAX_LENGTH for x in args.position):
+        raise CablespanError(
+            f"--position: expected coordinates within ±{MAX_LENGTH:g} m, got {args.position}"
+        )
+    for flag, angles in (("--rpy-deg", args.rpy_deg), ("--theta-deg", args.theta_deg)):
+        values = [] if angles is None else angles if isinstance(angles, list) else [angles]
+        if not all(math.isfinite(v) for v in values):
+            raise CablespanError(f"{flag}: expected finite numbers, got {values}")
     if args.rpy_deg is not None and robot.motion != "spatial":
         raise CablespanError(f"--rpy-deg: only for spatial robots, not motion {robot.motion!r}")
     if args.theta_deg is not None and robot.motion != "planar":

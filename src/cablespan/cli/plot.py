@@ -2,9 +2,10 @@
 
 The figures are drawn from the saved results store (``xarray.open_zarr``) without recomputing
 anything; the robot is loaded from the file the store names (``robot_file``), or from ``--robot``.
-A robot file whose hash differs from the store's ``robot_hash`` (the file was edited) is reported
-and drawn anyway; a robot of another name or motion class is refused, and so is a store whose
-sweep is not complete (resume it first) or whose data variables are missing.
+A robot file whose content hash differs from the store's ``robot_hash`` (another file, or the file
+was edited since) is refused, as is a robot of another name or motion class, a store whose sweep is
+not complete (resume it first), and a damaged store (its metadata, variables, markers or chunk
+checksums do not fit: :func:`cablespan.results.integrity.verify_store`); each in one line.
 """
 
 from __future__ import annotations
@@ -13,10 +14,12 @@ import argparse
 from pathlib import Path
 
 from ..criteria import criterion_of
-from ..errors import CablespanError
+from ..errors import CablespanError, OutputError
 from ..outputs import FORMATS, write
 from ..results import open_results
+from ..results.integrity import RECOVER, open_group, verify_store
 from .info import load_quietly
+from .paths import Output, check_outputs, figure_files
 
 HELP = "Redraw the figures of a saved sweep (results store) without recomputing."
 
@@ -45,24 +48,33 @@ def run(args: argparse.Namespace) -> int:
     store = Path(args.store)
     if not store.exists():
         raise CablespanError(f"{store}: no such results store")
+    out_dir = Path(args.out) if args.out else store.parent
+    check_outputs(  # the robot file is checked once known, below
+        {"STORE": store, "--robot file": args.robot},
+        [Output("--out", f) for f in figure_files(out_dir, store_stem(store), args.format)],
+    )
+    if not (store / "zarr.json").is_file():
+        raise CablespanError(f"{store}: not a results store (no zarr.json)")
     try:
-        ds = open_store(store)
-    except CablespanError:
-        raise
-    except Exception as exc:  # a damaged store: unreadable metadata
-        raise CablespanError(f"{store}: not a readable results store ({exc})") from None
-    try:
-        crit = criterion_of(ds)
+        group = open_group(store)  # its own metadata, not a consolidated copy
+        crit = criterion_of(group)
+    except OutputError as exc:
+        raise CablespanError(f"{store}: damaged results store: {exc}; {RECOVER}") from None
     except ValueError as exc:
         raise CablespanError(f"{store}: {exc}") from None
-    missing = [v.name for v in crit.variables(False) if v.name not in ds.data_vars]
-    if missing:
-        raise CablespanError(f"{store}: damaged results store, missing {', '.join(missing)}")
-    if not ds.attrs.get("complete", False):
+    if not group.attrs.get("complete", False):
         raise CablespanError(
             f"{store}: the sweep is not complete; run the same cablespan sweep command to resume "
             "it, then plot"
         )
+    # what the figures read: arrays, markers, and each chunk against its checksum
+    verify_store(store, [v.name for v in crit.variables(False)])
+    try:
+        ds = open_store(store)
+    except CablespanError:
+        raise
+    except Exception as exc:  # pragma: no cover - verify_store read the same metadata
+        raise CablespanError(f"{store}: not a readable results store ({exc})") from None
     robot_file = args.robot or ds.attrs.get("robot_file")
     if not robot_file:
         raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
@@ -78,8 +90,16 @@ def run(args: argparse.Namespace) -> int:
             )
     want = ds.attrs.get("robot_hash")
     if want and getattr(robot, "source_hash", want) != want:
-        print(f"note: {robot_file} has changed since the sweep (hash differs); drawing anyway")
-    out = Path(args.out) if args.out else store.parent
+        raise CablespanError(
+            f"{robot_file}: not the file the store {store} was swept with (content hash "
+            f"{robot.source_hash[:12]}…, the store's {str(want)[:12]}…); pass that robot file, "
+            "or sweep again"
+        )
+    check_outputs(
+        {"STORE": store, "robot file": robot_file},
+        [Output("--out", f) for f in figure_files(out_dir, store_stem(store), args.format)],
+    )
+    out = out_dir
     paths = write("figures", robot, ds, out, fmt=args.format, prefix=store_stem(store))
     for p in paths:
         print(p)

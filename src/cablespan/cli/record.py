@@ -27,8 +27,12 @@ from ..model.orientation import from_rpy, rotation_about_z
 from ..outputs.rerun import write_trajectory_recording
 from ..poses import csv_numbers, read_csv_lines
 from .info import load_quietly
+from .paths import Output, check_outputs
 
 HELP = "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file."
+
+#: The largest |t| (s) of a recording: rerun keeps times as 64-bit nanoseconds (2⁶³ ns ≈ 292 y).
+MAX_TIME = 9.2e9
 
 ORIENTATION_COLUMNS = {
     "planar-point": (),
@@ -67,6 +71,9 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     if not lines:
         raise ConfigError(path, None, "empty: expected a header line and at least one pose")
     header = [c.lower() for c in lines[0][1]]
+    twice = sorted({c for c in header if header.count(c) > 1})
+    if twice:
+        raise ConfigError(path, "header", f"expected each column once, got {twice} twice")
     unknown = [c for c in header if c not in allowed]
     if unknown:
         raise ConfigError(
@@ -91,6 +98,10 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     data = csv_numbers(path, lines[1:], ", ".join(header), width=len(header))
     col = {name: data[:, header.index(name)] for name in header}
     T = data.shape[0]
+    if "t" in col and np.any(np.abs(col["t"]) > MAX_TIME):
+        raise ConfigError(
+            path, "t", f"expected times within ±{MAX_TIME:g} s (rerun keeps nanoseconds in 64 bits)"
+        )
     positions = np.column_stack([col[c] for c in pos_cols])
     if motion == "planar":
         theta = col.get("theta", np.zeros(T))
@@ -119,8 +130,7 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
 def run(args: argparse.Namespace) -> int:
     robot, notes = load_quietly(args.file)
     out = Path(args.out) if args.out else Path(args.poses).with_suffix(".rrd")
-    if out.resolve() == Path(args.poses).resolve():
-        raise CablespanError(f"{out}: the recording would overwrite the poses file; pick --out")
+    check_outputs({"robot file": args.file, "--poses file": args.poses}, [Output("--out", out)])
     if out.is_dir():
         raise CablespanError(f"{out}: expected a file path for the recording, found a directory")
     poses = read_poses(args.poses, robot.motion)

@@ -44,7 +44,9 @@ from ..sweeps import (
 )
 from ..sweeps import run as run_in_process
 from .info import load_quietly
+from .paths import Output, check_outputs, figure_files
 from .plot import store_stem
+from .size import MAX_ORIENTATIONS, MAX_POSES, check_size, count_poses
 
 HELP = "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store."
 
@@ -136,7 +138,15 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "a task on a worker that died is rerun by Dask regardless)",
     )
     parser.add_argument(
-        "--force", action="store_true", help="replace a store of a different robot or sweep"
+        "--force",
+        action="store_true",
+        help="replace a store of a different robot or sweep, or a damaged one",
+    )
+    parser.add_argument(
+        "--allow-large",
+        action="store_true",
+        help=f"run a sweep beyond {MAX_POSES:.0e} poses or {MAX_ORIENTATIONS:.0e} orientations "
+        "(refused otherwise, with its estimated store size and time)",
     )
     a = parser.add_argument_group(
         "recording and figures (default: beside the store given with --out; none without it)"
@@ -263,6 +273,35 @@ def _orientations(args, robot):
     return Orientations.rpy_grid(*ranges)
 
 
+#: The options taking numbers, as (flag, attribute): each must be finite.
+_NUMERIC = (
+    ("--x", "x"),
+    ("--y", "y"),
+    ("--z", "z"),
+    ("--resolution", "resolution"),
+    ("--at", "at"),
+    ("--rpy-deg", "rpy_deg"),
+    ("--theta-deg", "theta_deg"),
+    ("--theta-range-deg", "theta_range_deg"),
+    ("--roll-deg-range", "roll_deg_range"),
+    ("--pitch-deg-range", "pitch_deg_range"),
+    ("--yaw-deg-range", "yaw_deg_range"),
+    ("--tilt-deg", "tilt_deg"),
+)
+
+
+def _check_finite(args) -> None:
+    """Every number given is finite (NaN or infinity: one line naming the flag)."""
+    for flag, attr in _NUMERIC:
+        value = getattr(args, attr, None)
+        if value is None:
+            continue
+        values = value if isinstance(value, list | tuple) else [value]
+        if not all(math.isfinite(v) for v in values):
+            shown = " ".join(f"{v:g}" for v in values)
+            raise CablespanError(f"{flag}: expected finite numbers, got {shown}")
+
+
 def _count(value: float, opt: str) -> int:
     if value != int(value) or value < 1:
         raise CablespanError(f"{opt}: expected a whole count N ≥ 1, got {value:g}")
@@ -280,14 +319,28 @@ def run(args: argparse.Namespace) -> int:
         import_distributed()  # the missing extra: one line, before any work
     elif getattr(args, "retries", None) is not None:
         raise CablespanError("--retries: only with --scheduler")
+    if args.rrd and args.no_rrd:
+        raise CablespanError("--rrd and --no-rrd: expected at most one of them")
+    if args.plots and args.no_plots:
+        raise CablespanError("--plots and --no-plots: expected at most one of them")
+    rrd_path, plots_dir = _artefact_paths(args, robot)
+    _check_distinct(args, robot, rrd_path, plots_dir)  # before any work, even reading a store
     chunk_size = args.chunk_size
     if chunk_size is None:  # resume with the store's own chunking, wherever it was started
         chunk_size = _stored_chunk_size(args.out) if args.out and not args.force else None
     if chunk_size is None:
         chunk_size = default_chunk_size(cluster=scheduler is not None)
+    _check_finite(args)
+    n_positions, n_orientations = count_poses(args, robot)  # arithmetic, before building them
+    size = {"n": robot.n, "distances": args.distances, "allow": args.allow_large}
+    if n_positions is not None:
+        check_size(n_positions, n_orientations, **size)
+    positions = _positions(args, robot)
+    if n_positions is None and positions is not None:  # a pose file: its rows are the count
+        check_size(positions.size, n_orientations, **size)
     spec = make_spec(  # an ArgumentError names the parameter: one line, as any CablespanError
         robot,
-        _positions(args, robot),
+        positions,
         _orientations(args, robot),
         kind=args.kind,
         distances=args.distances,
@@ -302,11 +355,6 @@ def run(args: argparse.Namespace) -> int:
         file=sys.stderr,
         flush=True,
     )
-    if args.rrd and args.no_rrd:
-        raise CablespanError("--rrd and --no-rrd: expected at most one of them")
-    if args.plots and args.no_plots:
-        raise CablespanError("--plots and --no-plots: expected at most one of them")
-    rrd_path, plots_dir = _artefact_paths(args, robot)
     # Explicit artefact paths are probed now; those beside the store share its directory, which
     # the store itself checks (with its own message) before the first chunk.
     if rrd_path is not None and args.rrd:
@@ -324,6 +372,8 @@ def run(args: argparse.Namespace) -> int:
         )
         print(f"cablespan sweep: interrupted by {name}{where}", file=sys.stderr)
         return 128 + int(exc.signum)
+    for i, why in sorted((outcome.damaged_chunks or {}).items()):
+        print(f"cablespan sweep: note: chunk {i} was damaged ({why}); recomputed", file=sys.stderr)
     if outcome.reused_chunks:
         print(
             f"resumed: {outcome.reused_chunks} chunks were already in the store, "
@@ -347,6 +397,15 @@ def run(args: argparse.Namespace) -> int:
             ):
                 print(f"figure     {fig}")
     return 0
+
+
+def _check_distinct(args, robot, rrd_path, plots_dir) -> None:
+    """No output (store, recording, figures) is an input (robot, poses) or another output."""
+    outputs = [Output("--out", args.out, tree=True), Output("--rrd", rrd_path)]
+    if plots_dir is not None:
+        prefix = store_stem(args.out) if args.out else robot.name
+        outputs += [Output("--plots", f) for f in figure_files(plots_dir, prefix, args.format)]
+    check_outputs({"robot file": args.file, "--poses file": args.poses}, outputs)
 
 
 def _stored_chunk_size(out: str) -> int | None:

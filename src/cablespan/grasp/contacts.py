@@ -52,6 +52,7 @@ import numpy as np
 from ..cone.closure import ClosureResult, closure_test
 from ..cone.distance import FiniteSet, LinearImage, SupportSet, Union
 from ..errors import ConfigError
+from ..poses import MAX_LENGTH
 
 __all__ = [
     "CONTACT_KINDS",
@@ -573,6 +574,8 @@ def parse_grasp(
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(path, None, f"not valid TOML: {exc}") from None
+    except RecursionError:  # arrays or tables nested thousands deep
+        raise ConfigError(path, None, "not valid TOML: values nested too deeply") from None
 
     _reject_unknown(data, _TOP_KEYS, path, None)
     name = _get_str(data, "name", path, None, default=path.stem if path else "grasp")
@@ -608,6 +611,11 @@ def parse_grasp(
         where = f"contacts[{i}] ({cname})" if isinstance(cname, str) else f"contacts[{i}]"
         _reject_unknown(entry, _CONTACT_KEYS, path, where)
         cname = _get_str(entry, "name", path, where, default=f"C{i + 1}")
+        if cname in names:
+            j = names.index(cname)
+            raise ConfigError(
+                path, f"{where}.name", f"duplicate contact name {cname!r} (also contacts[{j}])"
+            )
         if "kind" not in entry:
             raise ConfigError(
                 path, f"{where}.kind", f"missing key: expected one of {', '.join(_FILE_KINDS)}"
@@ -675,16 +683,31 @@ def _check_vector3(value: Any, name: str) -> np.ndarray:
         raise ValueError(f"{name}: expected 3 finite numbers (shape (3,)), got shape {v.shape}")
     if not np.all(np.isfinite(v)):
         raise ValueError(f"{name}: expected 3 finite numbers, got {v.tolist()}")
+    if np.any(np.abs(v) > MAX_LENGTH):
+        raise ValueError(f"{name}: expected coordinates within ±{MAX_LENGTH:g} m, got {v.tolist()}")
     return v
 
 
 def _check_coefficient(value: Any, name: str, kind: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
         raise ValueError(f"{name}: expected a number > 0 for {kind}, got {value!r}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:  # an integer beyond the floats
+        x = math.inf
     if not (math.isfinite(x) and x > 0.0):
         raise ValueError(f"{name}: expected a finite number > 0 for {kind}, got {x!r}")
+    if x > MAX_COEFFICIENT:
+        raise ValueError(
+            f"{name}: expected a friction coefficient ≤ {MAX_COEFFICIENT:g} for {kind}, got {x!r}"
+        )
     return x
+
+
+#: The largest friction coefficient accepted (mu, mu_spin). A cone that wide is a half-space for
+#: every purpose (its half-angle is within 1e-6 rad of 90°), and the cone's generators square the
+#: coefficient, which overflows long before 1e300.
+MAX_COEFFICIENT = 1e6
 
 
 def _describe(value: Any) -> str:
@@ -721,9 +744,16 @@ def _get_coefficient(table: Mapping, key: str, path, where: str | None) -> float
     loc = key if where is None else f"{where}.{key}"
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ConfigError(path, loc, f"expected a number > 0, got {_describe(value)}")
-    x = float(value)
+    try:
+        x = float(value)
+    except OverflowError:
+        x = math.inf
     if not (math.isfinite(x) and x > 0.0):
         raise ConfigError(path, loc, f"expected a finite number > 0, got {value!r}")
+    if x > MAX_COEFFICIENT:
+        raise ConfigError(
+            path, loc, f"expected a friction coefficient ≤ {MAX_COEFFICIENT:g}, got {x!r}"
+        )
     return x
 
 

@@ -85,8 +85,8 @@ import numpy as np
 import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ..errors import ConfigError
-from ..poses import PositionGrid, grid_counts
+from ..errors import ArgumentError, ConfigError
+from ..poses import MAX_LENGTH, PositionGrid, grid_counts
 from .orientation import OrientationSet
 
 __all__ = [
@@ -344,6 +344,13 @@ class _Checker:
             self.fail(location, f"expected {length} numbers, got {len(v)}")
         return np.asarray(v, dtype=float)
 
+    def length(self, v: list[float], length: int, location: str) -> np.ndarray:
+        """A vector of coordinates (m), each within ±MAX_LENGTH."""
+        x = self.vector(v, length, location)
+        if np.any(np.abs(x) > MAX_LENGTH):
+            self.fail(location, f"expected coordinates within ±{MAX_LENGTH:g} m, got {x.tolist()}")
+        return x
+
     def interval(self, v: list[float], location: str, what: str = "min") -> tuple[float, float]:
         lo, hi = self.vector(v, 2, location)
         if lo > hi:
@@ -364,11 +371,11 @@ def _check_cables(cfg: _Config, ck: _Checker) -> tuple[np.ndarray, np.ndarray, n
             j = seen[c.name]
             ck.fail(f"{label}.name", f"duplicate cable name {c.name!r} (also cables[{j}])")
         seen[c.name] = i
-        anchors[i, :d] = ck.vector(c.anchor, d, f"{label}.anchor")
+        anchors[i, :d] = ck.length(c.anchor, d, f"{label}.anchor")
         if rigid:
             if c.attachment is None:
                 ck.fail(label, f"missing required key 'attachment' (motion {cfg.motion!r})")
-            attachments[i, :d] = ck.vector(c.attachment, d, f"{label}.attachment")
+            attachments[i, :d] = ck.length(c.attachment, d, f"{label}.attachment")
         elif c.attachment is not None:
             ck.fail(
                 f"{label}.attachment",
@@ -435,6 +442,8 @@ def _check_orientations(cfg: _Config, sw: _Sweep, ck: _Checker) -> OrientationSe
         return OrientationSet(kind="theta_range", ranges=((rad(lo), rad(hi)),), counts=(o.count,))
     if o.count < 1:
         ck.fail(f"{base}.count", f"expected count ≥ 1, got {o.count}")
+    if o.seed < 0:  # numpy's generators take seeds ≥ 0 only
+        ck.fail(f"{base}.seed", f"expected a seed ≥ 0, got {o.seed}")
     if isinstance(o, _UniformSO3):
         return OrientationSet(kind="uniform_so3", count=o.count, seed=o.seed)
     if not 0.0 <= o.max_tilt_deg <= 180.0:
@@ -460,8 +469,14 @@ def _check_sweep(cfg: _Config, ck: _Checker) -> DefaultSweep | None:
     if d == 3 and sw.z is None:
         ck.fail("sweep", "missing required key 'z'")
     bounds = tuple(ck.interval(getattr(sw, a), f"sweep.{a}") for a in axes)
+    for a, (lo, hi) in zip(axes, bounds, strict=True):
+        ck.length([lo, hi], 2, f"sweep.{a}")
     if not sw.resolution > 0:
         ck.fail("sweep.resolution", f"expected a step > 0 (metres), got {sw.resolution:g}")
+    try:
+        grid_counts(bounds, sw.resolution)  # arithmetic: a step too fine for the bounds
+    except ArgumentError as exc:
+        ck.fail("sweep.resolution", exc.message)
     return DefaultSweep(
         axes=axes,
         bounds=bounds,
@@ -476,7 +491,7 @@ def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
         return None
     if p.mass is not None and not p.mass > 0:
         ck.fail("platform.mass", f"expected a mass > 0 (kg), got {p.mass:g}")
-    com = None if p.com is None else tuple(ck.vector(p.com, 3, "platform.com").tolist())
+    com = None if p.com is None else tuple(ck.length(p.com, 3, "platform.com").tolist())
     inertia = None
     if p.inertia is not None:
         rows = p.inertia
@@ -485,6 +500,17 @@ def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
         I3 = np.asarray(rows, dtype=float)
         if not np.allclose(I3, I3.T, rtol=0, atol=1e-12 * max(1.0, np.abs(I3).max())):
             ck.fail("platform.inertia", "expected a symmetric matrix")
+        # an inertia is positive semi-definite (pinocchio refuses anything else)
+        lowest = float(np.linalg.eigvalsh((I3 + I3.T) / 2.0).min())
+        if lowest < 0.0:
+            ck.fail(
+                "platform.inertia",
+                f"expected a positive semi-definite matrix (kg m²), got an eigenvalue {lowest:g}",
+            )
+        try:
+            pin.Inertia(1.0 if p.mass is None else p.mass, np.zeros(3), I3)
+        except (RuntimeError, ValueError) as exc:
+            ck.fail("platform.inertia", f"not an inertia pinocchio accepts ({exc})")
         inertia = tuple(tuple(r) for r in I3.tolist())
     return PlatformInertia(mass=p.mass, com=com, inertia=inertia)
 
@@ -763,6 +789,8 @@ def _as_points(values: Any, d: int, what: str) -> np.ndarray:
         raise ValueError(f"{what}: expected an array of shape (m, {d}) or (m, 3), got {X.shape}")
     if not np.all(np.isfinite(X)):
         raise ValueError(f"{what}: expected finite numbers, got NaN or infinity")
+    if np.any(np.abs(X) > MAX_LENGTH):
+        raise ValueError(f"{what}: expected coordinates within ±{MAX_LENGTH:g} m")
     if d == 2 and X.shape[1] == 3 and np.any(X[:, 2] != 0):
         raise ValueError(f"{what}: a planar robot lies in z = 0, got nonzero z")
     out = np.zeros((X.shape[0], 3))
@@ -791,10 +819,14 @@ def load_robot(path: str | Path) -> CableRobot:
         raise ConfigError(path, None, f"expected UTF-8 text, got {exc.reason}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(path, None, f"TOML syntax error: {exc}") from None
+    except RecursionError:  # arrays or tables nested thousands deep
+        raise ConfigError(path, None, "TOML syntax error: values nested too deeply") from None
     if "contacts" in raw and "cables" not in raw:
         raise ConfigError(path, None, "a grasp (contacts), not a cable robot: use cablespan grasp")
     try:
         cfg = _Config.model_validate(raw)
+    except RecursionError:
+        raise ConfigError(path, None, "values nested too deeply for a robot config") from None
     except ValidationError as exc:
         loc, message = _pydantic_message(exc.errors()[0])
         raise ConfigError(path, _location(loc, raw) or None, message) from None

@@ -7,6 +7,8 @@ planar (θ) or spatial (rotation matrices) robot. A new pose set is a new class 
 """
 
 from .sets import (
+    MAX_GRID_POINTS,
+    MAX_LENGTH,
     MOTIONS,
     Orientations,
     PositionGrid,
@@ -18,6 +20,8 @@ from .sets import (
 )
 
 __all__ = [
+    "MAX_GRID_POINTS",
+    "MAX_LENGTH",
     "MOTIONS",
     "Orientations",
     "PositionGrid",

@@ -28,6 +28,8 @@ import pinocchio as pin
 from ..errors import ArgumentError, ConfigError
 
 __all__ = [
+    "MAX_GRID_POINTS",
+    "MAX_LENGTH",
     "MOTIONS",
     "Orientations",
     "PositionGrid",
@@ -40,6 +42,15 @@ __all__ = [
 
 #: Motion types of a CableRobot and whether the platform has an orientation.
 MOTIONS = {"planar-point": False, "planar": True, "spatial-point": False, "spatial": True}
+
+#: The largest coordinate accepted anywhere (m): positions, bounds, anchors, attachments,
+#: contacts. 10⁹ m is far beyond any cable robot, and keeps every squared length (10¹⁸) and
+#: product of two (10³⁶) far inside the floats: 10²⁰⁰ overflowed the scale of a robot.
+MAX_LENGTH = 1e9
+
+#: The most points per grid axis a step may give (2⁵³: every index is an exact float). A sweep's
+#: size is limited far below that by the command line (``cablespan sweep --allow-large``).
+MAX_GRID_POINTS = 2**53
 
 #: The golden angle (rad), the azimuth increment of Fibonacci spirals.
 GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
@@ -72,10 +83,17 @@ def grid_counts(bounds, step) -> list[int]:
     (:meth:`PositionGrid.from_step`, and the robot file's default sweep).
     """
     steps = [float(step)] * len(bounds) if np.ndim(step) == 0 else [float(h) for h in step]
-    return [
-        math.floor((hi - lo) / h * (1 + 1e-12) + 1e-9) + 1
-        for (lo, hi), h in zip(bounds, steps, strict=True)
-    ]
+    counts = []
+    for (lo, hi), h in zip(bounds, steps, strict=True):
+        q = (hi - lo) / h * (1 + 1e-12) + 1e-9 if h > 0 else math.inf
+        if not math.isfinite(q) or q >= MAX_GRID_POINTS:
+            raise ArgumentError(
+                "resolution",
+                f"expected a step giving at most 2^53 points per axis, got {h:g} m over "
+                f"[{lo:g}, {hi:g}]",
+            )
+        counts.append(math.floor(q) + 1)
+    return counts
 
 
 @dataclass(frozen=True)
@@ -112,7 +130,7 @@ class PositionGrid:
         steps = _per_axis(step, len(b), "step", float)
         for h in steps:
             if not (math.isfinite(h) and h > 0):
-                raise ArgumentError("resolution", f"expected a step > 0 m, got {h}")
+                raise ArgumentError("resolution", f"expected a finite step > 0 m, got {h}")
         axes = [
             lo + h * np.arange(k)
             for (lo, _), h, k in zip(b, steps, grid_counts(b, steps), strict=True)
@@ -217,18 +235,28 @@ class PositionList:
     digest: str | None = None
 
     def __post_init__(self):
-        p = np.ascontiguousarray(np.asarray(self.positions, dtype=float))
-        if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 1:
-            raise ConfigError(
-                self.source, None, f"positions: expected shape (N ≥ 1, 2 or 3), got {p.shape}"
+        raw = np.asarray(self.positions)
+        if raw.dtype.kind not in "iuf":  # complex (would lose its imaginary part), strings, bools
+            raise self._error(
+                "positions", f"expected real numbers, got an array of dtype {raw.dtype}"
             )
+        p = np.ascontiguousarray(raw, dtype=float)
+        if p.ndim != 2 or p.shape[1] not in (2, 3) or p.shape[0] < 1:
+            raise self._error("positions", f"expected shape (N ≥ 1, 2 or 3), got {p.shape}")
         if not np.all(np.isfinite(p)):
-            raise ConfigError(self.source, None, "positions: expected finite numbers")
+            raise self._error("positions", "expected finite numbers")
+        if np.any(np.abs(p) > MAX_LENGTH):
+            raise self._error("positions", f"expected coordinates within ±{MAX_LENGTH:g} m")
         object.__setattr__(self, "positions", p)
         if self.digest is None:
             import hashlib
 
             object.__setattr__(self, "digest", hashlib.sha256(p.tobytes()).hexdigest())
+
+    def _error(self, location: str, message: str) -> ConfigError:
+        if self.source is None:  # given as an argument, not read from a file
+            return ArgumentError(location, message)
+        return ConfigError(self.source, location, message)
 
     @classmethod
     def load(cls, path: str | Path) -> PositionList:
@@ -333,6 +361,8 @@ def csv_numbers(
         if len(cells) != width:
             raise ConfigError(path, f"line {n}", f"expected {width} values, got {len(cells)}")
         try:
+            if any("_" in c for c in cells):  # Python's float() takes 1_0; a CSV number does not
+                raise ValueError(cells)
             values = [float(c) for c in cells]
         except ValueError:
             raise ConfigError(
@@ -354,6 +384,10 @@ def _check_bounds(bounds) -> tuple[tuple[float, float], ...]:
     for name, (lo, hi) in zip("xyz", b, strict=False):
         if not (math.isfinite(lo) and math.isfinite(hi) and lo <= hi):
             raise ArgumentError(f"bounds.{name}", f"expected finite min ≤ max, got {lo}, {hi}")
+        if max(abs(lo), abs(hi)) > MAX_LENGTH:
+            raise ArgumentError(
+                f"bounds.{name}", f"expected bounds within ±{MAX_LENGTH:g} m, got {lo:g}, {hi:g}"
+            )
     return b
 
 

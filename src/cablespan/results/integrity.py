@@ -186,6 +186,21 @@ def verify_store(path, variables: Iterable[str]) -> None:
         attrs = group.attrs.asdict()
         try:
             sweep = json.loads(attrs["sweep"])
+        except (KeyError, TypeError, ValueError):
+            raise DamagedStoreError("its sweep attribute is unreadable") from None
+        if not isinstance(sweep, dict) or "chunk_shape" not in sweep:
+            # a dataset saved by xarray itself (no sweep chunks, no markers): its arrays only
+            for name in variables:
+                try:
+                    group[name]
+                except KeyError:
+                    raise DamagedStoreError(f"variable {name} is missing") from None
+                except Exception as exc:
+                    raise DamagedStoreError(
+                        f"{name}/zarr.json is unreadable ({_why(exc)})"
+                    ) from None
+            return
+        try:
             dims = list(sweep["dims"])
             chunk_shape = [int(c) for c in sweep["chunk_shape"]]
         except (KeyError, TypeError, ValueError):
