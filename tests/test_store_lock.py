@@ -17,7 +17,7 @@ from cablespan.model import load_robot
 from cablespan.poses import PositionGrid
 from cablespan.results import ResultsStore
 from cablespan.results import store as store_module
-from cablespan.results.lock import LOCK_NAME, acquire, is_stale
+from cablespan.results.lock import LOCK_NAME, StoreLock, acquire, is_stale
 from cablespan.sweeps import make_spec, run
 from store_helpers import CLI, run_cli, tree
 
@@ -69,7 +69,7 @@ def test_a_held_lock_refuses_a_second_writer_naming_the_first(tmp_path, refs):
 
 
 def test_store_lock_never_travels():
-    lock = acquire.__globals__["StoreLock"]("/x", 123)
+    lock = StoreLock("/x", 123)  # a descriptor number that never reaches a worker
     assert pickle.loads(pickle.dumps(lock)).held is False
     store = ResultsStore("/x", 1, lock=lock)
     assert pickle.loads(pickle.dumps(store)).lock is None

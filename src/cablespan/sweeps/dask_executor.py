@@ -21,6 +21,10 @@ Faults
   a task whose chunk already has its marker (an earlier attempt finished writing just before its
   worker died) returns at once; and writing a chunk again writes the same bytes into the same
   files (each chunk owns whole Zarr chunks, no two chunks share a file).
+* One writer: the client holds the store's lock (:mod:`cablespan.results.lock`) for the whole
+  run, and the workers write only the chunks it hands out (they never take the lock; a
+  :class:`~cablespan.results.ResultsStore` sent to a worker carries none). A second sweep on the
+  same store is refused while this one runs.
 * The client dies: the scheduler drops its tasks. Running the same sweep again resumes like a
   local one: only chunks without markers are computed.
 
