@@ -17,7 +17,8 @@ from ..criteria import criterion_of
 from ..errors import CablespanError, OutputError
 from ..outputs import FORMATS, write
 from ..results import open_results
-from ..results.integrity import RECOVER, open_group, verify_store
+from ..results.integrity import RECOVER, open_group
+from ..results.store import verify_store, zarr_store
 from .info import load_quietly
 from .paths import Output, check_outputs, figure_files
 
@@ -56,7 +57,7 @@ def run(args: argparse.Namespace) -> int:
     if not (store / "zarr.json").is_file():
         raise CablespanError(f"{store}: not a results store (no zarr.json)")
     try:
-        group = open_group(store)  # its own metadata, not a consolidated copy
+        group = open_group(zarr_store(store))  # its own metadata, not a consolidated copy
         crit = criterion_of(group)
     except OutputError as exc:
         raise CablespanError(f"{store}: damaged results store: {exc}; {RECOVER}") from None

@@ -8,9 +8,9 @@ checksums existed is empty; its chunk is then read back (decoded) instead.
 
 :func:`chunk_digest` computes a marker's content, :func:`damaged_chunks` checks markers against
 the files, :func:`check_arrays` checks the arrays' own metadata (shape, dtype, chunks) against
-what the sweep expects, and :func:`verify_store` does it all for a reader (``cablespan plot``),
-raising one :class:`~cablespan.errors.OutputError` line that says what is wrong and how to
-recover.
+what the sweep expects; :func:`cablespan.results.store.verify_store` does it all for a reader
+(``cablespan plot``), raising one :class:`~cablespan.errors.OutputError` line that says what is
+wrong and how to recover.
 """
 
 from __future__ import annotations
@@ -32,8 +32,9 @@ __all__ = [
     "chunk_digest",
     "damaged_chunks",
     "decode_marker",
+    "describe_error",
     "encode_marker",
-    "verify_store",
+    "open_group",
 ]
 
 #: How to recover, appended to every damaged-store message.
@@ -136,7 +137,9 @@ def check_arrays(group, expected: dict[str, tuple[tuple[int, ...], Any, tuple[in
         except KeyError:
             raise DamagedStoreError(f"variable {name} is missing") from None
         except Exception as exc:
-            raise DamagedStoreError(f"{name}/zarr.json is unreadable ({_why(exc)})") from None
+            raise DamagedStoreError(
+                f"{name}/zarr.json is unreadable ({describe_error(exc)})"
+            ) from None
         if not isinstance(arr, zarr.Array):
             raise DamagedStoreError(f"{name} is not an array")
         if tuple(arr.shape) != tuple(shape):
@@ -149,113 +152,20 @@ def check_arrays(group, expected: dict[str, tuple[tuple[int, ...], Any, tuple[in
             )
 
 
-def _why(exc: BaseException) -> str:
+def describe_error(exc: BaseException) -> str:
+    """An exception as a short phrase for a one-line message (its class and first line)."""
     text = str(exc).splitlines()[0] if str(exc) else ""
     text = text[:120]
     return f"{exc.__class__.__name__}: {text}" if text else exc.__class__.__name__
 
 
-def open_group(path) -> Any:
-    """The store's root group from its own (not consolidated) metadata, or a one-line error."""
-    from .store import zarr_store
+def open_group(target) -> Any:
+    """The store's root group from its own (not consolidated) metadata, or a one-line error.
 
-    try:
-        group = zarr.open_group(zarr_store(path), mode="r", use_consolidated=False)
-    except Exception as exc:
-        raise DamagedStoreError(f"zarr.json is unreadable ({_why(exc)})") from None
-    return group
-
-
-def verify_store(path, variables: Iterable[str]) -> None:
-    """Check a finished store before reading it: metadata, arrays, markers and checksums.
-
-    Parameters
-    ----------
-    path : the store (local path or URL)
-    variables : names of the data variables the reader needs
-
-    Raises
-    ------
-    DamagedStoreError
-        One line: ``path: damaged results store: what; how to recover``.
+    ``target``: what Zarr takes (:func:`cablespan.results.store.zarr_store`).
     """
-    from .store import ResultsStore
-
     try:
-        group = open_group(path)
-        attrs = group.attrs.asdict()
-        try:
-            sweep = json.loads(attrs["sweep"])
-        except (KeyError, TypeError, ValueError):
-            raise DamagedStoreError("its sweep attribute is unreadable") from None
-        if not isinstance(sweep, dict) or "chunk_shape" not in sweep:
-            # a dataset saved by xarray itself (no sweep chunks, no markers): its arrays only
-            for name in variables:
-                try:
-                    group[name]
-                except KeyError:
-                    raise DamagedStoreError(f"variable {name} is missing") from None
-                except Exception as exc:
-                    raise DamagedStoreError(
-                        f"{name}/zarr.json is unreadable ({_why(exc)})"
-                    ) from None
-            return
-        try:
-            dims = list(sweep["dims"])
-            chunk_shape = [int(c) for c in sweep["chunk_shape"]]
-        except (KeyError, TypeError, ValueError):
-            raise DamagedStoreError("its sweep attribute is unreadable") from None
-        sizes = {}
-        for d in dims:
-            try:
-                coord = group[d]
-            except KeyError:
-                if d in ("pose",):
-                    continue
-                raise DamagedStoreError(f"coordinate {d} is missing") from None
-            except Exception as exc:
-                raise DamagedStoreError(f"{d}/zarr.json is unreadable ({_why(exc)})") from None
-            sizes[d] = int(coord.shape[0])
-        expected = {}
-        for name in variables:
-            try:
-                arr = group[name]
-            except KeyError:
-                raise DamagedStoreError(f"variable {name} is missing") from None
-            except Exception as exc:
-                raise DamagedStoreError(f"{name}/zarr.json is unreadable ({_why(exc)})") from None
-            names = list(arr.metadata.dimension_names or ())
-            want = tuple(sizes.get(d, arr.shape[k]) for k, d in enumerate(names))
-            expected[name] = (want, arr.dtype, None)
-            if len(names) < len(dims) or names[: len(dims)] != dims:
-                raise DamagedStoreError(f"{name} has dimensions {names}, expected {dims}…")
-        check_arrays(group, expected)
-        shape = [sizes.get(d) for d in dims]
-        if "pose" in dims and shape[dims.index("pose")] is None:
-            shape[dims.index("pose")] = int(group[next(iter(expected))].shape[dims.index("pose")])
-        grid = [-(-int(s) // c) for s, c in zip(shape, chunk_shape, strict=True)]
-        n_chunks = int(np.prod(grid))
-        store = ResultsStore(path, n_chunks)
-        markers = store.marker_bytes()
-        stray = sorted(i for i in markers if i >= n_chunks)
-        if stray:
-            raise DamagedStoreError(
-                f"completion marker {stray[0]} names no chunk of this sweep (0 … {n_chunks - 1})"
-            )
-        if attrs.get("complete") and len(markers) < n_chunks:
-            raise DamagedStoreError(
-                f"it says complete but {n_chunks - len(markers)} chunks have no completion marker"
-            )
-        region_of = store.region_function(dims, chunk_shape, group, shape)
-        bad = damaged_chunks(group, markers, region_of, store.read_key)
-        if bad:
-            i, why = next(iter(bad.items()))
-            raise DamagedStoreError(
-                f"{len(bad)} chunk(s) damaged (chunk {i}: {why}); run the same cablespan sweep "
-                "command to recompute them"
-            )
-    except DamagedStoreError as exc:
-        msg = str(exc)
-        if "recompute" not in msg:
-            msg += f"; {RECOVER}"
-        raise DamagedStoreError(f"{path}: damaged results store: {msg}") from None
+        group = zarr.open_group(target, mode="r", use_consolidated=False)
+    except Exception as exc:
+        raise DamagedStoreError(f"zarr.json is unreadable ({describe_error(exc)})") from None
+    return group

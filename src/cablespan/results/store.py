@@ -70,6 +70,7 @@ import os
 import shutil
 import uuid
 import warnings
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -90,6 +91,7 @@ __all__ = [
     "is_url",
     "open_results",
     "url_filesystem",
+    "verify_store",
     "zarr_store",
 ]
 
@@ -300,7 +302,7 @@ class ResultsStore:
         metadata or a stray marker is refused in one line (``--force`` replaces the store).
         """
         try:
-            group = integrity.open_group(self.path)
+            group = integrity.open_group(zarr_store(self.path))
             integrity.check_arrays(
                 group,
                 {
@@ -592,6 +594,105 @@ class ResultsStore:
                 if f.endswith(".partial") or aside:
                     with contextlib.suppress(OSError):
                         os.unlink(os.path.join(root, f))
+
+
+def verify_store(path, variables: Iterable[str]) -> None:
+    """Check a finished store before reading it: metadata, arrays, markers and checksums.
+
+    Parameters
+    ----------
+    path : the store (local path or URL)
+    variables : names of the data variables the reader needs
+
+    Raises
+    ------
+    DamagedStoreError
+        One line: ``path: damaged results store: what; how to recover``.
+    """
+    try:
+        group = integrity.open_group(zarr_store(path))
+        attrs = group.attrs.asdict()
+        try:
+            sweep = json.loads(attrs["sweep"])
+        except (KeyError, TypeError, ValueError):
+            raise integrity.DamagedStoreError("its sweep attribute is unreadable") from None
+        if not isinstance(sweep, dict) or "chunk_shape" not in sweep:
+            # a dataset saved by xarray itself (no sweep chunks, no markers): its arrays only
+            for name in variables:
+                try:
+                    group[name]
+                except KeyError:
+                    raise integrity.DamagedStoreError(f"variable {name} is missing") from None
+                except Exception as exc:
+                    raise integrity.DamagedStoreError(
+                        f"{name}/zarr.json is unreadable ({integrity.describe_error(exc)})"
+                    ) from None
+            return
+        try:
+            dims = list(sweep["dims"])
+            chunk_shape = [int(c) for c in sweep["chunk_shape"]]
+        except (KeyError, TypeError, ValueError):
+            raise integrity.DamagedStoreError("its sweep attribute is unreadable") from None
+        sizes = {}
+        for d in dims:
+            try:
+                coord = group[d]
+            except KeyError:
+                if d in ("pose",):
+                    continue
+                raise integrity.DamagedStoreError(f"coordinate {d} is missing") from None
+            except Exception as exc:
+                raise integrity.DamagedStoreError(
+                    f"{d}/zarr.json is unreadable ({integrity.describe_error(exc)})"
+                ) from None
+            sizes[d] = int(coord.shape[0])
+        expected = {}
+        for name in variables:
+            try:
+                arr = group[name]
+            except KeyError:
+                raise integrity.DamagedStoreError(f"variable {name} is missing") from None
+            except Exception as exc:
+                raise integrity.DamagedStoreError(
+                    f"{name}/zarr.json is unreadable ({integrity.describe_error(exc)})"
+                ) from None
+            names = list(arr.metadata.dimension_names or ())
+            want = tuple(sizes.get(d, arr.shape[k]) for k, d in enumerate(names))
+            expected[name] = (want, arr.dtype, None)
+            if len(names) < len(dims) or names[: len(dims)] != dims:
+                raise integrity.DamagedStoreError(
+                    f"{name} has dimensions {names}, expected {dims}…"
+                )
+        integrity.check_arrays(group, expected)
+        shape = [sizes.get(d) for d in dims]
+        if "pose" in dims and shape[dims.index("pose")] is None:
+            shape[dims.index("pose")] = int(group[next(iter(expected))].shape[dims.index("pose")])
+        grid = [-(-int(s) // c) for s, c in zip(shape, chunk_shape, strict=True)]
+        n_chunks = int(np.prod(grid))
+        store = ResultsStore(path, n_chunks)
+        markers = store.marker_bytes()
+        stray = sorted(i for i in markers if i >= n_chunks)
+        if stray:
+            raise integrity.DamagedStoreError(
+                f"completion marker {stray[0]} names no chunk of this sweep (0 … {n_chunks - 1})"
+            )
+        if attrs.get("complete") and len(markers) < n_chunks:
+            raise integrity.DamagedStoreError(
+                f"it says complete but {n_chunks - len(markers)} chunks have no completion marker"
+            )
+        region_of = store.region_function(dims, chunk_shape, group, shape)
+        bad = integrity.damaged_chunks(group, markers, region_of, store.read_key)
+        if bad:
+            i, why = next(iter(bad.items()))
+            raise integrity.DamagedStoreError(
+                f"{len(bad)} chunk(s) damaged (chunk {i}: {why}); run the same cablespan sweep "
+                "command to recompute them"
+            )
+    except integrity.DamagedStoreError as exc:
+        msg = str(exc)
+        if "recompute" not in msg:
+            msg += f"; {integrity.RECOVER}"
+        raise integrity.DamagedStoreError(f"{path}: damaged results store: {msg}") from None
 
 
 def _is_cablespan_dir(path: Path) -> bool:
