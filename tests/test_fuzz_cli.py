@@ -7,8 +7,9 @@ with at least one value that must be refused, and runs the CLI in-process throug
 the test, and so does a RuntimeWarning: see pyproject's filterwarnings), its input files unchanged
 byte for byte, and nothing else left in its directory (no partial store, recording or figure).
 
-Cases tried: ``EXAMPLES`` per test below, ``derandomize=True`` (the same cases every run):
-4 × 60 + 40 = 280 in all.
+Cases tried (``derandomize=True``: the same cases every run; counted in ``TRIED``): 242 — robot
+files 60, grasp files 32, pose CSV 60, pose .npy 30, sweep arguments 60 (at most ``EXAMPLES`` per
+test; hypothesis stops early once a strategy's distinct inputs are exhausted).
 """
 
 from __future__ import annotations
