@@ -237,6 +237,9 @@ def test_config_gravity_requirements_and_their_errors(tmp_path):
         ("gravity = [0.0, 0.0, -9.81]\n", "gravity: expected 2 numbers"),
         ("[requirements]\nforce = [1.0, nan]\n", "requirements.force"),
         ("[requirements]\ntorque = [1.0]\n", "requirements"),
+        ("[requirements]\nwrenches = [[1e300, 0.0]]\n", "requirements.wrenches: expected values"),
+        ("gravity = [0.0, -1e300]\n", "gravity: expected components within"),
+        ("[platform]\nmass = 1e300\n", "platform.mass: expected a mass > 0 and ≤ 1e"),
     ]
     for extra, message in bad:
         with pytest.raises(ConfigError, match=message) as err:

@@ -111,6 +111,10 @@ __all__ = [
     "load_robot",
 ]
 
+#: The largest mass (kg), gravity component (m/s²) and required force (N) or moment (N·m) a
+#: file may give: far beyond any cable robot, and far from overflow in w_g = m g and the margin.
+MAX_LOAD = 1e12
+
 #: motion class -> (wrench dimension n, position dimension d, rigid platform?)
 MOTIONS: dict[str, tuple[int, int, bool]] = {
     "planar-point": (2, 2, False),
@@ -518,8 +522,8 @@ def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
     p = cfg.platform
     if p is None:
         return None
-    if p.mass is not None and not p.mass > 0:
-        ck.fail("platform.mass", f"expected a mass > 0 (kg), got {p.mass:g}")
+    if p.mass is not None and not 0 < p.mass <= MAX_LOAD:
+        ck.fail("platform.mass", f"expected a mass > 0 and ≤ {MAX_LOAD:g} (kg), got {p.mass:g}")
     com = None if p.com is None else tuple(ck.length(p.com, 3, "platform.com").tolist())
     inertia = None
     if p.inertia is not None:
@@ -549,6 +553,8 @@ def _check_gravity(cfg: _Config, ck: _Checker) -> tuple[float, float, float] | N
     if cfg.gravity is None:
         return default_gravity(cfg.motion)
     g = ck.vector(cfg.gravity, d, "gravity")
+    if np.any(np.abs(g) > MAX_LOAD):
+        ck.fail("gravity", f"expected components within ±{MAX_LOAD:g} m/s², got {g.tolist()}")
     return (float(g[0]), float(g[1]), float(g[2]) if d == 3 else 0.0)
 
 
@@ -568,6 +574,9 @@ def _check_requirements(cfg: _Config, ck: _Checker) -> Requirements:
         tuple(float(x) for x in ck.vector(w, nf + nm, f"requirements.wrenches[{i}]"))
         for i, w in enumerate(r.wrenches or ())
     )
+    for where, values in (("force", force), ("moment", moment), ("wrenches", wrenches)):
+        if np.any(np.abs(np.asarray(values, dtype=float)) > MAX_LOAD):
+            ck.fail(f"requirements.{where}", f"expected values within ±{MAX_LOAD:g} (N, N·m)")
     return Requirements(
         force=tuple(map(float, force)), moment=tuple(map(float, moment)), wrenches=wrenches
     )
