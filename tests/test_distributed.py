@@ -163,11 +163,15 @@ def test_client_killed_then_resumed(cluster, reference, tmp_path):
         time.sleep(0.002)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    # the scheduler drops the dead client's tasks; the ones already running may still finish
-    last, stable_since = -1, time.monotonic()
+    # the scheduler drops the dead client's tasks; the ones already running may still finish:
+    # wait until no worker is processing anything and the markers have stopped changing (a
+    # fixed wait is not enough on a loaded machine)
+    last, stable_since, t0 = -1, time.monotonic(), time.monotonic()
     while time.monotonic() - stable_since < 1.5:
+        assert time.monotonic() - t0 < 120
         now = markers(out)
-        if now != last:
+        busy = any(client.processing().values())
+        if now != last or busy:
             last, stable_since = now, time.monotonic()
         time.sleep(0.05)
     done = markers(out)
