@@ -1,4 +1,5 @@
-"""``cablespan check FILE --position X Y [Z]``: wrench closure of one pose, with the evidence."""
+"""``cablespan check FILE --position X Y [Z]``: wrench closure of one pose, with the evidence, and
+the pose's clearance (interference: :func:`cablespan.criteria.interference.clearance_report`)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ import numpy as np
 
 from ..cone.closure import regular_simplex, simplex_inradius
 from ..criteria import get as get_criterion
+from ..criteria.interference import clearance_report
 from ..errors import CablespanError
 from ..model.orientation import from_rpy
 from ..model.structure import cable_vectors
@@ -77,6 +79,7 @@ def run(args: argparse.Namespace) -> int:
         L[0], lengths[:, None], out=np.zeros_like(L[0]), where=lengths[:, None] > 0
     )
     margin = simplex_inradius(regular_simplex(robot.n))
+    clear = clearance_report(robot, P[0], orientation)
     out = {
         "robot": robot.name,
         "motion": robot.motion,
@@ -89,6 +92,9 @@ def run(args: argparse.Namespace) -> int:
         "margin": margin,
         "moment_length": float(robot.moment_length),
         "iterations": int(res.iterations[0]),
+        "interference_free": clear["free"],
+        "clearance": clear["clearance"],
+        "closest_pair": clear["closest"],
         "cables": [
             {"name": name, "length": float(length), "direction": u[:d].tolist()}
             for name, length, u in zip(robot.cable_names, lengths, directions, strict=True)
@@ -114,6 +120,12 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"  (distances in the normalised wrench space: moments divided by the "
             f"moment length {robot.moment_length:.4g} m)"
+        )
+    if clear["closest"] is not None:
+        what = "interference-free" if clear["free"] else "COLLIDING"
+        print(
+            f"  clearance {clear['clearance']:.4g} m between {clear['closest'][0]} and "
+            f"{clear['closest'][1]}: {what}"
         )
     for c in out["cables"]:
         u = ", ".join(f"{x:+.4f}" for x in c["direction"])

@@ -10,8 +10,13 @@ starting with ``#`` are skipped):
 * ``t``: time in seconds — optional; adds a ``time`` timeline beside ``step``.
 
 Each row is one step of the ``step`` timeline; the verdict of the criterion (wrench closure,
-:func:`cablespan.wrench_closure`) with its distances is logged at each step (see
-:mod:`cablespan.outputs.rerun`).
+:func:`cablespan.wrench_closure`, or ``--criterion``, e.g. ``closure,interference``) with its
+distances is logged at each step (see :mod:`cablespan.outputs.rerun`).
+
+With interference among the criteria the cables are also checked *between* consecutive poses
+(:func:`cablespan.criteria.swept_interference`: the motion between two rows is linear in position
+and geodesic in rotation, and a proven bound on how far the cables move settles each step, or
+halves it): pose k then holds only if the step from pose k − 1 to it is interference-free too.
 """
 
 from __future__ import annotations
@@ -21,12 +26,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..criteria import get as get_criterion
+from ..criteria import INTERFERENCE, swept_interference
 from ..errors import CablespanError, ConfigError
 from ..model.orientation import from_rpy, rotation_about_z
 from ..outputs.rerun import write_trajectory_recording
 from ..poses import csv_numbers, read_csv_lines
 from .info import load_quietly
+from .sweep import criterion_arg
 
 HELP = "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file."
 
@@ -49,6 +55,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--out", metavar="PATH.rrd", help="output file (default: POSES with suffix .rrd)"
+    )
+    parser.add_argument(
+        "--criterion",
+        metavar="NAME[,NAME...]",
+        help="criterion, or several joined by commas (default wrench_closure); with "
+        "interference the steps between poses are checked too",
     )
 
 
@@ -124,9 +136,14 @@ def run(args: argparse.Namespace) -> int:
     if out.is_dir():
         raise CablespanError(f"{out}: expected a file path for the recording, found a directory")
     poses = read_poses(args.poses, robot.motion)
-    crit = get_criterion()  # wrench closure
+    crit = criterion_arg(getattr(args, "criterion", None))
     result = crit.evaluate(robot, poses["positions"], poses["orientations"], metric=True)
     verdict = np.asarray(result[crit.verdict.name], dtype=bool)
+    parts = getattr(crit, "parts", (crit,))
+    swept = None
+    if any(p.name == INTERFERENCE.name for p in parts) and len(verdict) > 1:
+        swept = swept_interference(robot, poses["positions"], poses["orientations"])
+        verdict[1:] &= swept.step_free
     write_trajectory_recording(
         robot,
         poses["positions"],
@@ -140,5 +157,13 @@ def run(args: argparse.Namespace) -> int:
     )
     for note in notes:
         print(f"note: {note}")
+    if swept is not None:
+        ends_free = swept.at_poses.free[:-1] & swept.at_poses.free[1:]
+        crossing = int((~swept.step_free & ends_free).sum())
+        print(
+            f"swept: {int((~swept.step_free).sum())} of {len(swept.step_free)} steps not proven "
+            f"interference-free ({crossing} free at both ends: cables cross between the samples, "
+            f"{int(swept.uncertain.sum())} undecided)"
+        )
     print(f"{robot.name}: {int(verdict.sum())} of {len(verdict)} poses {crit.title}; wrote {out}")
     return 0

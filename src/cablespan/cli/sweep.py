@@ -108,6 +108,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--distances", action="store_true", help="keep the n+1 distances per pose")
     parser.add_argument(
+        "--criterion",
+        metavar="NAME[,NAME...]",
+        help="workspace criterion, or several joined by commas: a pose is in the workspace when "
+        "all hold, and the store keeps each one's variables (default wrench_closure; e.g. "
+        "closure,interference)",
+    )
+    parser.add_argument(
         "--workers",
         type=int,
         metavar="N",
@@ -292,6 +299,7 @@ def run(args: argparse.Namespace) -> int:
         kind=args.kind,
         distances=args.distances,
         chunk_size=chunk_size,
+        criterion=criterion_arg(args.criterion),
     )
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "
@@ -346,7 +354,20 @@ def run(args: argparse.Namespace) -> int:
                 "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
             ):
                 print(f"figure     {fig}")
+        if hasattr(spec.criterion_spec, "breakdown"):  # a combination: where the parts differ
+            for path in write_breakdown(robot, outcome.dataset, rrd, plots, args):
+                print(f"breakdown  {path}")
     return 0
+
+
+def criterion_arg(text: str | None):
+    """The criterion of ``--criterion`` (a name or a comma list), or a one-line error."""
+    from ..criteria import parse
+
+    try:
+        return parse(text)
+    except ValueError as exc:
+        raise CablespanError(f"--criterion: {str(exc).removeprefix('criterion: ')}") from None
 
 
 def _stored_chunk_size(out: str) -> int | None:
@@ -406,6 +427,20 @@ def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path 
     rrd = None if args.no_rrd else args.rrd or (beside / f"{stem}.rrd" if beside else None)
     plots = None if args.no_plots else args.plots or beside
     return (None if rrd is None else Path(rrd)), (None if plots is None else Path(plots))
+
+
+def write_breakdown(robot, ds, rrd, plots, args) -> list:
+    """The combined criterion's breakdown (:mod:`cablespan.outputs.breakdown`) beside the
+    recording and the figures: ``NAME_breakdown.rrd`` and ``NAME_breakdown.FMT``."""
+    from ..outputs import write
+
+    stem = store_stem(args.out) if args.out else robot.name
+    out = []
+    if rrd is not None:
+        out += write("breakdown_rerun", robot, ds, Path(rrd).with_name(f"{stem}_breakdown.rrd"))
+    if plots is not None:
+        out += write("breakdown", robot, ds, Path(plots) / f"{stem}_breakdown.{args.format}")
+    return out
 
 
 def run_sweep(robot, spec, args):

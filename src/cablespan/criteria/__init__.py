@@ -3,7 +3,11 @@
 * :mod:`cablespan.criteria.base` — the seam (:class:`Criterion`, :class:`Variable`,
   :class:`Label`) and the registry (:func:`get`, :func:`register`);
 * :mod:`cablespan.criteria.workspace` — wrench closure at many poses (:func:`wrench_closure`);
-* :mod:`cablespan.criteria.closure` — its description, :data:`WRENCH_CLOSURE`.
+* :mod:`cablespan.criteria.closure` — its description, :data:`WRENCH_CLOSURE`;
+* :mod:`cablespan.criteria.interference` — cable–cable, cable–platform, cable–obstacle
+  interference (:func:`interference`, :data:`INTERFERENCE`), its closed forms in
+  :mod:`cablespan.criteria.segments`;
+* :mod:`cablespan.criteria.combined` — several criteria at once (:func:`combine`, :func:`parse`).
 
 A new criterion is a new module here that builds a :class:`Criterion` and registers it.
 """
@@ -24,24 +28,33 @@ from .base import (
     register,
 )
 from .closure import WRENCH_CLOSURE
+from .combined import Combined, combine, parse, part_view
+from .interference import INTERFERENCE, interference, swept_interference
 from .workspace import METHODS, WrenchClosure, wrench_closure
 
 __all__ = [
     "DEFAULT",
+    "INTERFERENCE",
     "LABEL_HOLDS",
     "LABEL_INVALID",
     "LABEL_NOT",
     "METHODS",
     "NEEDS",
     "WRENCH_CLOSURE",
+    "Combined",
     "Criterion",
     "Label",
     "Variable",
     "WrenchClosure",
+    "combine",
     "criterion_of",
     "get",
+    "interference",
     "names",
+    "parse",
+    "part_view",
     "provides",
     "register",
+    "swept_interference",
     "wrench_closure",
 ]

@@ -212,13 +212,21 @@ def names() -> tuple[str, ...]:
 
 
 def get(criterion: str | Criterion | None = None) -> Criterion:
-    """A criterion by name (None: :data:`DEFAULT`); a :class:`Criterion` is returned as is."""
+    """A criterion by name (None: :data:`DEFAULT`); a :class:`Criterion` is returned as is.
+
+    A comma list of names (``"wrench_closure,interference"``) is their combination
+    (:func:`cablespan.criteria.combined.combine`), built and registered on first use.
+    """
     if isinstance(criterion, Criterion):
         return criterion
     name = DEFAULT if criterion is None else str(criterion)
     try:
         return _REGISTRY[name]
     except KeyError:
+        if "," in name:  # a combination, by the parts' names (cablespan.criteria.combined)
+            from .combined import parse
+
+            return parse(name)
         raise ValueError(
             f"criterion: expected one of {', '.join(sorted(_REGISTRY))}, got {name!r}"
         ) from None

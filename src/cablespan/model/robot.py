@@ -26,6 +26,9 @@ Schema
     com = [0.0, 0.0, 0.0]                    #   centre of mass in P, 3 numbers
     inertia = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]   # about the com, in P; symmetric 3×3, kg m²
 
+    [geometry]                               # optional: cable diameters, platform shape,
+                                             #   obstacles (schema: cablespan.model.shapes)
+
     [[cables]]                               # one table per cable, at least one
     name = "c1"                              #   required, unique
     anchor = [-2.0, 1.5, 2.0]                #   required, in W: 2 numbers for planar motions
@@ -88,6 +91,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from ..errors import ConfigError
 from ..poses import PositionGrid, grid_counts
 from .orientation import OrientationSet
+from .shapes import load_geometry
 
 __all__ = [
     "MOTIONS",
@@ -251,6 +255,7 @@ class _Config(BaseModel):
     platform: _Platform | None = None
     cables: list[_Cable] = Field(min_length=1)
     sweep: _Sweep | None = None
+    geometry: dict[str, Any] | None = None  # checked by cablespan.model.shapes
 
 
 # --------------------------------------------------------------------------------------------------
@@ -537,7 +542,12 @@ class CableRobot:
         frame per attachment, named after the cable.
     frame_ids : tuple of int
         Frame index of each attachment in ``model``.
+    geometry : Geometry or None
+        Cable radii and shapes for the interference criterion (:mod:`cablespan.model.shapes`);
+        None: cables are lines, no shapes.
     """
+
+    geometry = None
 
     def __init__(
         self,
@@ -814,6 +824,7 @@ def load_robot(path: str | Path) -> CableRobot:
         path=path,
         source_hash=hashlib.sha256(data).hexdigest(),
     )
+    robot.geometry = load_geometry(cfg.geometry, path, robot)
     for w in robot.warnings:
         warnings.warn(f"{path}: {w}", stacklevel=2)
     return robot

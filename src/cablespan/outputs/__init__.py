@@ -5,13 +5,17 @@ none imports another:
 
 * :mod:`cablespan.outputs.rerun` — :func:`write_sweep_recording`,
   :func:`write_trajectory_recording`;
-* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions.
+* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions;
+* :mod:`cablespan.outputs.breakdown` and :mod:`cablespan.outputs.breakdown_rerun` — where a
+  combined criterion differs from its first part (figure, recording).
 
 What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
 :mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
 ``write("figures", robot, ds, directory, fmt="svg")``), which is how the command line writes them.
 """
 
+from .breakdown import plot_breakdown, write_breakdown_figure
+from .breakdown_rerun import write_breakdown_recording
 from .figures import (
     FORMATS,
     MAX_PANELS,
@@ -34,6 +38,7 @@ __all__ = [
     "MAX_PANELS",
     "SweepWriter",
     "new_figure",
+    "plot_breakdown",
     "plot_closed_region_3d",
     "plot_distance",
     "plot_orientation_workspace",
@@ -44,6 +49,8 @@ __all__ = [
     "plot_workspace",
     "register_writer",
     "write",
+    "write_breakdown_figure",
+    "write_breakdown_recording",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",

@@ -1,0 +1,384 @@
+"""Cable and body geometry for the interference criterion: the ``[geometry]`` table of a robot.
+
+Schema
+------
+::
+
+    [geometry]                               # optional; without it cables are lines (diameter 0)
+    cable_diameter = 0.004                   #   m, ≥ 0, every cable (default 0)
+    cable_diameters = { c3 = 0.006 }         #   m, ≥ 0, per cable by name (overrides the above)
+    attachment_exclusion = 0.005             #   m, > 0: the cable length next to its own
+                                             #   attachment (and anchor) not checked against the
+                                             #   body it is fixed to (default below)
+
+    [geometry.platform]                      # optional: the platform's shape, in P
+    shape = "box"                            #   "box": size = [lx, ly, lz] (> 0), centred at
+    size = [0.12, 0.12, 0.02]                #     origin, axes rotated by rpy_deg
+    origin = [0.0, 0.0, -0.01]               #   origin, rpy_deg: optional (0), for every shape
+    rpy_deg = [0.0, 0.0, 0.0]                #     but "hull"
+    # shape = "cylinder": radius, length (> 0); its axis is the shape frame's z, centred at origin
+    # shape = "hull":     points = [[x, y, z], ...] (≥ 4, spanning a volume): their convex hull
+    # shape = "mesh":     file = "meshes/platform.stl" (STL/OBJ/PLY..., relative to this file,
+    #                     read by trimesh), scale = 1.0 (optional, > 0)
+
+    [[geometry.obstacles]]                   # optional static obstacles, in W; the same shapes
+    name = "beam"                            #   optional, unique (default "obstacle[k]")
+    shape = "box"
+    size = [4.0, 0.1, 0.1]
+    origin = [0.0, 1.6, 2.1]
+
+Every value is checked with the config's usual one-line errors (``file: geometry.platform.size:
+expected 3 numbers > 0, got ...``).
+
+**The attachment neighbourhood.** A cable leaves the platform at its attachment point, which lies
+on the platform's surface: it always touches the platform there, and with a radius > 0 its
+surface overlaps the platform's near that point. That is no collision. The part of cable i within
+``attachment_exclusion`` (ε) of its attachment point is therefore not checked against the platform
+(nor the part within ε of its anchor against the obstacles, where a frame member may carry the
+pulley). Two cables that share an end point (attachments or anchors closer than the sum of their
+radii) are compared without the ε next to that shared end. Geometrically: a cable that leaves the
+surface at an angle α is flagged when ``ε sin α < r``, i.e. when it leaves at a grazing angle
+under ``asin(r/ε)``, or goes back into the body further on. The default ε is 5 % of the platform's
+size (its bounding-box diagonal; for no platform shape, of the moment length), so that the
+labels are the same at every scale.
+
+Shapes are stored as what the compiled kernel (:mod:`cablespan.criteria.segments`) takes: a box
+as half extents and a frame, every other shape as triangles. A cylinder is the prism on a
+regular :data:`CYLINDER_SIDES`-gon *circumscribed* about its circle: it contains the cylinder, so
+no collision is missed, and it is at most ``radius (1/cos(π/k) − 1)`` (0.12 % of the radius for
+k = 64) outside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from ..errors import ConfigError
+from .orientation import from_rpy
+
+__all__ = [
+    "CYLINDER_SIDES",
+    "EXCLUSION_REL",
+    "Geometry",
+    "Shape",
+    "default_geometry",
+    "geometry_of",
+    "load_geometry",
+]
+
+#: Sides of the prism that stands for a cylinder (circumscribed: see the module docstring).
+CYLINDER_SIDES = 64
+
+#: The default attachment exclusion, relative to the platform's size.
+EXCLUSION_REL = 0.05
+
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+_STRICT = ConfigDict(extra="forbid", strict=True)
+_SHAPES = ("box", "cylinder", "hull", "mesh")
+
+
+class _Placed(BaseModel):
+    model_config = _STRICT
+    name: str | None = None
+    origin: list[Num] = [0.0, 0.0, 0.0]
+    rpy_deg: list[Num] = [0.0, 0.0, 0.0]
+
+
+class _Box(_Placed):
+    shape: Literal["box"]
+    size: list[Num]
+
+
+class _Cylinder(_Placed):
+    shape: Literal["cylinder"]
+    radius: Num
+    length: Num
+
+
+class _Hull(BaseModel):
+    model_config = _STRICT
+    name: str | None = None
+    shape: Literal["hull"]
+    points: list[list[Num]]
+
+
+class _Mesh(_Placed):
+    shape: Literal["mesh"]
+    file: str
+    scale: Num = 1.0
+
+
+_ShapeCfg = Annotated[_Box | _Cylinder | _Hull | _Mesh, Field(discriminator="shape")]
+
+
+class _Geometry(BaseModel):
+    model_config = _STRICT
+    cable_diameter: Num = 0.0
+    cable_diameters: dict[str, Num] = {}
+    attachment_exclusion: Num | None = None
+    platform: _ShapeCfg | None = None
+    obstacles: list[_ShapeCfg] = []
+
+
+@dataclass(frozen=True)
+class Shape:
+    """A rigid shape as the clearance kernel takes it.
+
+    Attributes
+    ----------
+    name : str
+    kind : {"box", "cylinder", "hull", "mesh"}
+    half : ndarray, shape (3,)
+        Box half extents (zeros for the other kinds).
+    frame : ndarray, shape (3, 4)
+        Box: ``[Rᵀ | −Rᵀ o]``, the box frame's coordinates ``y = Rᵀ (x − o)`` of a point x of the
+        parent frame (P for the platform, W for an obstacle).
+    triangles : ndarray, shape (T, 3, 3)
+        The surface in the parent frame (the box's 12 too, for the coal reference and outputs).
+    origin, rotation : ndarray
+        The shape's placement in its parent frame (box and cylinder: its centre and axes).
+    size : tuple of float
+        Box ``(lx, ly, lz)``; cylinder ``(radius, length)``; else empty.
+    """
+
+    name: str
+    kind: str
+    half: np.ndarray
+    frame: np.ndarray
+    triangles: np.ndarray
+    origin: np.ndarray
+    rotation: np.ndarray
+    size: tuple[float, ...] = ()
+
+    @property
+    def extent(self) -> float:
+        """Diagonal of the bounding box of the surface."""
+        return float(np.linalg.norm(np.ptp(self.triangles.reshape(-1, 3), axis=0)))
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """Cable radii, the attachment exclusion, the platform shape (in P), the obstacles (in W)."""
+
+    radii: np.ndarray
+    exclusion: float
+    platform: Shape | None = None
+    obstacles: tuple[Shape, ...] = ()
+
+    @property
+    def shapes(self) -> tuple[Shape, ...]:
+        """The platform (if any) then the obstacles: elements m, m + 1, … of the kernel."""
+        return ((self.platform,) if self.platform is not None else ()) + self.obstacles
+
+
+def _fail(path, location, message):
+    raise ConfigError(path, location, message)
+
+
+def _location(loc: tuple) -> str:
+    out = "geometry"
+    for item in loc:
+        if item in _SHAPES:
+            continue
+        out += f"[{item}]" if isinstance(item, int) else f".{item}"
+    return out
+
+
+def _message(err: dict) -> tuple[tuple, str]:
+    kind, loc, value = err["type"], tuple(err["loc"]), err.get("input")
+    if kind == "missing":
+        return loc[:-1], f"missing required key {loc[-1]!r}"
+    if kind == "extra_forbidden":
+        return loc[:-1], f"unknown key {loc[-1]!r}"
+    if kind == "finite_number":
+        return loc, f"expected a finite number, got {value!r}"
+    if kind in ("float_type", "float_parsing"):
+        return loc, f"expected a number, got {value!r}"
+    if kind == "string_type":
+        return loc, f"expected a string, got {value!r}"
+    if kind == "list_type":
+        return loc, f"expected a list, got {value!r}"
+    if kind in ("model_type", "model_attributes_type", "dict_type"):
+        return loc, f"expected a table, got {value!r}"
+    if kind == "union_tag_invalid":
+        tag = err.get("ctx", {}).get("tag")
+        return (
+            *loc,
+            "shape",
+        ), f"expected shape one of {', '.join(map(repr, _SHAPES))}, got {tag!r}"
+    if kind == "union_tag_not_found":
+        return loc, f"missing required key 'shape' (one of {', '.join(map(repr, _SHAPES))})"
+    return loc, err["msg"]
+
+
+def _vector(path, v, n, where, positive=False) -> np.ndarray:
+    if len(v) != n:
+        _fail(path, where, f"expected {n} numbers, got {len(v)}")
+    arr = np.asarray(v, dtype=float)
+    if positive and np.any(arr <= 0):
+        _fail(path, where, f"expected {n} numbers > 0, got {list(v)}")
+    return arr
+
+
+def _box_triangles(half: np.ndarray) -> np.ndarray:
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
+    faces = []
+    for axis in range(3):
+        for side in (-1, 1):
+            ids = [i for i in range(8) if np.sign(corners[i, axis]) == side]
+            # the 4 corners of this face, in a cycle around it
+            a, b = [k for k in range(3) if k != axis]
+            quad = sorted(ids, key=lambda i: math.atan2(corners[i, b], corners[i, a]))
+            faces += [(quad[0], quad[1], quad[2]), (quad[0], quad[2], quad[3])]
+    return corners[np.array(faces)]
+
+
+def _cylinder_triangles(radius: float, length: float, sides: int) -> np.ndarray:
+    rc = radius / math.cos(math.pi / sides)  # circumscribed polygon: the prism holds the cylinder
+    ang = 2 * math.pi * (np.arange(sides) + 0.5) / sides
+    ring = np.column_stack([rc * np.cos(ang), rc * np.sin(ang)])
+    z0, z1 = -length / 2, length / 2
+    tris = []
+    for k in range(sides):
+        p, q = ring[k], ring[(k + 1) % sides]
+        a, b, c, d = [*p, z0], [*q, z0], [*q, z1], [*p, z1]
+        tris += [(a, b, c), (a, c, d), ([0, 0, z0], b, a), ([0, 0, z1], d, c)]
+    return np.array(tris, dtype=float)
+
+
+def _hull_triangles(path, points: np.ndarray, where: str) -> np.ndarray:
+    trimesh = _trimesh(path, where)
+    try:
+        hull = trimesh.convex.convex_hull(points)
+    except Exception as exc:  # qhull's errors (flat or repeated points) have many types
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        _fail(path, where, f"expected points spanning a volume, got a flat set ({first})")
+    if not hull.volume > 0:
+        _fail(path, where, "expected points spanning a volume, got a flat set")
+    return np.asarray(hull.triangles, dtype=float)
+
+
+def _trimesh(path, where):
+    try:
+        import trimesh
+    except ImportError:
+        _fail(
+            path,
+            where,
+            "hull and mesh shapes need trimesh (and scipy): pip install 'cablespan[geometry]'",
+        )
+    return trimesh
+
+
+def _mesh_triangles(path, cfg: _Mesh, where: str) -> np.ndarray:
+    trimesh = _trimesh(path, where)
+    base = Path(path).parent if path is not None else Path.cwd()
+    file = (base / cfg.file).resolve()
+    if not file.is_file():
+        _fail(path, f"{where}.file", f"expected a mesh file, {file} does not exist")
+    try:
+        mesh = trimesh.load(str(file), force="mesh")
+    except Exception as exc:  # the readers raise what their formats raise
+        _fail(path, f"{where}.file", f"cannot read mesh {file}: {exc}")
+    tris = np.asarray(getattr(mesh, "triangles", np.zeros((0, 3, 3))), dtype=float)
+    if tris.size == 0:
+        _fail(path, f"{where}.file", f"expected a mesh with triangles, {file} has none")
+    if not np.all(np.isfinite(tris)):
+        _fail(path, f"{where}.file", f"expected finite vertices, {file} has NaN or infinity")
+    return tris * cfg.scale
+
+
+def _shape(path, cfg, where: str, name: str) -> Shape:
+    if isinstance(cfg, _Hull):
+        pts = np.asarray(cfg.points, dtype=float)
+        if len(cfg.points) < 4 or any(len(p) != 3 for p in cfg.points):
+            _fail(path, f"{where}.points", "expected at least 4 points of 3 numbers each")
+        tris = _hull_triangles(path, pts, f"{where}.points")
+        return Shape(name, "hull", np.zeros(3), np.zeros((3, 4)), tris, np.zeros(3), np.eye(3))
+    origin = _vector(path, cfg.origin, 3, f"{where}.origin")
+    rpy = _vector(path, cfg.rpy_deg, 3, f"{where}.rpy_deg")
+    R = from_rpy(*np.radians(rpy))
+    half, size = np.zeros(3), ()
+    if isinstance(cfg, _Box):
+        dims = _vector(path, cfg.size, 3, f"{where}.size", positive=True)
+        half, size = dims / 2, tuple(float(x) for x in dims)
+        local = _box_triangles(half)
+    elif isinstance(cfg, _Cylinder):
+        for key in ("radius", "length"):
+            if not getattr(cfg, key) > 0:
+                _fail(path, f"{where}.{key}", f"expected a number > 0, got {getattr(cfg, key)!r}")
+        size = (float(cfg.radius), float(cfg.length))
+        local = _cylinder_triangles(cfg.radius, cfg.length, CYLINDER_SIDES)
+    else:
+        if not cfg.scale > 0:
+            _fail(path, f"{where}.scale", f"expected a number > 0, got {cfg.scale!r}")
+        local = _mesh_triangles(path, cfg, where)
+    tris = np.einsum("ij,tkj->tki", R, local) + origin
+    frame = np.hstack([R.T, (-R.T @ origin)[:, None]])
+    return Shape(name, cfg.shape, half, frame, tris, origin, R, size)
+
+
+def load_geometry(raw: Any, path: Path | None, robot: Any) -> Geometry:
+    """Validate the ``[geometry]`` table ``raw`` of ``robot``'s config (None: no table).
+
+    Raises
+    ------
+    ConfigError
+        One line: ``file: geometry.location: what was expected, what came``.
+    """
+    if raw is None:
+        return default_geometry(robot)
+    try:
+        cfg = _Geometry.model_validate(raw)
+    except ValidationError as exc:
+        loc, message = _message(exc.errors()[0])
+        raise ConfigError(path, _location(loc), message) from None
+    names = list(robot.cable_names)
+    if cfg.cable_diameter < 0:
+        _fail(path, "geometry.cable_diameter", f"expected a number ≥ 0, got {cfg.cable_diameter}")
+    diam = np.full(len(names), float(cfg.cable_diameter))
+    for key, value in cfg.cable_diameters.items():
+        where = f"geometry.cable_diameters.{key}"
+        if key not in names:
+            _fail(path, where, f"unknown cable {key!r}, expected one of {', '.join(names)}")
+        if value < 0:
+            _fail(path, where, f"expected a number ≥ 0, got {value}")
+        diam[names.index(key)] = value
+    platform = None
+    if cfg.platform is not None:
+        platform = _shape(path, cfg.platform, "geometry.platform", "platform")
+    obstacles, seen = [], {"platform", *names}
+    for k, ob in enumerate(cfg.obstacles):
+        name = ob.name or f"obstacle[{k}]"
+        if name in seen:
+            _fail(path, f"geometry.obstacles[{k}].name", f"duplicate element name {name!r}")
+        seen.add(name)
+        obstacles.append(_shape(path, ob, f"geometry.obstacles[{k}]", name))
+    exclusion = cfg.attachment_exclusion
+    if exclusion is None:
+        exclusion = _default_exclusion(robot, platform)
+    elif not exclusion > 0:
+        _fail(path, "geometry.attachment_exclusion", f"expected a number > 0, got {exclusion}")
+    return Geometry(diam / 2, float(exclusion), platform, tuple(obstacles))
+
+
+def _default_exclusion(robot: Any, platform: Shape | None) -> float:
+    size = platform.extent if platform is not None else float(robot.moment_length)
+    return EXCLUSION_REL * size
+
+
+def default_geometry(robot: Any) -> Geometry:
+    """Lines (diameter 0), no shapes: what a robot without a ``[geometry]`` table gets."""
+    return Geometry(np.zeros(robot.m), _default_exclusion(robot, None))
+
+
+def geometry_of(robot: Any) -> Geometry:
+    """The robot's geometry (:func:`default_geometry` for one built without a config file)."""
+    geo = getattr(robot, "geometry", None)
+    return default_geometry(robot) if geo is None else geo

@@ -1,0 +1,465 @@
+"""Interference: the closed-form distances against analytic values, dense sampling and coal; the
+geometry config; the criterion, its combination with wrench closure, the CLI, swept checks."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from cablespan.cli import main
+from cablespan.criteria import (
+    combine,
+    get,
+    interference,
+    parse,
+    part_view,
+    swept_interference,
+    wrench_closure,
+)
+from cablespan.criteria.interference import clearance_report, coal_clearance
+from cablespan.criteria.segments import seg_box_dist2, seg_seg_dist2, seg_tri_dist2
+from cablespan.errors import ConfigError
+from cablespan.model import load_robot
+from cablespan.model.orientation import from_rpy
+from cablespan.model.robot import CableRobot
+from cablespan.model.shapes import Geometry
+from cablespan.sweeps import make_spec, run
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+SETTINGS = settings(derandomize=True, max_examples=150, deadline=None)
+
+
+def _d(p0, p1, q0, q1) -> float:
+    return math.sqrt(seg_seg_dist2(*(np.asarray(v, dtype=float) for v in (p0, p1, q0, q1))))
+
+
+# --------------------------------------------------------------------------------------------------
+# segment–segment: analytic cases
+
+
+@pytest.mark.parametrize(
+    ("p0", "p1", "q0", "q1", "expected"),
+    [
+        # crossing in projection, 0.3 apart in z: the common perpendicular
+        ([-1, 0, 0], [1, 0, 0], [0, -1, 0.3], [0, 1, 0.3], 0.3),
+        # crossing: they meet
+        ([-1, -1, 0], [1, 1, 0], [-1, 1, 0], [1, -1, 0], 0.0),
+        # parallel, overlapping in x, 0.5 apart
+        ([0, 0, 0], [2, 0, 0], [1, 0.5, 0], [3, 0.5, 0], 0.5),
+        # parallel, no overlap: end to end
+        ([0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 1, 0], math.sqrt(2.0)),
+        # collinear, overlapping
+        ([0, 0, 0], [2, 0, 0], [1, 0, 0], [3, 0, 0], 0.0),
+        # collinear, disjoint: the gap
+        ([0, 0, 0], [1, 0, 0], [1.25, 0, 0], [3, 0, 0], 0.25),
+        # antiparallel collinear, disjoint
+        ([0, 0, 0], [1, 0, 0], [3, 0, 0], [1.5, 0, 0], 0.5),
+        # touching at end points (a shared end)
+        ([0, 0, 0], [1, 0, 0], [1, 0, 0], [1, 1, 1], 0.0),
+        # an end point touching the other's interior (a T)
+        ([0, 0, 0], [2, 0, 0], [1, 0, 0], [1, 1, 0], 0.0),
+        # skew, closest points at end points: (1, 0, 0) to (2, 0, 1)
+        ([0, 0, 0], [1, 0, 0], [2, 0, 1], [2, 5, 1], math.sqrt(2.0)),
+        # degenerate: a point and a segment, two points
+        ([0, 1, 0], [0, 1, 0], [-1, 0, 0], [1, 0, 0], 1.0),
+        ([1, 2, 3], [1, 2, 3], [1, 2, 5], [1, 2, 5], 2.0),
+    ],
+)
+def test_segment_distance_analytic(p0, p1, q0, q1, expected):
+    assert _d(p0, p1, q0, q1) == pytest.approx(expected, abs=1e-12)
+    assert _d(q1, q0, p1, p0) == pytest.approx(expected, abs=1e-12)  # symmetric, either direction
+
+
+def test_nearly_parallel_segments_keep_their_distance():
+    # 1e-9 rad apart: the stationary point is ill-conditioned, the boundary candidates decide
+    for eps in (0.0, 1e-12, 1e-9, 1e-7):
+        d = _d([0, 0, 0], [1, 0, 0], [0.5, 0.2, 0], [1.5, 0.2 + eps, 0])
+        assert d == pytest.approx(0.2, abs=1e-6)
+
+
+# --------------------------------------------------------------------------------------------------
+# random segments against dense sampling
+
+coord = st.floats(-2.0, 2.0, allow_nan=False)
+point = st.tuples(coord, coord, coord).map(np.array)
+
+
+def _sampled(p0, p1, q0, q1, n=301) -> tuple[float, float]:
+    """The sampled minimum and its sampling error bound (half a step on each segment)."""
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    P, Q = p0 + s * (p1 - p0), q0 + s * (q1 - q0)
+    d = np.sqrt(((P[:, None, :] - Q[None, :, :]) ** 2).sum(-1)).min()
+    return float(d), (np.linalg.norm(p1 - p0) + np.linalg.norm(q1 - q0)) / (2 * (n - 1))
+
+
+@settings(derandomize=True, max_examples=100, deadline=None)
+@given(p0=point, p1=point, q0=point, q1=point, tilt=st.sampled_from([None, 0.0, 1e-8, 1e-4]))
+def test_segment_distance_matches_dense_sampling(p0, p1, q0, q1, tilt):
+    if tilt is not None:  # (nearly) parallel to the first segment
+        q1 = q0 + 0.7 * (p1 - p0) + tilt * np.array([0.0, 0.0, 1.0])
+    d = _d(p0, p1, q0, q1)
+    sampled, err = _sampled(p0, p1, q0, q1)
+    assert d <= sampled + 1e-12  # the closed form is a true minimum...
+    assert d >= sampled - err - 1e-12  # ...and the samples come within half a step of it
+
+
+def _box_point(y, half):
+    return float(np.linalg.norm(np.maximum(np.abs(y) - half, 0.0), axis=-1).min())
+
+
+@SETTINGS
+@given(p0=point, p1=point, half=st.tuples(*[st.floats(0.05, 1.0)] * 3).map(np.array))
+def test_segment_box_distance_matches_dense_sampling(p0, p1, half):
+    d = math.sqrt(seg_box_dist2(p0, p1, half))
+    n = 4001
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    sampled = _box_point(p0 + s * (p1 - p0), half)  # point–box distance is exact and 1-Lipschitz
+    assert d <= sampled + 1e-12
+    assert d >= sampled - np.linalg.norm(p1 - p0) / (2 * (n - 1)) - 1e-12
+
+
+# --------------------------------------------------------------------------------------------------
+# coal against the closed forms
+
+
+def _coal_distance(g1, T1, g2, T2) -> float:
+    import coal
+
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    return float(coal.distance(g1, T1, g2, T2, req, res))
+
+
+def _coal_segment(a, b):
+    import coal
+
+    axis = b - a
+    z = axis / np.linalg.norm(axis)
+    x = np.cross([1.0, 0, 0] if abs(z[0]) < 0.9 else [0, 1.0, 0], z)
+    x /= np.linalg.norm(x)
+    rot = np.column_stack([x, np.cross(z, x), z])
+    return coal.Capsule(1e-9, float(np.linalg.norm(axis))), coal.Transform3s(rot, (a + b) / 2)
+
+
+def test_coal_agrees_with_the_closed_forms():
+    import coal
+
+    rng = np.random.default_rng(7)
+    tri = np.array([[0.0, 0, 0], [1.0, 0.2, 0], [0.3, 1.0, 0.4]])
+    mesh = coal.BVHModelOBBRSS()
+    mesh.beginModel(1, 3)
+    mesh.addVertices(tri)
+    mesh.addTriangles(np.array([[0, 1, 2]]))
+    mesh.endModel()
+    ident = coal.Transform3s(np.eye(3), np.zeros(3))
+    half = np.array([0.3, 0.2, 0.5])
+    box, box_T = coal.Box(*(2 * half)), coal.Transform3s(np.eye(3), np.zeros(3))
+    checked = 0
+    for _ in range(60):
+        p0, p1, q0, q1 = rng.uniform(-2, 2, size=(4, 3))
+        g1, T1 = _coal_segment(p0, p1)
+        g2, T2 = _coal_segment(q0, q1)
+        theirs = _coal_distance(g1, T1, g2, T2) + 2e-9  # the capsules' radii
+        assert _d(p0, p1, q0, q1) == pytest.approx(theirs, abs=1e-6)
+        for theirs, ours in (
+            (_coal_distance(g1, T1, box, box_T) + 1e-9, math.sqrt(seg_box_dist2(p0, p1, half))),
+            (_coal_distance(g1, T1, mesh, ident) + 1e-9, math.sqrt(seg_tri_dist2(p0, p1, tri))),
+        ):
+            if theirs > 1e-6:
+                assert ours == pytest.approx(theirs, abs=1e-6)
+                checked += 1
+            else:  # coal reports a penetration depth (< 0), the closed form distance 0
+                assert ours == 0.0
+    assert checked > 60
+
+
+@pytest.mark.parametrize(
+    ("position", "rpy"),
+    [((0.0, 0.0, 1.0), (0, 0, 0)), ((1.0, 0.0, 1.1), (0, 0, 0)), ((0.3, -0.2, 1.3), (20, -15, 40))],
+)
+def test_coal_reference_agrees_pair_by_pair(position, rpy):
+    robot = load_robot(ROBOTS / "ipanema_1_platform.toml")
+    R = from_rpy(*np.radians(rpy))
+    ours = clearance_report(robot, position, R)
+    theirs = coal_clearance(robot, position, R)
+    assert set(ours["pairs"]) == set(theirs)
+    assert len(theirs) == 28 + 2 * 8  # cable pairs, cables × (platform, table)
+    for key, value in theirs.items():
+        if value > 1e-6:  # penetrating pairs: coal gives a depth, the closed forms distance 0
+            assert ours["pairs"][key] == pytest.approx(value, abs=1e-6), key
+    assert ours["clearance"] == pytest.approx(min(ours["pairs"].values()), abs=1e-12)
+
+
+# --------------------------------------------------------------------------------------------------
+# geometry config
+
+
+def _write(tmp_path, body: str) -> Path:
+    base = (ROBOTS / "planar_crossing.toml").read_text()
+    base = base.split("[geometry]")[0] + body + "\n[sweep]" + base.split("[sweep]")[1]
+    path = tmp_path / "robot.toml"
+    path.write_text(base)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        ("[geometry]\ncable_diameter = -1.0", "geometry.cable_diameter: expected a number ≥ 0"),
+        (
+            "[geometry]\ncable_diameters = { c9 = 0.01 }",
+            "geometry.cable_diameters.c9: unknown cable 'c9', expected one of c1, c2, c3, c4",
+        ),
+        ("[geometry]\ncable_diameter = 'thin'", "geometry.cable_diameter: expected a number"),
+        ("[geometry]\ncolour = 1", "geometry: unknown key 'colour'"),
+        (
+            '[geometry.platform]\nshape = "box"\nsize = [1.0, 2.0]',
+            "geometry.platform.size: expected 3 numbers, got 2",
+        ),
+        (
+            '[geometry.platform]\nshape = "box"\nsize = [1.0, 0.0, 1.0]',
+            "geometry.platform.size: expected 3 numbers > 0",
+        ),
+        (
+            '[geometry.platform]\nshape = "sphere"',
+            "geometry.platform.shape: expected shape one of 'box', 'cylinder', 'hull', 'mesh'",
+        ),
+        ('[geometry.platform]\nshape = "cylinder"\nradius = 0.1', "missing required key 'length'"),
+        (
+            '[geometry.platform]\nshape = "hull"\npoints = [[0,0,0.0],[1,0,0],[0,1,0],[1,1,0]]',
+            "geometry.platform.points: expected points spanning a volume",
+        ),
+        (
+            '[geometry.platform]\nshape = "mesh"\nfile = "nowhere.stl"',
+            "geometry.platform.file: expected a mesh file",
+        ),
+        (
+            '[[geometry.obstacles]]\nname = "c1"\nshape = "box"\nsize = [1.0, 1.0, 1.0]',
+            "geometry.obstacles[0].name: duplicate element name 'c1'",
+        ),
+    ],
+)
+def test_geometry_errors_are_one_line(tmp_path, body, message):
+    path = _write(tmp_path, body)
+    with pytest.raises(ConfigError) as info:
+        load_robot(path)
+    text = str(info.value)
+    assert "\n" not in text and str(path) in text and message in text
+
+
+CUBE_OBJ = """# a cube of side 0.2 m centred at the origin (the box below as a mesh)
+v -0.1 -0.1 -0.1
+v 0.1 -0.1 -0.1
+v 0.1 0.1 -0.1
+v -0.1 0.1 -0.1
+v -0.1 -0.1 0.1
+v 0.1 -0.1 0.1
+v 0.1 0.1 0.1
+v -0.1 0.1 0.1
+f 1 3 2
+f 1 4 3
+f 5 6 7
+f 5 7 8
+f 1 2 6
+f 1 6 5
+f 2 3 7
+f 2 7 6
+f 3 4 8
+f 3 8 7
+f 4 1 5
+f 4 5 8
+"""
+
+
+def test_box_mesh_file_and_hull_give_the_same_clearance(tmp_path):
+    (tmp_path / "cube.obj").write_text(CUBE_OBJ)
+    pts = "[[-0.1,-0.1,-0.1],[0.1,-0.1,-0.1],[0.1,0.1,-0.1],[-0.1,0.1,-0.1]," + (
+        "[-0.1,-0.1,0.1],[0.1,-0.1,0.1],[0.1,0.1,0.1],[-0.1,0.1,0.1],[0,0,0.05]]"
+    )
+    shapes = {
+        "box": 'shape = "box"\nsize = [0.2, 0.2, 0.2]',
+        "mesh": 'shape = "mesh"\nfile = "cube.obj"',
+        "hull": f'shape = "hull"\npoints = {pts}',
+    }
+    rng = np.random.default_rng(3)
+    P = rng.uniform(0.1, 0.9, size=(200, 2))
+    theta = rng.uniform(-np.pi, np.pi, size=200)
+    out, pairs = {}, {}
+    for name, body in shapes.items():
+        text = f"[geometry]\ncable_diameter = 0.01\n[geometry.platform]\n{body}"
+        robot = load_robot(_write(tmp_path, text))
+        out[name] = interference(robot, P, theta)
+        reports = [clearance_report(robot, p, t) for p, t in zip(P[:25], theta[:25], strict=True)]
+        pairs[name] = [rep["pairs"] for rep in reports]
+    assert np.allclose(out["box"].clearance, out["mesh"].clearance, atol=1e-12)
+    assert np.allclose(out["box"].clearance, out["hull"].clearance, atol=1e-12)
+    platform = [v for rep in pairs["box"] for k, v in rep.items() if k.endswith("platform")]
+    assert min(platform) < 0 < max(platform)  # cables wrap the cube at some θ, not at others
+    for other in ("mesh", "hull"):
+        for a, b in zip(pairs["box"], pairs[other], strict=True):
+            assert a.keys() == b.keys()
+            assert np.allclose([a[k] for k in a], [b[k] for k in a], atol=1e-12)
+
+
+# --------------------------------------------------------------------------------------------------
+# the shipped crossing robot
+
+
+def test_crossing_robot_cables_cross_exactly_where_the_analysis_says():
+    robot = load_robot(ROBOTS / "planar_crossing.toml")
+    h, w = 0.5, 0.1  # see the comments of robots/planar_crossing.toml
+    g = np.linspace(0.0, 1.0, 41)
+    X, Y = (a.ravel() for a in np.meshgrid(g, g, indexing="ij"))
+    crossing = (Y > h) & (Y > h * (X + w))
+    # off the boundaries of the analysis (y = h, y = h (x + w), and y = 0, where B2 is on c1's line)
+    margin = np.minimum.reduce([np.abs(Y - h), np.abs(Y - h * (X + w)), Y]) > 1e-9
+    A, B = robot.anchors, robot.attachments
+    pair = np.array(
+        [
+            _d(A[0], [x + B[0, 0], y, 0.0], A[1], [x + B[1, 0], y, 0.0])
+            for x, y in zip(X, Y, strict=True)
+        ]
+    )
+    assert ((pair <= 1e-12) == crossing)[margin].all()
+    assert pair[margin & ~crossing].min() > 1e-3
+    assert crossing.any() and (~crossing).any()  # in part of the sweep box
+    res = interference(robot, np.column_stack([X, Y]), np.zeros(len(X)))
+    assert not res.free[crossing].any()  # wherever c1 and c2 cross, the pose collides
+    assert res.free.any()
+
+
+# --------------------------------------------------------------------------------------------------
+# combined with wrench closure: the seam, the store, the CLI
+
+
+def test_combined_is_the_conjunction_and_keeps_each_criterion(tmp_path):
+    robot = load_robot(ROBOTS / "ipanema_1_platform.toml")
+    crit = parse("closure,interference")
+    assert crit is get("wrench_closure,interference")
+    assert crit is combine("wrench_closure", "interference")
+    assert crit.name == "wrench_closure,interference"
+    from cablespan.poses import PositionGrid
+
+    grid = PositionGrid.from_count([(-1.8, 1.8), (-1.3, 1.3), (0.3, 1.7)], [13, 11, 6])
+    spec = make_spec(robot, grid, criterion=crit, distances=True)
+    ds = run(robot, spec, out=tmp_path / "c.zarr").dataset
+    assert ds.attrs["criterion"] == crit.name
+    for name in ("workspace", "valid", "closure", "iterations", "distance"):
+        assert name in ds
+    for name in ("interference_free", "clearance", "closest_a", "closest_b"):
+        assert name in ds
+    P = grid.block((slice(None),) * 3)
+    wc = wrench_closure(robot, P, np.eye(3))
+    it = interference(robot, P, np.eye(3))
+
+    def flat(da):
+        return da.transpose("x", "y", "z", "orientation").values.ravel()
+
+    assert (flat(ds.closure) == wc.closure).all()
+    assert (flat(ds.interference_free) == it.free).all()
+    assert (flat(ds.workspace) == (wc.closure & it.free)).all()
+    assert np.allclose(flat(ds.clearance), it.clearance)
+    codes = flat(crit.breakdown(ds))
+    assert ((codes == 2) == (wc.closure & ~it.free)).all()  # closed but colliding
+    assert (codes == 2).any() and (codes == 3).any()
+    view = part_view(ds, "interference")
+    assert view.attrs["criterion"] == "interference" and "interference_free" in view
+    assert set(part_view(ds, "closure").data_vars) == {"closure", "valid", "iterations", "distance"}
+
+
+def test_unknown_criterion_in_a_list_is_one_line(capsys):
+    code = main(["sweep", str(ROBOTS / "planar_crossing.toml"), "--criterion", "closure,nope"])
+    err = capsys.readouterr().err
+    assert code == 1 and "--criterion" in err and "'nope'" in err and err.count("\n") == 1
+
+
+def test_cli_sweep_writes_store_figures_and_breakdown(tmp_path, capsys):
+    out = tmp_path / "pc.zarr"
+    argv = ["sweep", str(ROBOTS / "planar_crossing.toml"), "--criterion", "closure,interference"]
+    argv += ["--out", str(out), "--progress", "none", "--resolution", "0.05"]
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    for name in ("pc.rrd", "pc_breakdown.rrd", "pc_breakdown.png", "pc_workspace.png"):
+        assert (tmp_path / name).is_file(), name
+        assert name in text
+    ds = xr.open_zarr(out)
+    assert ds.attrs["criterion"] == "wrench_closure,interference"
+    assert main(argv) == 0  # the same command resumes the finished store
+    assert "already in the store" in capsys.readouterr().err
+
+
+def test_cli_check_prints_the_clearance_and_the_closest_pair(capsys):
+    argv = ["check", str(ROBOTS / "planar_crossing.toml"), "--position", "0.5", "0.8"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "clearance 0 m between c1 and c2: COLLIDING" in out
+
+
+# --------------------------------------------------------------------------------------------------
+# swept interference
+
+
+def _ipanema_thin():
+    robot = load_robot(ROBOTS / "ipanema_1.toml")
+    robot.geometry = Geometry(np.full(8, 0.0015), 0.02)
+    return robot
+
+
+def _rotvec(axis, angle):
+    axis = np.asarray(axis) / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + math.sin(angle) * K + (1 - math.cos(angle)) * K @ K
+
+
+def _coal_min_along(robot, p0, p1, R0, axis, angle, n=400):
+    best = np.inf
+    for tau in np.linspace(0.0, 1.0, n):
+        pairs = coal_clearance(robot, (1 - tau) * p0 + tau * p1, R0 @ _rotvec(axis, tau * angle))
+        best = min(best, min(pairs.values()))
+    return best
+
+
+def test_swept_check_finds_cables_crossing_between_two_free_poses():
+    robot = _ipanema_thin()
+    p0, p1 = np.array([-0.7739, -0.4752, 1.0194]), np.array([-0.811, -0.572, 1.0075])
+    R0 = from_rpy(-1.1878, -1.1379, -1.1383)
+    axis, angle = np.array([-0.2013, 0.7551, -0.624]), 0.5494
+    R1 = R0 @ _rotvec(axis, angle)
+    res = swept_interference(robot, np.array([p0, p1]), np.array([R0, R1]))
+    assert res.at_poses.free.all()  # both samples are free...
+    assert not res.step_free[0] and not res.uncertain[0]  # ...the step is not
+    assert _coal_min_along(robot, p0, p1, R0, axis, angle, n=120) < 0  # coal: they do cross
+
+
+def test_swept_check_proves_a_clear_step_free():
+    robot = _ipanema_thin()
+    p0, p1 = np.array([0.0, 0.0, 1.0]), np.array([0.3, 0.2, 1.1])
+    R0 = np.eye(3)
+    axis, angle = np.array([0.0, 0.0, 1.0]), 0.2
+    res = swept_interference(robot, np.array([p0, p1]), np.array([R0, _rotvec(axis, angle)]))
+    assert res.step_free[0]
+    truth = _coal_min_along(robot, p0, p1, R0, axis, angle, n=60)
+    assert 0 < res.step_clearance[0] <= truth + 1e-9  # a proven lower bound of the true minimum
+
+
+def test_record_with_interference_reports_the_swept_check(tmp_path, capsys):
+    poses = tmp_path / "path.csv"
+    rows = ["x,y,theta"] + [f"{x:.3f},0.8,0.0" for x in np.linspace(0.3, 0.7, 5)]
+    poses.write_text("\n".join(rows) + "\n")
+    argv = ["record", str(ROBOTS / "planar_crossing.toml"), "--poses", str(poses)]
+    assert main([*argv, "--criterion", "closure,interference"]) == 0
+    out = capsys.readouterr().out
+    assert "swept: 4 of 4 steps not proven interference-free" in out
+    assert "0 of 5 poses wrench-closure and interference-free" in out
+
+
+def test_robot_from_arrays_has_lines_and_no_shapes():
+    robot = CableRobot.from_arrays("planar", [[0, 0], [1, 0], [1, 1], [0, 1]], [[0, 0]] * 4)
+    res = interference(robot, [[0.5, 0.5]], [0.0])
+    # every cable meets the others at the common attachment, whose neighbourhood is not checked
+    assert res.free[0] and np.isfinite(res.clearance[0])
