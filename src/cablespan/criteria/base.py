@@ -42,6 +42,7 @@ __all__ = [
     "names",
     "provides",
     "register",
+    "set_combiner",
 ]
 
 #: What a criterion may need from the robot.
@@ -199,6 +200,15 @@ def provides(robot: Any) -> set[str]:
 
 _REGISTRY: dict[str, Criterion] = {}
 
+#: Builds a combination from a comma list of names (set by :mod:`cablespan.criteria.combined`).
+_COMBINER: Callable[[str], Criterion] | None = None
+
+
+def set_combiner(combiner: Callable[[str], Criterion]) -> None:
+    """Let :func:`get` build ``"a,b"`` with ``combiner`` (:func:`cablespan.criteria.combine`)."""
+    global _COMBINER
+    _COMBINER = combiner
+
 
 def register(criterion: Criterion) -> Criterion:
     """Make ``criterion`` known by its name (replacing one of the same name)."""
@@ -223,10 +233,8 @@ def get(criterion: str | Criterion | None = None) -> Criterion:
     try:
         return _REGISTRY[name]
     except KeyError:
-        if "," in name:  # a combination, by the parts' names (cablespan.criteria.combined)
-            from .combined import parse
-
-            return parse(name)
+        if "," in name and _COMBINER is not None:  # a combination, by the parts' names
+            return _COMBINER(name)
         raise ValueError(
             f"criterion: expected one of {', '.join(sorted(_REGISTRY))}, got {name!r}"
         ) from None

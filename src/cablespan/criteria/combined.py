@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from .base import LABEL_HOLDS, LABEL_NOT, Criterion, Label, Variable, get, register
+from .base import LABEL_HOLDS, LABEL_NOT, Criterion, Label, Variable, get, register, set_combiner
 from .base import names as registered
 
 __all__ = ["ALIASES", "Combined", "combine", "parse", "part_view"]
@@ -233,3 +233,6 @@ def part_view(ds: Any, part: str | Criterion) -> Any:
     view = ds[list(keep)].rename({k: v for k, v in keep.items() if k != v})
     view.attrs = {**ds.attrs, "criterion": want.name}
     return view
+
+
+set_combiner(parse)  # get("wrench_closure,interference") builds the combination

@@ -42,7 +42,7 @@ from ..model.structure import CABLE_LENGTH_REL
 from ..model.structure import pose_positions as _positions
 from ..model.structure import pose_rotations as _rotations
 from .base import Criterion, Label, Variable, register
-from .segments import clearance_kernel
+from .segments import clearance_kernel, rotation_errors
 
 __all__ = [
     "CLEARANCE_REL",
@@ -107,9 +107,17 @@ def _kernel_arguments(robot: Any) -> tuple:
         np.asarray([s.frame for s in shapes], dtype=float).reshape(-1, 3, 4),
         np.asarray(t0, dtype=np.int64),
         np.asarray(t1, dtype=np.int64),
+        np.asarray([_ball(s) for s in shapes], dtype=float).reshape(-1, 4),
         np.concatenate(tris) if tris else np.zeros((0, 3, 3)),
         CABLE_LENGTH_REL * robot.scale,
     )
+
+
+def _ball(shape) -> list[float]:
+    """A ball holding the shape: the centre of its corners' bounding box, the farthest corner."""
+    pts = shape.triangles.reshape(-1, 3)
+    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    return [*centre, float(np.linalg.norm(pts - centre, axis=1).max()) * (1 + 1e-12)]
 
 
 @dataclass(frozen=True)
@@ -144,7 +152,7 @@ def interference(robot: Any, positions: Any, orientations: Any = None) -> Interf
     """
     P = _positions(robot, positions)
     N = P.shape[0]
-    R = np.ascontiguousarray(_rotations(robot, N, orientations), dtype=float)
+    R = _checked_rotations(robot, N, orientations)
     clearance = np.empty(N)
     ea = np.empty(N, dtype=np.int16)
     eb = np.empty(N, dtype=np.int16)
@@ -156,6 +164,24 @@ def interference(robot: Any, positions: Any, orientations: Any = None) -> Interf
         clearance=clearance,
         closest=np.column_stack([ea, eb]),
     )
+
+
+def _checked_rotations(robot: Any, N: int, orientations: Any) -> np.ndarray:
+    """Rotations (N, 3, 3), checked as :func:`cablespan.model.structure.pose_rotations` checks
+    them, a batch of matrices by the compiled :func:`rotation_errors` (numpy's check of 10⁶
+    matrices costs as much as the clearance kernel itself)."""
+    ori = None if orientations is None else np.asarray(orientations, dtype=float)
+    if robot.motion.startswith("planar") or ori is None or ori.shape != (N, 3, 3) or N == 1:
+        if ori is not None and ori.shape == (3, 3) and not robot.motion.startswith("planar"):
+            return np.ascontiguousarray(np.broadcast_to(_rotations(robot, 1, ori)[0], (N, 3, 3)))
+        return np.ascontiguousarray(_rotations(robot, N, orientations), dtype=float)
+    R = np.ascontiguousarray(ori)
+    err = rotation_errors(R)
+    bad = np.flatnonzero(~(err <= 1e-9))
+    if bad.size:
+        _rotations(robot, 1, R[bad[0]][None])  # its message names what is wrong
+        raise ValueError(f"orientations: expected rotation matrices, pose {bad[0]} is not one")
+    return R
 
 
 def evaluate(robot: Any, positions: Any, orientations: Any, metric: bool = False) -> dict:

@@ -32,9 +32,14 @@ projection then uses ``t = 0``: a point.
 
 **Segment–box.** In the box's frame (half extents ``h``), ``g(s) = dist(p0 + s u, box)² =
 Σ_k max(0, |y_k(s)| − h_k)²`` is convex and piecewise quadratic in s, with breakpoints where a
-coordinate crosses ``±h_k`` (at most 6). :func:`seg_box_dist2` minimises each piece in closed form
-and keeps the smallest value of g at the piece minimisers: the exact minimum (0 when the segment
-enters the box).
+coordinate crosses ``±h_k`` (at most 6). When g does not decrease at ``s = 0`` (``g'(0) = 2 Σ_k
+e_k u_k ≥ 0``, e the signed excess of the end point over the box), convexity puts the minimum at
+that end point; likewise at ``s = 1`` (``g'(1) ≤ 0``): a cable that leaves the platform outward,
+the common case, costs one point–box distance. A segment that enters the box (the slab test:
+the parameter intervals of the three slabs overlap within [0, 1]) is at distance 0. Otherwise
+:func:`seg_box_dist2` minimises each
+piece in closed form and keeps the smallest value of g at the piece minimisers: the exact minimum
+(0 when the segment enters the box).
 
 **Segment–triangle.** The minimum distance between a segment and a triangle (both convex) is
 attained at a pair of features; the segment meets the triangle (distance 0), or the closest pair
@@ -60,6 +65,7 @@ from numba import njit, prange
 __all__ = [
     "clearance_kernel",
     "point_seg_dist2",
+    "rotation_errors",
     "seg_box_dist2",
     "seg_seg_dist2",
     "seg_tri_dist2",
@@ -167,6 +173,16 @@ def seg_seg_dist2(p0, p1, q0, q1):
 
 
 @njit(**_JIT)
+def _excess(y, h):
+    """Signed excess of a coordinate over the slab |y| ≤ h (0 inside)."""
+    if y > h:
+        return y - h
+    if y < -h:
+        return y + h
+    return 0.0
+
+
+@njit(**_JIT)
 def _box_g(y0, y1, y2, h0, h1, h2):
     g0 = max(0.0, abs(y0) - h0)
     g1 = max(0.0, abs(y1) - h1)
@@ -178,9 +194,37 @@ def _box_g(y0, y1, y2, h0, h1, h2):
 def _seg_box(p0x, p0y, p0z, ux, uy, uz, h0, h1, h2, cuts):
     """Squared distance from segment p0 + s u to the box |y_k| ≤ h_k (in the box's frame);
     ``cuts``: scratch of 8 floats."""
+    # g is convex: when it does not decrease from an end point, that end point is the minimum
+    e0 = _excess(p0x, h0)
+    e1 = _excess(p0y, h1)
+    e2 = _excess(p0z, h2)
+    g0 = e0 * e0 + e1 * e1 + e2 * e2
+    if g0 == 0.0 or e0 * ux + e1 * uy + e2 * uz >= 0.0:  # g'(0) = 2 Σ excess_k u_k
+        return g0
+    f0 = _excess(p0x + ux, h0)
+    f1 = _excess(p0y + uy, h1)
+    f2 = _excess(p0z + uz, h2)
+    if f0 * ux + f1 * uy + f2 * uz <= 0.0:  # g'(1) ≤ 0
+        return f0 * f0 + f1 * f1 + f2 * f2
     p = (p0x, p0y, p0z)
     u = (ux, uy, uz)
     h = (h0, h1, h2)
+    # the slab test: does the segment enter the box? (then the distance is 0)
+    lo, hi = 0.0, 1.0
+    for k in range(3):
+        if u[k] == 0.0:
+            if abs(p[k]) > h[k]:
+                lo, hi = 1.0, 0.0
+                break
+        else:
+            a = (-h[k] - p[k]) / u[k]
+            b = (h[k] - p[k]) / u[k]
+            lo = max(lo, min(a, b))
+            hi = min(hi, max(a, b))
+            if lo > hi:
+                break
+    if lo <= hi:
+        return 0.0
     cuts[0] = 0.0
     n = 1
     for k in range(3):
@@ -332,6 +376,7 @@ def clearance_kernel(
     shape_T,
     shape_t0,
     shape_t1,
+    shape_ball,
     tris,
     tiny,
     clearance,
@@ -367,6 +412,10 @@ def clearance_kernel(
         Box: its frame from the shape's frame (P or W), ``y = R x + t``.
     shape_t0, shape_t1 : ndarray of int64, shape (S,)
         Triangle range of a mesh in ``tris``.
+    shape_ball : ndarray, shape (S, 4)
+        A ball holding an obstacle (centre in W, radius): a cable whose distance to the ball,
+        less its radius, is no smaller than the best clearance so far cannot attain the minimum
+        and is skipped (the clearance and the closest pair are those of the full check).
     tris : ndarray, shape (T, 3, 3)
     tiny : float
         A cable not longer than this is zero-length: the pose is invalid.
@@ -386,19 +435,21 @@ def clearance_kernel(
         # x_i → a_i and lengths, in W
         X = np.empty((m, 3))
         U = np.empty((m, 3))
+        D = np.empty((m, 3))
         Lc = np.empty(m)
         cuts = np.empty(8)
         for n in range(blk * _BLOCK, min(N, (blk + 1) * _BLOCK)):
             _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair_j,
                       trim_attach, trim_anchor, exclusion, shape_kind, shape_in_platform,
-                      shape_half, shape_T, shape_t0, shape_t1, tris, tiny, clearance, elem_a,
-                      elem_b, valid, X, U, Lc, cuts, m, K, S)  # fmt: skip
+                      shape_half, shape_T, shape_t0, shape_t1, shape_ball, tris, tiny,
+                      clearance, elem_a, elem_b, valid, X, U, D, Lc, cuts, m, K, S)  # fmt: skip
 
 
 @njit(**_JIT)
 def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair_j, trim_attach,
               trim_anchor, exclusion, shape_kind, shape_in_platform, shape_half, shape_T,
-              shape_t0, shape_t1, tris, tiny, clearance, elem_a, elem_b, valid, X, U, Lc, cuts,
+              shape_t0, shape_t1, shape_ball, tris, tiny, clearance, elem_a, elem_b, valid, X, U,
+              D, Lc, cuts,
               m, K, S):  # fmt: skip
     if True:
         R = rotations[n]
@@ -410,6 +461,7 @@ def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair
             X[i, 1] = py + R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
             X[i, 2] = pz + R[2, 0] * b0 + R[2, 1] * b1 + R[2, 2] * b2
             lx, ly, lz = anchors[i, 0] - X[i, 0], anchors[i, 1] - X[i, 1], anchors[i, 2] - X[i, 2]
+            D[i, 0], D[i, 1], D[i, 2] = lx, ly, lz
             L = math.sqrt(lx * lx + ly * ly + lz * lz)
             Lc[i] = L
             if not L > tiny:
@@ -423,27 +475,25 @@ def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair
         for k in range(K):
             i, j = pair_i[k], pair_j[k]
             ti, ta = trim_attach[k], trim_anchor[k]
-            li = Lc[i] - ti - ta
-            lj = Lc[j] - ti - ta
-            if li < 0.0 or lj < 0.0:
-                continue  # a cable inside the excluded neighbourhoods of both its ends
-            d2 = _seg_seg(
-                X[i, 0] + ti * U[i, 0],
-                X[i, 1] + ti * U[i, 1],
-                X[i, 2] + ti * U[i, 2],
-                li * U[i, 0],
-                li * U[i, 1],
-                li * U[i, 2],
-                X[j, 0] + ti * U[j, 0],
-                X[j, 1] + ti * U[j, 1],
-                X[j, 2] + ti * U[j, 2],
-                lj * U[j, 0],
-                lj * U[j, 1],
-                lj * U[j, 2],
-            )
-            c = math.sqrt(d2) - radii[i] - radii[j]
-            if c < best:
-                best, ea, eb = c, i, j
+            if ti == 0.0 and ta == 0.0:  # no shared end: the whole cables
+                d2 = _seg_seg(
+                    X[i, 0], X[i, 1], X[i, 2], D[i, 0], D[i, 1], D[i, 2],
+                    X[j, 0], X[j, 1], X[j, 2], D[j, 0], D[j, 1], D[j, 2],
+                )  # fmt: skip
+            else:
+                li = Lc[i] - ti - ta
+                lj = Lc[j] - ti - ta
+                if li < 0.0 or lj < 0.0:
+                    continue  # a cable inside the excluded neighbourhoods of both its ends
+                d2 = _seg_seg(
+                    X[i, 0] + ti * U[i, 0], X[i, 1] + ti * U[i, 1], X[i, 2] + ti * U[i, 2],
+                    li * U[i, 0], li * U[i, 1], li * U[i, 2],
+                    X[j, 0] + ti * U[j, 0], X[j, 1] + ti * U[j, 1], X[j, 2] + ti * U[j, 2],
+                    lj * U[j, 0], lj * U[j, 1], lj * U[j, 2],
+                )  # fmt: skip
+            reach = best + radii[i] + radii[j]  # a smaller clearance: sqrt(d2) < reach
+            if reach > 0.0 and d2 < reach * reach:
+                best, ea, eb = math.sqrt(d2) - radii[i] - radii[j], i, j
         for s in range(S):
             for i in range(m):
                 keep = Lc[i] - exclusion[i]
@@ -464,6 +514,15 @@ def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair
                 else:  # in W, from the attachment to the anchor's neighbourhood
                     q0, q1, q2 = X[i, 0], X[i, 1], X[i, 2]
                     w0, w1, w2 = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
+                if not shape_in_platform[s]:  # a cable starts at the platform: no use there
+                    ball = shape_ball[s]
+                    reach = best + radii[i] + ball[3]  # skip when |c, segment| ≥ reach
+                    if reach <= 0.0:
+                        continue
+                    c2 = _pt_seg(ball[0], ball[1], ball[2], q0, q1, q2, w0, w1, w2,
+                                 w0 * w0 + w1 * w1 + w2 * w2)  # fmt: skip
+                    if c2 >= reach * reach:
+                        continue
                 d2 = _shape_dist2(
                     q0,
                     q1,
@@ -486,3 +545,23 @@ def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair
         elem_a[n] = ea
         elem_b[n] = eb
         valid[n] = ok
+
+
+@njit(parallel=True, **_JIT)
+def rotation_errors(R):
+    """Per matrix of ``R`` (N, 3, 3): ``max(max|RᵀR − I|, |det R − 1|)`` (0 for a rotation)."""
+    N = R.shape[0]
+    out = np.empty(N)
+    for n in prange(N):
+        worst = 0.0
+        for i in range(3):
+            for k in range(3):
+                dot = R[n, 0, i] * R[n, 0, k] + R[n, 1, i] * R[n, 1, k] + R[n, 2, i] * R[n, 2, k]
+                worst = max(worst, abs(dot - (1.0 if i == k else 0.0)))
+        det = (
+            R[n, 0, 0] * (R[n, 1, 1] * R[n, 2, 2] - R[n, 1, 2] * R[n, 2, 1])
+            - R[n, 0, 1] * (R[n, 1, 0] * R[n, 2, 2] - R[n, 1, 2] * R[n, 2, 0])
+            + R[n, 0, 2] * (R[n, 1, 0] * R[n, 2, 1] - R[n, 1, 1] * R[n, 2, 0])
+        )
+        out[n] = max(worst, abs(det - 1.0))  # NaN propagates: not a rotation
+    return out
