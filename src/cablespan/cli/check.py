@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
         "moment_length": float(robot.moment_length),
         "iterations": int(res.iterations[0]),
         "interference_free": clear["free"],
-        "clearance": clear["clearance"],
+        "clearance": clear["clearance"] if math.isfinite(clear["clearance"]) else None,
         "closest_pair": clear["closest"],
         "cables": [
             {"name": name, "length": float(length), "direction": u[:d].tolist()}

@@ -13,10 +13,11 @@ Each row is one step of the ``step`` timeline; the verdict of the criterion (wre
 :func:`cablespan.wrench_closure`, or ``--criterion``, e.g. ``closure,interference``) with its
 distances is logged at each step (see :mod:`cablespan.outputs.rerun`).
 
-With interference among the criteria the cables are also checked *between* consecutive poses
+With interference among the criteria every cable pair is also checked *between* consecutive poses
 (:func:`cablespan.criteria.swept_interference`: the motion between two rows is linear in position
 and geodesic in rotation, and a proven bound on how far the cables move settles each step, or
 halves it): pose k then holds only if the step from pose k − 1 to it is interference-free too.
+(Cable–platform and cable–obstacle contacts are checked at the poses only.)
 """
 
 from __future__ import annotations
