@@ -449,102 +449,101 @@ def clearance_kernel(
 def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair_j, trim_attach,
               trim_anchor, exclusion, shape_kind, shape_in_platform, shape_half, shape_T,
               shape_t0, shape_t1, shape_ball, tris, tiny, clearance, elem_a, elem_b, valid, X, U,
-              D, Lc, cuts,
-              m, K, S):  # fmt: skip
-    if True:
-        R = rotations[n]
-        px, py, pz = positions[n, 0], positions[n, 1], positions[n, 2]
-        ok = True
+              D, Lc, cuts, m, K, S):  # fmt: skip
+    """One pose of :func:`clearance_kernel` (scratch X, U, D, Lc, cuts from the caller)."""
+    R = rotations[n]
+    px, py, pz = positions[n, 0], positions[n, 1], positions[n, 2]
+    ok = True
+    for i in range(m):
+        b0, b1, b2 = attachments[i, 0], attachments[i, 1], attachments[i, 2]
+        X[i, 0] = px + R[0, 0] * b0 + R[0, 1] * b1 + R[0, 2] * b2
+        X[i, 1] = py + R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
+        X[i, 2] = pz + R[2, 0] * b0 + R[2, 1] * b1 + R[2, 2] * b2
+        lx, ly, lz = anchors[i, 0] - X[i, 0], anchors[i, 1] - X[i, 1], anchors[i, 2] - X[i, 2]
+        D[i, 0], D[i, 1], D[i, 2] = lx, ly, lz
+        L = math.sqrt(lx * lx + ly * ly + lz * lz)
+        Lc[i] = L
+        if not L > tiny:
+            ok = False
+            U[i, 0] = U[i, 1] = U[i, 2] = 0.0
+        else:
+            U[i, 0], U[i, 1], U[i, 2] = lx / L, ly / L, lz / L
+    best = np.inf
+    ea = -1
+    eb = -1
+    for k in range(K):
+        i, j = pair_i[k], pair_j[k]
+        ti, ta = trim_attach[k], trim_anchor[k]
+        if ti == 0.0 and ta == 0.0:  # no shared end: the whole cables
+            d2 = _seg_seg(
+                X[i, 0], X[i, 1], X[i, 2], D[i, 0], D[i, 1], D[i, 2],
+                X[j, 0], X[j, 1], X[j, 2], D[j, 0], D[j, 1], D[j, 2],
+            )  # fmt: skip
+        else:
+            li = Lc[i] - ti - ta
+            lj = Lc[j] - ti - ta
+            if li < 0.0 or lj < 0.0:
+                continue  # a cable inside the excluded neighbourhoods of both its ends
+            d2 = _seg_seg(
+                X[i, 0] + ti * U[i, 0], X[i, 1] + ti * U[i, 1], X[i, 2] + ti * U[i, 2],
+                li * U[i, 0], li * U[i, 1], li * U[i, 2],
+                X[j, 0] + ti * U[j, 0], X[j, 1] + ti * U[j, 1], X[j, 2] + ti * U[j, 2],
+                lj * U[j, 0], lj * U[j, 1], lj * U[j, 2],
+            )  # fmt: skip
+        reach = best + radii[i] + radii[j]  # a smaller clearance: sqrt(d2) < reach
+        if reach > 0.0 and d2 < reach * reach:
+            best, ea, eb = math.sqrt(d2) - radii[i] - radii[j], i, j
+    for s in range(S):
         for i in range(m):
-            b0, b1, b2 = attachments[i, 0], attachments[i, 1], attachments[i, 2]
-            X[i, 0] = px + R[0, 0] * b0 + R[0, 1] * b1 + R[0, 2] * b2
-            X[i, 1] = py + R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
-            X[i, 2] = pz + R[2, 0] * b0 + R[2, 1] * b1 + R[2, 2] * b2
-            lx, ly, lz = anchors[i, 0] - X[i, 0], anchors[i, 1] - X[i, 1], anchors[i, 2] - X[i, 2]
-            D[i, 0], D[i, 1], D[i, 2] = lx, ly, lz
-            L = math.sqrt(lx * lx + ly * ly + lz * lz)
-            Lc[i] = L
-            if not L > tiny:
-                ok = False
-                U[i, 0] = U[i, 1] = U[i, 2] = 0.0
-            else:
-                U[i, 0], U[i, 1], U[i, 2] = lx / L, ly / L, lz / L
-        best = np.inf
-        ea = -1
-        eb = -1
-        for k in range(K):
-            i, j = pair_i[k], pair_j[k]
-            ti, ta = trim_attach[k], trim_anchor[k]
-            if ti == 0.0 and ta == 0.0:  # no shared end: the whole cables
-                d2 = _seg_seg(
-                    X[i, 0], X[i, 1], X[i, 2], D[i, 0], D[i, 1], D[i, 2],
-                    X[j, 0], X[j, 1], X[j, 2], D[j, 0], D[j, 1], D[j, 2],
-                )  # fmt: skip
-            else:
-                li = Lc[i] - ti - ta
-                lj = Lc[j] - ti - ta
-                if li < 0.0 or lj < 0.0:
-                    continue  # a cable inside the excluded neighbourhoods of both its ends
-                d2 = _seg_seg(
-                    X[i, 0] + ti * U[i, 0], X[i, 1] + ti * U[i, 1], X[i, 2] + ti * U[i, 2],
-                    li * U[i, 0], li * U[i, 1], li * U[i, 2],
-                    X[j, 0] + ti * U[j, 0], X[j, 1] + ti * U[j, 1], X[j, 2] + ti * U[j, 2],
-                    lj * U[j, 0], lj * U[j, 1], lj * U[j, 2],
-                )  # fmt: skip
-            reach = best + radii[i] + radii[j]  # a smaller clearance: sqrt(d2) < reach
-            if reach > 0.0 and d2 < reach * reach:
-                best, ea, eb = math.sqrt(d2) - radii[i] - radii[j], i, j
-        for s in range(S):
-            for i in range(m):
-                keep = Lc[i] - exclusion[i]
-                if keep <= 0.0:
+            keep = Lc[i] - exclusion[i]
+            if keep <= 0.0:
+                continue
+            if shape_in_platform[s]:
+                # the cable beyond its attachment neighbourhood, in P: y = Rᵀ(x − p)
+                sx = X[i, 0] + exclusion[i] * U[i, 0] - px
+                sy = X[i, 1] + exclusion[i] * U[i, 1] - py
+                sz = X[i, 2] + exclusion[i] * U[i, 2] - pz
+                q0 = R[0, 0] * sx + R[1, 0] * sy + R[2, 0] * sz
+                q1 = R[0, 1] * sx + R[1, 1] * sy + R[2, 1] * sz
+                q2 = R[0, 2] * sx + R[1, 2] * sy + R[2, 2] * sz
+                wx, wy, wz = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
+                w0 = R[0, 0] * wx + R[1, 0] * wy + R[2, 0] * wz
+                w1 = R[0, 1] * wx + R[1, 1] * wy + R[2, 1] * wz
+                w2 = R[0, 2] * wx + R[1, 2] * wy + R[2, 2] * wz
+            else:  # in W, from the attachment to the anchor's neighbourhood
+                q0, q1, q2 = X[i, 0], X[i, 1], X[i, 2]
+                w0, w1, w2 = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
+            if not shape_in_platform[s]:  # a cable starts at the platform: no use there
+                ball = shape_ball[s]
+                reach = best + radii[i] + ball[3]  # skip when |c, segment| ≥ reach
+                if reach <= 0.0:
                     continue
-                if shape_in_platform[s]:
-                    # the cable beyond its attachment neighbourhood, in P: y = Rᵀ(x − p)
-                    sx = X[i, 0] + exclusion[i] * U[i, 0] - px
-                    sy = X[i, 1] + exclusion[i] * U[i, 1] - py
-                    sz = X[i, 2] + exclusion[i] * U[i, 2] - pz
-                    q0 = R[0, 0] * sx + R[1, 0] * sy + R[2, 0] * sz
-                    q1 = R[0, 1] * sx + R[1, 1] * sy + R[2, 1] * sz
-                    q2 = R[0, 2] * sx + R[1, 2] * sy + R[2, 2] * sz
-                    wx, wy, wz = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
-                    w0 = R[0, 0] * wx + R[1, 0] * wy + R[2, 0] * wz
-                    w1 = R[0, 1] * wx + R[1, 1] * wy + R[2, 1] * wz
-                    w2 = R[0, 2] * wx + R[1, 2] * wy + R[2, 2] * wz
-                else:  # in W, from the attachment to the anchor's neighbourhood
-                    q0, q1, q2 = X[i, 0], X[i, 1], X[i, 2]
-                    w0, w1, w2 = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
-                if not shape_in_platform[s]:  # a cable starts at the platform: no use there
-                    ball = shape_ball[s]
-                    reach = best + radii[i] + ball[3]  # skip when |c, segment| ≥ reach
-                    if reach <= 0.0:
-                        continue
-                    c2 = _pt_seg(ball[0], ball[1], ball[2], q0, q1, q2, w0, w1, w2,
-                                 w0 * w0 + w1 * w1 + w2 * w2)  # fmt: skip
-                    if c2 >= reach * reach:
-                        continue
-                d2 = _shape_dist2(
-                    q0,
-                    q1,
-                    q2,
-                    w0,
-                    w1,
-                    w2,
-                    shape_kind[s],
-                    shape_half[s],
-                    shape_T[s],
-                    tris,
-                    shape_t0[s],
-                    shape_t1[s],
-                    cuts,
-                )
-                c = math.sqrt(d2) - radii[i]
-                if c < best:
-                    best, ea, eb = c, i, m + s
-        clearance[n] = best
-        elem_a[n] = ea
-        elem_b[n] = eb
-        valid[n] = ok
+                c2 = _pt_seg(ball[0], ball[1], ball[2], q0, q1, q2, w0, w1, w2,
+                             w0 * w0 + w1 * w1 + w2 * w2)  # fmt: skip
+                if c2 >= reach * reach:
+                    continue
+            d2 = _shape_dist2(
+                q0,
+                q1,
+                q2,
+                w0,
+                w1,
+                w2,
+                shape_kind[s],
+                shape_half[s],
+                shape_T[s],
+                tris,
+                shape_t0[s],
+                shape_t1[s],
+                cuts,
+            )
+            c = math.sqrt(d2) - radii[i]
+            if c < best:
+                best, ea, eb = c, i, m + s
+    clearance[n] = best
+    elem_a[n] = ea
+    elem_b[n] = eb
+    valid[n] = ok
 
 
 @njit(parallel=True, **_JIT)
