@@ -109,17 +109,19 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="workspace kind (default: constant for one orientation, total for a set)",
     )
     parser.add_argument(
-        "--criterion",
-        choices=("closure", "feasible", "static"),
-        help="what a pose must satisfy: wrench closure, wrench feasibility (tension limits, "
-        "gravity, the file's [requirements]) or static (tension limits and gravity); default: "
-        "the file's [sweep] criterion, else closure",
-    )
-    parser.add_argument(
         "--distances",
         action="store_true",
         help="closure: keep the n+1 distances per pose (feasible and static always keep the "
         "capacity margin)",
+    )
+    parser.add_argument(
+        "--criterion",
+        metavar="NAME[,NAME...]",
+        help="what a pose must satisfy: closure (wrench closure), feasible (wrench feasibility: "
+        "tension limits, gravity, the file's [requirements]), static (tension limits and "
+        "gravity), interference (no cable collides), or several joined by commas, holding "
+        "together, each one's variables kept (e.g. closure,interference); default: the file's "
+        "[sweep] criterion, else closure",
     )
     parser.add_argument(
         "--workers",
@@ -285,22 +287,23 @@ def _orientations(args, robot):
     return Orientations.rpy_grid(*ranges)
 
 
-def _criterion(args: argparse.Namespace, robot) -> str:
-    """``--criterion``, else the file's ``[sweep] criterion``, else closure; checked up front."""
-    from ..criteria import get as get_criterion
+def _criterion(args: argparse.Namespace, robot):
+    """``--criterion``, else the file's ``[sweep] criterion``, else closure; what each part
+    needs from the robot is checked up front (one line naming the file's field)."""
     from ..criteria import provides
     from ..criteria.feasible import check_finite_limits
 
     default = robot.default_sweep.criterion if robot.default_sweep is not None else None
-    crit = get_criterion(args.criterion or default or "closure")
-    if "tension_limits" in crit.needs:
-        check_finite_limits(robot, f"criterion {crit.name}")
-    if "mass" in crit.needs and "mass" not in provides(robot):
-        raise CablespanError(
-            f"{args.file}: platform.mass: criterion {crit.name} needs the platform's mass (kg) in "
-            "a [platform] table"
-        )
-    return crit.name
+    crit = criterion_arg(args.criterion or default or "closure")
+    for part in getattr(crit, "parts", ()) or (crit,):
+        if "tension_limits" in part.needs:
+            check_finite_limits(robot, f"criterion {part.name}")
+        if "mass" in part.needs and "mass" not in provides(robot):
+            raise CablespanError(
+                f"{args.file}: platform.mass: criterion {part.name} needs the platform's mass "
+                "(kg) in a [platform] table"
+            )
+    return crit
 
 
 #: The options taking numbers, as (flag, attribute): each must be finite.
@@ -428,6 +431,9 @@ def run(args: argparse.Namespace) -> int:
                 "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
             ):
                 print(f"figure     {fig}")
+        if hasattr(spec.criterion_spec, "breakdown"):  # a combination: where the parts differ
+            for path in write_breakdown(robot, outcome.dataset, rrd, plots, args):
+                print(f"breakdown  {path}")
     return 0
 
 
@@ -438,6 +444,16 @@ def _check_distinct(args, robot, rrd_path, plots_dir) -> None:
         prefix = store_stem(args.out) if args.out else robot.name
         outputs += [Output("--plots", f) for f in figure_files(plots_dir, prefix, args.format)]
     check_outputs({"robot file": args.file, "--poses file": args.poses}, outputs)
+
+
+def criterion_arg(text: str | None):
+    """The criterion of ``--criterion`` (a name or a comma list), or a one-line error."""
+    from ..criteria import parse
+
+    try:
+        return parse(text)
+    except ValueError as exc:
+        raise CablespanError(f"--criterion: {str(exc).removeprefix('criterion: ')}") from None
 
 
 def _stored_chunk_size(out: str) -> int | None:
@@ -497,6 +513,20 @@ def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path 
     rrd = None if args.no_rrd else args.rrd or (beside / f"{stem}.rrd" if beside else None)
     plots = None if args.no_plots else args.plots or beside
     return (None if rrd is None else Path(rrd)), (None if plots is None else Path(plots))
+
+
+def write_breakdown(robot, ds, rrd, plots, args) -> list:
+    """The combined criterion's breakdown (:mod:`cablespan.outputs.breakdown`) beside the
+    recording and the figures: ``NAME_breakdown.rrd`` and ``NAME_breakdown.FMT``."""
+    from ..outputs import write
+
+    stem = store_stem(args.out) if args.out else robot.name
+    out = []
+    if rrd is not None:
+        out += write("breakdown_rerun", robot, ds, Path(rrd).with_name(f"{stem}_breakdown.rrd"))
+    if plots is not None:
+        out += write("breakdown", robot, ds, Path(plots) / f"{stem}_breakdown.{args.format}")
+    return out
 
 
 def run_sweep(robot, spec, args):

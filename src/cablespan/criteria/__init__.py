@@ -7,6 +7,10 @@
 * :mod:`cablespan.criteria.feasible` — wrench feasibility (:func:`wrench_feasible`,
   :data:`WRENCH_FEASIBLE`) and the static workspace (:data:`STATIC`), on the capacity margin of
   :mod:`cablespan.feasible`.
+* :mod:`cablespan.criteria.interference` — cable–cable, cable–platform, cable–obstacle
+  interference (:func:`interference`, :data:`INTERFERENCE`), its closed forms in
+  :mod:`cablespan.criteria.segments`;
+* :mod:`cablespan.criteria.combined` — several criteria at once (:func:`combine`, :func:`parse`).
 
 A new criterion is a new module here that builds a :class:`Criterion` and registers it.
 """
@@ -27,11 +31,14 @@ from .base import (
     register,
 )
 from .closure import WRENCH_CLOSURE
+from .combined import Combined, combine, parse, part_view
 from .feasible import STATIC, WRENCH_FEASIBLE, WrenchFeasible, wrench_feasible
+from .interference import INTERFERENCE, interference, swept_interference
 from .workspace import METHODS, WrenchClosure, wrench_closure
 
 __all__ = [
     "DEFAULT",
+    "INTERFERENCE",
     "LABEL_HOLDS",
     "LABEL_INVALID",
     "LABEL_NOT",
@@ -40,16 +47,22 @@ __all__ = [
     "STATIC",
     "WRENCH_CLOSURE",
     "WRENCH_FEASIBLE",
+    "Combined",
     "Criterion",
     "Label",
     "Variable",
     "WrenchClosure",
     "WrenchFeasible",
+    "combine",
     "criterion_of",
     "get",
+    "interference",
     "names",
+    "parse",
+    "part_view",
     "provides",
     "register",
+    "swept_interference",
     "wrench_closure",
     "wrench_feasible",
 ]

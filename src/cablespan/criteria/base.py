@@ -42,6 +42,7 @@ __all__ = [
     "names",
     "provides",
     "register",
+    "set_combiner",
 ]
 
 #: What a criterion may need from the robot.
@@ -223,6 +224,15 @@ def provides(robot: Any) -> set[str]:
 _REGISTRY: dict[str, Criterion] = {}
 _ALIASES: dict[str, str] = {}
 
+#: Builds a combination from a comma list of names (set by :mod:`cablespan.criteria.combined`).
+_COMBINER: Callable[[str], Criterion] | None = None
+
+
+def set_combiner(combiner: Callable[[str], Criterion]) -> None:
+    """Let :func:`get` build ``"a,b"`` with ``combiner`` (:func:`cablespan.criteria.combine`)."""
+    global _COMBINER
+    _COMBINER = combiner
+
 
 def register(criterion: Criterion) -> Criterion:
     """Make ``criterion`` known by its name and aliases (replacing one of the same name)."""
@@ -238,7 +248,11 @@ def names() -> tuple[str, ...]:
 
 
 def get(criterion: str | Criterion | None = None) -> Criterion:
-    """A criterion by name (None: :data:`DEFAULT`); a :class:`Criterion` is returned as is."""
+    """A criterion by name (None: :data:`DEFAULT`); a :class:`Criterion` is returned as is.
+
+    A comma list of names (``"wrench_closure,interference"``) is their combination
+    (:func:`cablespan.criteria.combined.combine`), built and registered on first use.
+    """
     if isinstance(criterion, Criterion):
         return criterion
     name = DEFAULT if criterion is None else str(criterion)
@@ -246,6 +260,8 @@ def get(criterion: str | Criterion | None = None) -> Criterion:
     try:
         return _REGISTRY[name]
     except KeyError:
+        if "," in name and _COMBINER is not None:  # a combination, by the parts' names
+            return _COMBINER(name)
         known = sorted({*_REGISTRY, *_ALIASES})
         raise ValueError(f"criterion: expected one of {', '.join(known)}, got {name!r}") from None
 

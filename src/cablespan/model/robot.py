@@ -35,6 +35,8 @@ Schema
     force = [10.0, 10.0, 10.0]               #   wrench-feasible criterion: box half-widths (N),
     moment = [1.0, 1.0, 1.0]                 #   (N·m), and/or wrench vertices (n numbers each);
     wrenches = [[0, 0, -50, 0, 0, 0]]        #   see cablespan.model.requirements
+    [geometry]                               # optional: cable diameters, platform shape,
+                                             #   obstacles (schema: cablespan.model.shapes)
 
     [[cables]]                               # one table per cable, at least one
     name = "c1"                              #   required, unique
@@ -101,6 +103,7 @@ from ..errors import ArgumentError, ConfigError
 from ..poses import MAX_LENGTH, PositionGrid, grid_counts
 from .orientation import OrientationSet
 from .requirements import FORCE_MOMENT, Requirements, default_gravity
+from .shapes import load_geometry
 
 __all__ = [
     "MOTIONS",
@@ -283,6 +286,7 @@ class _Config(BaseModel):
     requirements: _Requirements | None = None
     cables: list[_Cable] = Field(min_length=1)
     sweep: _Sweep | None = None
+    geometry: dict[str, Any] | None = None  # checked by cablespan.model.shapes
 
 
 # --------------------------------------------------------------------------------------------------
@@ -636,7 +640,12 @@ class CableRobot:
         frame per attachment, named after the cable.
     frame_ids : tuple of int
         Frame index of each attachment in ``model``.
+    geometry : Geometry or None
+        Cable radii and shapes for the interference criterion (:mod:`cablespan.model.shapes`);
+        None: cables are lines, no shapes.
     """
+
+    geometry = None
 
     def __init__(
         self,
@@ -961,6 +970,7 @@ def load_robot(path: str | Path) -> CableRobot:
         path=path,
         source_hash=hashlib.sha256(data).hexdigest(),
     )
+    robot.geometry = load_geometry(cfg.geometry, path, robot)
     for w in robot.warnings:
         warnings.warn(f"{path}: {w}", stacklevel=2)
     return robot
