@@ -28,6 +28,7 @@ from .errors import ArgumentError, CablespanError, ConfigError, OutputError
 from .model import CableRobot, load_robot
 from .poses import Orientations, PositionGrid, PositionList
 from .results import open_results
+from .results.shape import workspace_shape
 from .version import __version__
 
 compat.install()  # the old module paths (cablespan.kernel, cablespan.robot, ...) as aliases
@@ -56,6 +57,7 @@ __all__ = [
     "regular_simplex",
     "seed_simplex",
     "sweep",
+    "workspace_shape",
     "wrench_closure",
 ]
 

@@ -9,8 +9,10 @@ speed). The verdict variable and its reductions are the dataset's criterion's
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -24,6 +26,7 @@ __all__ = [
     "grid_of",
     "maximal_workspace",
     "orientation_workspace",
+    "shape_lines",
     "summary",
     "total_workspace",
     "verdict",
@@ -108,6 +111,7 @@ class SweepSummary:
     elapsed: float | None
     computed_poses: int | None
     complete: bool
+    shape: dict | None = None  # the store's ``shape`` attribute (cablespan.results.shape)
 
     @property
     def fraction(self) -> float:
@@ -131,6 +135,8 @@ class SweepSummary:
         ]
         if self.measure is not None:
             lines.append(f"{self.measure_unit:<10} {self.measure:.6g}")
+        if self.shape:
+            lines += shape_lines(self.shape)
         if self.elapsed is not None:
             rate = self.poses_per_s
             rate_text = f"{rate:.0f} poses/s" if rate else "nothing computed"
@@ -186,4 +192,34 @@ def summary(ds: xr.Dataset, elapsed: float | None = None, computed_poses: int | 
         elapsed=elapsed,
         computed_poses=computed_poses,
         complete=bool(ds.attrs.get("complete", False)),
+        shape=_shape_attr(ds),
     )
+
+
+def _shape_attr(ds) -> dict | None:
+    try:
+        return json.loads(ds.attrs["shape"]) if "shape" in ds.attrs else None
+    except (TypeError, ValueError):
+        return None
+
+
+def shape_lines(s: dict[str, Any]) -> list[str]:
+    """Summary lines of a ``shape`` attribute (see :meth:`WorkspaceShape.summary`)."""
+    unit = str(s.get("unit", ""))
+    short = unit.split(" ")[-1]
+    grid = s.get("grid")
+    lines = [
+        f"{'refined':<10} {s['refined']:.7g} {short}"
+        + ("" if grid is None else f" (grid {grid:.6g} {short})")
+        + f", {unit.split(' ')[0]} inside the boundary bisected to {s['tol']:g} × robot scale"
+        + (" (the region reaches the sweep box)" if s.get("touches_box") else "")
+    ]
+    measures = s.get("component_measures", [])
+    if s.get("components") is not None:
+        each = ", ".join(f"{v:.6g}" for v in measures[:8]) + (" …" if len(measures) > 8 else "")
+        largest = f"; largest {measures[0]:.6g} {short}" if measures else ""
+        lines.append(
+            f"{'components':<10} {s['components']} ({s['connectivity']}-connected){largest}"
+            + (f"; each {each}" if len(measures) > 1 else "")
+        )
+    return lines
