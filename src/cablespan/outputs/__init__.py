@@ -5,7 +5,9 @@ none imports another:
 
 * :mod:`cablespan.outputs.rerun` — :func:`write_sweep_recording`,
   :func:`write_trajectory_recording`;
-* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions.
+* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions;
+* :mod:`cablespan.outputs.mesh` — :func:`write_mesh` (the refined boundary as PLY/STL/OBJ);
+  :mod:`cablespan.outputs.shape_rrd` logs that shape into the sweep recording.
 
 What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
 :mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
@@ -26,12 +28,14 @@ from .figures import (
     plot_workspace,
     write_sweep_figures,
 )
+from .mesh import MESH_FORMATS, write_mesh
 from .registry import SweepWriter, register_writer, write, writer, writer_for, writers
 from .rerun import write_sweep_recording, write_trajectory_recording
 
 __all__ = [
     "FORMATS",
     "MAX_PANELS",
+    "MESH_FORMATS",
     "SweepWriter",
     "new_figure",
     "plot_closed_region_3d",
@@ -44,6 +48,7 @@ __all__ = [
     "plot_workspace",
     "register_writer",
     "write",
+    "write_mesh",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",

@@ -74,6 +74,7 @@ from ..results.views import (
     sweep_view,
 )
 from .registry import register_writer
+from .shape_rrd import log_stored_shape
 
 __all__ = ["APPLICATION_ID", "BATCH_POINTS", "write_sweep_recording", "write_trajectory_recording"]
 
@@ -536,6 +537,7 @@ def write_sweep_recording(robot: Any, ds: Any, path: str | Path) -> Path:
                 static=True,
             )
 
+    log_stored_shape(rec, robot, ds)  # the refined boundary, once `cablespan shape` stored one
     _log_stats(rec, ds, view)
     rec.log(
         "summary",
