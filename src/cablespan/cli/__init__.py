@@ -17,6 +17,7 @@ SUBCOMMANDS = {
     "sweep": "sweep",
     "record": "record",
     "plot": "plot",
+    "shape": "shape",
     "import": "import_",
     "export": "export",
 }
