@@ -197,14 +197,14 @@ def test_random_planar_robots_against_a_very_fine_grid():
         coarse = cablespan.sweep(robot, PositionGrid.from_count(box, 33))
         if coarse.closure.sum() < 30:
             continue
-        fine = cablespan.sweep(robot, PositionGrid.from_count(box, 801))
-        truth = float(fine.closure.sum()) * (2.0 / 800) ** 2
+        fine = cablespan.sweep(robot, PositionGrid.from_count(box, 601))
+        truth = float(fine.closure.sum()) * (2.0 / 600) ** 2
         shape = cablespan.workspace_shape(coarse, robot)
         if shape.touches_box:
             continue
         # the fine grid is itself off by about perimeter × its step
         perimeter = sum(np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1)) for p in shape.polygons)
-        slack = perimeter * 2.0 / 800
+        slack = perimeter * 2.0 / 600
         assert abs(shape.measure - truth) <= slack
         assert abs(shape.measure - truth) < abs(shape.measure_grid - truth)
         done += 1

@@ -66,6 +66,7 @@ from .summary import grid_of, shape_lines, verdict
 from .views import rotation_of
 
 __all__ = [
+    "BATCH",
     "DEFAULT_FEATURE_RATIO",
     "DEFAULT_MAX_LEVELS",
     "DEFAULT_TOL",
@@ -161,6 +162,11 @@ class _Counter:
         return counted
 
 
+#: Poses per call of the exact test that :func:`bisect` aims at: with few brackets it tests
+#: several points in each (multisection), so that a call's fixed cost buys more bits.
+BATCH = 4096
+
+
 def bisect(test: Callable, inner: np.ndarray, outer: np.ndarray, tol: float) -> np.ndarray:
     """Boundary points between ``inner`` (test True) and ``outer`` (test False), by bisection.
 
@@ -177,19 +183,33 @@ def bisect(test: Callable, inner: np.ndarray, outer: np.ndarray, tol: float) -> 
     Returns
     -------
     ndarray, shape (N, d): the midpoints of the final brackets.
+
+    Each call of ``test`` divides every bracket into ``2**b`` equal parts (``b = 1``:
+    bisection; more when there are few brackets, up to :data:`BATCH` points a call) and keeps
+    the part where the label first changes, so the bracket shrinks by ``2**b`` a call.
     """
     a = np.array(inner, dtype=float)
-    b = np.array(outer, dtype=float)
-    if len(a) == 0:
+    c = np.array(outer, dtype=float)
+    n = len(a)
+    if n == 0:
         return a
-    length = float(np.max(np.linalg.norm(b - a, axis=1)))
-    steps = max(0, math.ceil(math.log2(length / tol))) if length > tol else 0
-    for _ in range(steps):
-        m = 0.5 * (a + b)
-        ins = test(m)
-        a[ins] = m[ins]
-        b[~ins] = m[~ins]
-    return 0.5 * (a + b)
+    width = float(np.max(np.linalg.norm(c - a, axis=1)))
+    bits = max(0, math.ceil(math.log2(width / tol))) if width > tol else 0
+    per_call = int(min(6, max(1, math.floor(math.log2(max(BATCH / n, 2.0))))))
+    while bits > 0:
+        b = min(per_call, bits)
+        k = 2**b
+        t = np.arange(1, k, dtype=float) / k  # interior points of each bracket
+        pts = a[:, None, :] + t[None, :, None] * (c - a)[:, None, :]
+        ins = test(pts.reshape(-1, a.shape[1])).reshape(n, k - 1)
+        first_out = np.where((~ins).any(axis=1), np.argmin(ins, axis=1), k - 1)  # 0 … k-1
+        lo = np.where(first_out[:, None] > 0, pts[np.arange(n), np.maximum(first_out - 1, 0)], a)
+        hi = np.where(
+            first_out[:, None] < k - 1, pts[np.arange(n), np.minimum(first_out, k - 2)], c
+        )
+        a, c = lo, hi
+        bits -= b
+    return 0.5 * (a + c)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -508,17 +528,25 @@ def _project(test, mid: np.ndarray, normal: np.ndarray, reach: np.ndarray, tol_a
     return out
 
 
-def _refine_polygon(test, poly: np.ndarray, cap: np.ndarray, tol_abs, ratio, levels):
-    """Split the chords of a closed polygon (CCW around the region) at sharp features."""
-    settled = np.zeros(len(poly), dtype=bool)  # segment i: poly[i] -> poly[i + 1]
+def _refine_polygons(test, polys: list, caps: list, tol_abs, ratio, levels):
+    """Split the chords of closed polygons (CCW around the region) off the boundary.
+
+    All polygons at once: one batch of projections a round. Returns the polygons and the
+    points added.
+    """
+    polys = [np.asarray(p, dtype=float) for p in polys]
+    caps = [np.asarray(c, dtype=bool) for c in caps]
+    settled = [np.zeros(len(p), dtype=bool) for p in polys]  # segment i: p[i] -> p[i + 1]
     added = []
     for _ in range(levels):
-        nxt = np.roll(np.arange(len(poly)), -1)
-        todo = ~settled & ~cap & ~cap[nxt]
-        if not todo.any():
+        segs = []  # (polygon, index)
+        for j, (poly, cap, done) in enumerate(zip(polys, caps, settled, strict=True)):
+            nxt = np.roll(np.arange(len(poly)), -1)
+            segs += [(j, int(i)) for i in np.flatnonzero(~done & ~cap & ~cap[nxt])]
+        if not segs:
             break
-        i = np.flatnonzero(todo)
-        a, b = poly[i], poly[nxt[i]]
+        a = np.array([polys[j][i] for j, i in segs])
+        b = np.array([polys[j][(i + 1) % len(polys[j])] for j, i in segs])
         seg = b - a
         length = np.linalg.norm(seg, axis=1)
         keep = length > 0
@@ -528,24 +556,30 @@ def _refine_polygon(test, poly: np.ndarray, cap: np.ndarray, tol_abs, ratio, lev
         p = _project(test, mid, normal, length, tol_abs)
         dev = np.linalg.norm(p - mid, axis=1)
         split = np.isfinite(dev) & (dev > tol_abs) & (dev > ratio * length) & keep
-        settled[i[~split]] = True
-        if not split.any():
-            break
-        new_poly, new_cap, new_settled = [], [], []
-        where = dict(zip(i[split].tolist(), p[split], strict=True))
-        for k in range(len(poly)):
-            new_poly.append(poly[k])
-            new_cap.append(cap[k])
-            if k in where:
-                new_settled.append(False)
-                new_poly.append(where[k])
-                new_cap.append(False)
-                new_settled.append(False)
-                added.append(where[k])
+        where: dict[int, dict[int, np.ndarray]] = {}
+        for (j, i), s_, q in zip(segs, split, p, strict=True):
+            if s_:
+                where.setdefault(j, {})[i] = q
             else:
-                new_settled.append(settled[k])
-        poly, cap, settled = np.array(new_poly), np.array(new_cap), np.array(new_settled)
-    return poly, cap, added
+                settled[j][i] = True
+        if not where:
+            break
+        for j, cuts in where.items():
+            new_poly, new_cap, new_done = [], [], []
+            for k in range(len(polys[j])):
+                new_poly.append(polys[j][k])
+                new_cap.append(caps[j][k])
+                if k in cuts:
+                    new_done.append(False)
+                    new_poly.append(cuts[k])
+                    new_cap.append(False)
+                    new_done.append(False)
+                    added.append(cuts[k])
+                else:
+                    new_done.append(settled[j][k])
+            polys[j], caps[j] = np.array(new_poly), np.array(new_cap)
+            settled[j] = np.array(new_done)
+    return polys, added
 
 
 _KEY = np.int64(1) << 31  # edge key min * _KEY + max (fewer than 2**31 vertices)
@@ -834,17 +868,20 @@ def workspace_shape(
     mesh = None
     cursor = 0
     if d == 2:
+        owners, raw, raw_caps = [], [], []
         for k, contours, _offset in pieces:
             for _c in contours:
                 n = spans.pop(0)
-                poly, pcap = pts_all[cursor : cursor + n], cap_all[cursor : cursor + n]
+                raw.append(pts_all[cursor : cursor + n])
+                raw_caps.append(cap_all[cursor : cursor + n])
+                owners.append(k)
                 cursor += n
-                poly, pcap, added = _refine_polygon(
-                    test, poly, pcap, tol_abs, feature_ratio, int(max_levels)
-                )
-                extra_points += added
-                polygons.append(poly)
-                measures[k - 1] += polygon_area(poly)
+        polygons, added = _refine_polygons(
+            test, raw, raw_caps, tol_abs, feature_ratio, int(max_levels)
+        )
+        extra_points += added
+        for k, poly in zip(owners, polygons, strict=True):
+            measures[k - 1] += polygon_area(poly)
     else:
         Vs, Fs, caps, comps = [], [], [], []
         nv = 0
