@@ -99,7 +99,13 @@ def test_two_discs_any_criterion_area_and_components(tmp_path):
     assert shape.component_measures == pytest.approx(areas, rel=1e-5)
     assert shape.measure == pytest.approx(sum(areas), rel=1e-5)
     # into the store: the component variable selects the largest disc, attrs and summary
-    main(["shape", str(out), "--no-rrd", "--robot", str(ROBOTS / "planar_basic.toml")])
+    assert main(["shape", str(out), "--robot", str(ROBOTS / "planar_basic.toml")]) == 0
+    (strips,) = column(
+        read_rrd(tmp_path / "discs.rrd")["/world/workspace_shape/boundary"],
+        "LineStrips2D:strips",
+        True,
+    )
+    assert len(strips) == 2  # one closed strip per disc
     ds = xr.open_zarr(out)
     comp = ds.component.transpose("x", "y").values
     X, Y = np.meshgrid(ds.x.values, ds.y.values, indexing="ij")
@@ -238,3 +244,15 @@ def test_errors_are_one_line(tmp_path, capsys):
     assert main(["shape", str(tmp_path / "missing.zarr")]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no such results store" in err[0]
+    out = tmp_path / "pb.zarr"
+    cablespan.sweep(robot, PositionGrid.from_count([(-1, 1)] * 2, 5), out=out)
+    for args, says in (
+        (["--mesh", str(tmp_path / "a.vtk")], "expected a .ply, .stl, .obj file"),
+        (["--mesh", str(tmp_path / "a.stl")], "no surface mesh"),
+        (["--connectivity", "26"], "connectivity: expected 4 or 8"),
+    ):
+        assert main(["shape", str(out), "--no-rrd", *args]) == 1
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and says in err[0], err
+    assert not (tmp_path / "a.stl").exists()
+    assert "shape" not in xr.open_zarr(out).attrs  # nothing written by a refused run

@@ -41,6 +41,31 @@ def open_store(path: str | Path):
     return open_results(Path(path))
 
 
+def load_store_robot(ds, store: str | Path, robot_file: str | None = None):
+    """The robot of a store: ``robot_file``, else the file the store names (``robot_file``).
+
+    A robot of another name or motion class than the store's is refused; a file whose hash
+    differs from the store's ``robot_hash`` (edited since the sweep) is reported and used.
+    """
+    robot_file = robot_file or ds.attrs.get("robot_file")
+    if not robot_file:
+        raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
+    if not Path(robot_file).is_file():
+        raise CablespanError(f"{store}: robot file {robot_file} not found; pass --robot FILE")
+    robot, _ = load_quietly(robot_file)
+    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
+        want = ds.attrs.get(attr)
+        if want is not None and want != have:
+            raise CablespanError(
+                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with "
+                f"{want!r}; pass the robot file the sweep used"
+            )
+    want = ds.attrs.get("robot_hash")
+    if want and getattr(robot, "source_hash", want) != want:
+        print(f"note: {robot_file} has changed since the sweep (hash differs); using it anyway")
+    return robot
+
+
 def run(args: argparse.Namespace) -> int:
     store = Path(args.store)
     if not store.exists():
@@ -63,22 +88,7 @@ def run(args: argparse.Namespace) -> int:
             f"{store}: the sweep is not complete; run the same cablespan sweep command to resume "
             "it, then plot"
         )
-    robot_file = args.robot or ds.attrs.get("robot_file")
-    if not robot_file:
-        raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
-    if not Path(robot_file).is_file():
-        raise CablespanError(f"{store}: robot file {robot_file} not found; pass --robot FILE")
-    robot, _ = load_quietly(robot_file)
-    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
-        want = ds.attrs.get(attr)
-        if want is not None and want != have:
-            raise CablespanError(
-                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with "
-                f"{want!r}; pass the robot file the sweep used"
-            )
-    want = ds.attrs.get("robot_hash")
-    if want and getattr(robot, "source_hash", want) != want:
-        print(f"note: {robot_file} has changed since the sweep (hash differs); drawing anyway")
+    robot = load_store_robot(ds, store, args.robot)
     out = Path(args.out) if args.out else store.parent
     paths = write("figures", robot, ds, out, fmt=args.format, prefix=store_stem(store))
     for p in paths:

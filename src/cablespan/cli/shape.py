@@ -3,7 +3,7 @@
 Refines the boundary of the store's workspace by bisection with the exact test, and reports the
 grid and refined area (planar) or volume (spatial) and the connected components. It writes them
 into the store (a ``component`` variable and the ``shape``, ``volume_grid``/``volume_refined``
-or ``area_…`` and ``components`` attributes, so that ``cablespan info`` / the summary list them),
+or ``area_…`` and ``components`` attributes, which the results summary prints),
 rewrites the store's recording beside it with the mesh (spatial) or the boundary line strips
 (planar), and with ``--mesh`` writes the surface mesh (PLY, STL or OBJ). Examples::
 
@@ -25,8 +25,7 @@ from pathlib import Path
 
 from ..errors import CablespanError
 from ..results.shape import DEFAULT_TOL, store_shape, workspace_shape
-from .info import load_quietly
-from .plot import open_store, store_stem
+from .plot import load_store_robot, open_store, store_stem
 
 HELP = "Refine a saved sweep's workspace boundary: area/volume, components, surface mesh."
 
@@ -67,23 +66,6 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--robot", metavar="FILE", help="robot config (default: the store's robot_file)"
     )
-
-
-def load_store_robot(ds, store: Path, robot_file: str | None):
-    """The robot of a store: ``robot_file`` or the store's, of the store's name and motion."""
-    robot_file = robot_file or ds.attrs.get("robot_file")
-    if not robot_file or not Path(robot_file).is_file():
-        raise CablespanError(
-            f"{store}: robot file {robot_file or '(none)'} not found; pass --robot FILE"
-        )
-    robot, _ = load_quietly(robot_file)
-    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
-        want = ds.attrs.get(attr)
-        if want is not None and want != have:
-            raise CablespanError(
-                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with {want!r}"
-            )
-    return robot
 
 
 def run(args: argparse.Namespace) -> int:
