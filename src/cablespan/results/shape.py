@@ -6,8 +6,9 @@ criterion (:class:`cablespan.criteria.Criterion`; its ``evaluate`` is the exact 
 1. **Crossings.** Between two neighbouring grid poses with different labels (one where the
    criterion holds, one where it does not, or is invalid) the boundary is located by bisection
    with the exact test, to ``tol × robot.scale`` (default ``tol = 1e-6``: the same labels at every
-   scale, see :attr:`cablespan.model.CableRobot.scale`). Each bisection halves the bracket:
-   about ``log2(step / (tol · scale))`` exact tests per crossing edge, all edges at once.
+   scale, see :attr:`cablespan.model.CableRobot.scale`): about ``log2(step / (tol · scale))``
+   exact tests per crossing edge, all edges in one batch a call (with few edges, several
+   points per bracket a call: :func:`bisect`).
 2. **Boundary.** Planar robots: marching squares (``skimage.measure.find_contours``) on the
    label field, spatial robots: marching cubes (``skimage.measure.marching_cubes``); at level
    0.5 of a 0/1 field each vertex is the midpoint of one crossing edge, and is moved to that
@@ -20,7 +21,13 @@ criterion (:class:`cablespan.criteria.Criterion`; its ``evaluate`` is the exact 
    boundary point; splits are decided per edge, so the mesh stays conforming (watertight), and
    repeated up to ``max_levels`` times. On smooth parts the chord's offset is
    ``length² κ / 8``, below ``feature_ratio · length`` once the grid resolves the curvature, so
-   only sharp features are split.
+   only sharp features are split (default ratio 0.01 spatial; planar 0: every chord off by more
+   than the tolerance, which is cheap in 2-D). Spatial: edges between vertices whose faces
+   turn by less than ``8 · feature_ratio`` rad are not tested, and a split that would turn a
+   new face against the face it splits (a fold) is not made. Known limit: where faces of the
+   region meet at sharp angles between grid points (the corners of a random anchor hull),
+   slivers of about 0.1 % of the volume remain after the default 4 rounds; more rounds can fold
+   the mesh there (IPAnema 1's box: 3e-5 after 4 rounds).
 4. **Measure.** The area inside the oriented polygons (shoelace) or the volume inside the closed
    oriented triangle mesh (divergence theorem: ``V = Σ_f (v0 · (v1 × v2)) / 6``), beside the grid
    estimate (closed grid points × cell measure).
