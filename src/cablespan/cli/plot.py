@@ -45,6 +45,36 @@ def open_store(path: str | Path):
     return open_results(Path(path))
 
 
+def load_store_robot(ds, store: str | Path, robot_file: str | None = None):
+    """The robot of a store: ``robot_file``, else the file the store names (``robot_file``).
+
+    A robot of another name or motion class than the store's is refused, and so is a file whose
+    content hash differs from the store's ``robot_hash`` (another file of the same name, or one
+    edited since the sweep): the figures would otherwise draw one robot over another's results.
+    """
+    robot_file = robot_file or ds.attrs.get("robot_file")
+    if not robot_file:
+        raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
+    if not Path(robot_file).is_file():
+        raise CablespanError(f"{store}: robot file {robot_file} not found; pass --robot FILE")
+    robot, _ = load_quietly(robot_file)
+    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
+        want = ds.attrs.get(attr)
+        if want is not None and want != have:
+            raise CablespanError(
+                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with "
+                f"{want!r}; pass the robot file the sweep used"
+            )
+    want = ds.attrs.get("robot_hash")
+    if want and getattr(robot, "source_hash", want) != want:
+        raise CablespanError(
+            f"{robot_file}: not the file the store {store} was swept with (content hash "
+            f"{robot.source_hash[:12]}…, the store's {str(want)[:12]}…); pass that robot file, "
+            "or sweep again"
+        )
+    return robot
+
+
 def run(args: argparse.Namespace) -> int:
     store = Path(args.store)
     if not store.exists():
@@ -76,28 +106,9 @@ def run(args: argparse.Namespace) -> int:
         raise
     except Exception as exc:  # pragma: no cover - verify_store read the same metadata
         raise CablespanError(f"{store}: not a readable results store ({exc})") from None
-    robot_file = args.robot or ds.attrs.get("robot_file")
-    if not robot_file:
-        raise CablespanError(f"{store}: the store names no robot_file; pass --robot FILE")
-    if not Path(robot_file).is_file():
-        raise CablespanError(f"{store}: robot file {robot_file} not found; pass --robot FILE")
-    robot, _ = load_quietly(robot_file)
-    for attr, have in (("robot_name", robot.name), ("motion", robot.motion)):
-        want = ds.attrs.get(attr)
-        if want is not None and want != have:
-            raise CablespanError(
-                f"{robot_file}: {attr} is {have!r}, but the store {store} was swept with "
-                f"{want!r}; pass the robot file the sweep used"
-            )
-    want = ds.attrs.get("robot_hash")
-    if want and getattr(robot, "source_hash", want) != want:
-        raise CablespanError(
-            f"{robot_file}: not the file the store {store} was swept with (content hash "
-            f"{robot.source_hash[:12]}…, the store's {str(want)[:12]}…); pass that robot file, "
-            "or sweep again"
-        )
+    robot = load_store_robot(ds, store, args.robot)
     check_outputs(
-        {"STORE": store, "robot file": robot_file},
+        {"STORE": store, "robot file": str(robot.path)},
         [Output("--out", f) for f in figure_files(out_dir, store_stem(store), args.format)],
     )
     out = out_dir

@@ -8,6 +8,8 @@ none imports another:
 * :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions;
 * :mod:`cablespan.outputs.breakdown` and :mod:`cablespan.outputs.breakdown_rerun` — where a
   combined criterion differs from its first part (figure, recording).
+* :mod:`cablespan.outputs.mesh` — :func:`write_mesh` (the refined boundary as PLY/STL/OBJ);
+  :mod:`cablespan.outputs.shape_rrd` logs that shape into the sweep recording.
 
 What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
 :mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
@@ -30,12 +32,14 @@ from .figures import (
     plot_workspace,
     write_sweep_figures,
 )
+from .mesh import MESH_FORMATS, write_mesh
 from .registry import SweepWriter, register_writer, write, writer, writer_for, writers
 from .rerun import write_sweep_recording, write_trajectory_recording
 
 __all__ = [
     "FORMATS",
     "MAX_PANELS",
+    "MESH_FORMATS",
     "SweepWriter",
     "new_figure",
     "plot_breakdown",
@@ -51,6 +55,7 @@ __all__ = [
     "write",
     "write_breakdown_figure",
     "write_breakdown_recording",
+    "write_mesh",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",

@@ -9,8 +9,10 @@ speed). The verdict variable and its reductions are the dataset's criterion's
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -24,6 +26,7 @@ __all__ = [
     "grid_of",
     "maximal_workspace",
     "orientation_workspace",
+    "shape_lines",
     "summary",
     "total_workspace",
     "verdict",
@@ -111,6 +114,7 @@ class SweepSummary:
     label: str = "closed"
     criterion: str = "wrench-closure"
     margin: tuple[float, float] | None = None
+    shape: dict | None = None  # the store's ``shape`` attribute (cablespan.results.shape)
 
     @property
     def fraction(self) -> float:
@@ -140,6 +144,8 @@ class SweepSummary:
             )
         if self.measure is not None:
             lines.append(f"{self.measure_unit:<10} {self.measure:.6g}")
+        if self.shape:
+            lines += shape_lines(self.shape)
         if self.elapsed is not None:
             rate = self.poses_per_s
             rate_text = f"{rate:.0f} poses/s" if rate else "nothing computed"
@@ -198,6 +204,7 @@ def summary(ds: xr.Dataset, elapsed: float | None = None, computed_poses: int | 
         label=crit.labels[2].name,
         criterion=crit.title,
         margin=_margin_range(ds, crit),
+        shape=_shape_attr(ds),
     )
 
 
@@ -208,3 +215,32 @@ def _margin_range(ds: xr.Dataset, crit) -> tuple[float, float] | None:
     values = np.asarray(ds[crit.metric.name].values, dtype=float)
     finite = values[np.isfinite(values)]
     return (float(finite.min()), float(finite.max())) if finite.size else None
+
+
+def _shape_attr(ds) -> dict | None:
+    try:
+        return json.loads(ds.attrs["shape"]) if "shape" in ds.attrs else None
+    except (TypeError, ValueError):
+        return None
+
+
+def shape_lines(s: dict[str, Any]) -> list[str]:
+    """Summary lines of a ``shape`` attribute (see :meth:`WorkspaceShape.summary`)."""
+    unit = str(s.get("unit", ""))
+    short = unit.split(" ")[-1]
+    grid = s.get("grid")
+    lines = [
+        f"{'refined':<10} {s['refined']:.7g} {short}"
+        + ("" if grid is None else f" (grid {grid:.6g} {short})")
+        + f", {unit.split(' ')[0]} inside the boundary bisected to {s['tol']:g} × robot scale"
+        + (" (the region reaches the sweep box)" if s.get("touches_box") else "")
+    ]
+    measures = s.get("component_measures", [])
+    if s.get("components") is not None:
+        each = ", ".join(f"{v:.6g}" for v in measures[:8]) + (" …" if len(measures) > 8 else "")
+        largest = f"; largest {measures[0]:.6g} {short}" if measures else ""
+        lines.append(
+            f"{'components':<10} {s['components']} ({s['connectivity']}-connected){largest}"
+            + (f"; each {each}" if len(measures) > 1 else "")
+        )
+    return lines
