@@ -28,8 +28,11 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff format --check src tests scripts
 	$(VENV)/bin/lint-imports
 
+# Two test processes (CI has 2 cores): the suite is numba- and process-heavy, and halves in wall
+# time. Each process compiles what the on-disk JIT cache lacks; numba writes its cache
+# atomically (temporary file, then rename), so the two never read a half-written entry.
 test: lint
-	$(PY) -m pytest
+	$(PY) -m pytest -n 2
 
 clean:
 	rm -rf $(VENV) $(OUT) .pytest_cache .ruff_cache .hypothesis
