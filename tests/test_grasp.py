@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import nnls
 
@@ -82,8 +82,9 @@ vec = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
 coef = st.floats(0.05, 2.0)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=60, deadline=None, derandomize=True, database=None)
 @given(mu=coef, u=st.tuples(vec, vec, vec))
+@example(mu=0.25, u=(0.0, 0.0, 2.2250738585e-313))  # subnormal: s was off the circle by 4e-11
 def test_pcwf_support_matches_brute_force(mu, u):
     u = np.array(u)
     U = PointContactWithFriction(mu)
@@ -92,7 +93,7 @@ def test_pcwf_support_matches_brute_force(mu, u):
     assert np.linalg.norm(s) <= U.radius * (1 + 1e-12)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
 @given(mu=coef, ms=coef, u=st.tuples(vec, vec, vec, vec))
 def test_sfcl_support_matches_brute_force(mu, ms, u):
     u = np.array(u)
@@ -104,7 +105,7 @@ def test_sfcl_support_matches_brute_force(mu, ms, u):
     assert np.linalg.norm(s) <= U.radius * (1 + 1e-12)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=40, deadline=None, derandomize=True, database=None)
 @given(mu=coef, ms=coef, u=st.tuples(vec, vec, vec, vec))
 def test_sfce_support_matches_brute_force(mu, ms, u):
     u = np.array(u)
@@ -136,7 +137,7 @@ def test_sfcl_vertex_branch():
 # --------------------------------------------------------------------------------------------------
 # Frames and grasp matrices
 # --------------------------------------------------------------------------------------------------
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=50, deadline=None, derandomize=True, database=None)
 @given(n=st.tuples(vec, vec, vec).filter(lambda v: np.linalg.norm(v) > 1e-3))
 def test_contact_frame_is_right_handed(n):
     n = np.array(n) / np.linalg.norm(n)

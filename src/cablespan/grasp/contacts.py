@@ -150,7 +150,7 @@ class PointContactWithFriction(SupportSet):
         tn = math.hypot(u2, u3)
         h_t = self.mu * tn
         if tn > 0.0:  # μ² u / h_T = μ u / |u|, the form that cannot overflow
-            s = (1.0, self.mu * u2 / tn, self.mu * u3 / tn)
+            s = (1.0, *(self.mu * c for c in _unit(u2, u3)))
         else:
             s = (1.0, self.mu, 0.0)
         return u1 + h_t, np.array(s), s
@@ -180,7 +180,8 @@ class SoftFingerLinear(SupportSet):
         h_vertex = self.mu_spin * abs(u4)
         if h_circle >= h_vertex:
             if tn > 0.0:
-                s = (1.0, self.mu * u2 / tn, self.mu * u3 / tn, 0.0)
+                c2, c3 = _unit(u2, u3)
+                s = (1.0, self.mu * c2, self.mu * c3, 0.0)
             else:  # h_T = 0: any point of U
                 s = (1.0, self.mu, 0.0, 0.0)
             h_t = h_circle
@@ -212,10 +213,20 @@ class SoftFingerElliptic(SupportSet):
         a2, a3, a4 = mu * u2, mu * u3, ms * u4
         h_t = math.hypot(a2, a3, a4)
         if h_t > 0.0:
-            s = (1.0, mu * (a2 / h_t), mu * (a3 / h_t), ms * (a4 / h_t))
+            c2, c3, c4 = _unit(a2, a3, a4)
+            s = (1.0, mu * c2, mu * c3, ms * c4)
         else:
             s = (1.0, mu, 0.0, 0.0)
         return u1 + h_t, np.array(s), s
+
+
+def _unit(*v: float) -> tuple[float, ...]:
+    """``v / |v|`` for a nonzero v, scaled by its largest entry first: exact to rounding even
+    when the entries are subnormal (``2e-313 / hypot(0, 2e-313)`` is not 1 in floating point)."""
+    big = max(abs(x) for x in v)
+    w = [x / big for x in v]
+    n = math.hypot(*w)
+    return tuple(x / n for x in w)
 
 
 # --------------------------------------------------------------------------------------------------
