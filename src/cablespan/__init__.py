@@ -23,7 +23,7 @@ from .cone import (
     regular_simplex,
     seed_simplex,
 )
-from .criteria import WrenchClosure, wrench_closure
+from .criteria import ClosureMetrics, WrenchClosure, closure_metrics, wrench_closure
 from .errors import ArgumentError, CablespanError, ConfigError, OutputError
 from .model import CableRobot, load_robot
 from .poses import Orientations, PositionGrid, PositionList
@@ -36,6 +36,7 @@ __all__ = [
     "ArgumentError",
     "CableRobot",
     "CablespanError",
+    "ClosureMetrics",
     "ClosureResult",
     "ConeDistance",
     "ConfigError",
@@ -49,6 +50,7 @@ __all__ = [
     "Union",
     "WrenchClosure",
     "__version__",
+    "closure_metrics",
     "closure_test",
     "cone_distance",
     "load_robot",

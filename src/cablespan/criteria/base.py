@@ -42,6 +42,7 @@ __all__ = [
     "names",
     "provides",
     "register",
+    "register_family",
 ]
 
 #: What a criterion may need from the robot.
@@ -198,12 +199,20 @@ def provides(robot: Any) -> set[str]:
 
 
 _REGISTRY: dict[str, Criterion] = {}
+#: Parsers of parameterised criterion names (``"tension_factor>=0.1"``): name -> Criterion or None.
+_FAMILIES: list[Callable[[str], Criterion | None]] = []
 
 
 def register(criterion: Criterion) -> Criterion:
     """Make ``criterion`` known by its name (replacing one of the same name)."""
     _REGISTRY[criterion.name] = criterion
     return criterion
+
+
+def register_family(parse: Callable[[str], Criterion | None]) -> None:
+    """Make a family of criteria known by name: :func:`get` asks ``parse(name)`` for a name not
+    registered, and registers the criterion it returns (None: not one of the family)."""
+    _FAMILIES.append(parse)
 
 
 def names() -> tuple[str, ...]:
@@ -219,6 +228,10 @@ def get(criterion: str | Criterion | None = None) -> Criterion:
     try:
         return _REGISTRY[name]
     except KeyError:
+        for parse in _FAMILIES:
+            found = parse(name)
+            if found is not None:
+                return register(found)
         raise ValueError(
             f"criterion: expected one of {', '.join(sorted(_REGISTRY))}, got {name!r}"
         ) from None
