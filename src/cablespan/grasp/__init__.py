@@ -2,10 +2,12 @@
 
 * :mod:`cablespan.grasp.contacts` — the contact kinds (FPC, PCwF, SFCl, SFCe), :class:`Contact`,
   :class:`Grasp`, the grasp file (:func:`load_grasp`) and :func:`force_closure`;
-* :mod:`cablespan.grasp.kernel` — the compiled force-closure test (``method="kernel"``).
+* :mod:`cablespan.grasp.kernel` — the compiled force-closure test (``method="kernel"``);
+* :mod:`cablespan.grasp.quality` — the Ferrari–Canny ε-quality, L1 and Linf
+  (:func:`epsilon_quality`).
 """
 
-from . import contacts, kernel
+from . import contacts, kernel, quality  # noqa: F401  (submodules by name)
 from .contacts import (
     CONTACT_KINDS,
     KINDS,
@@ -32,6 +34,7 @@ from .kernel import (
     force_closure_compiled,
     pack_contacts,
 )
+from .quality import EpsilonQuality, epsilon_quality
 
 # force_closure(method="kernel"): the compiled test, by name (contacts does not import the kernel)
 contacts.METHODS["kernel"] = kernel.force_closure_compiled
@@ -46,11 +49,13 @@ __all__ = [
     "CompiledClosureBatch",
     "Contact",
     "ContactKind",
+    "EpsilonQuality",
     "Grasp",
     "PointContactWithFriction",
     "SoftFingerElliptic",
     "SoftFingerLinear",
     "contact_list",
+    "epsilon_quality",
     "force_closure",
     "force_closure_batch",
     "force_closure_compiled",
