@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..cone.closure import regular_simplex, simplex_inradius
+from ..criteria import closure_metrics
 from ..criteria import get as get_criterion
 from ..errors import CablespanError
 from ..model.orientation import from_rpy
@@ -77,6 +78,8 @@ def run(args: argparse.Namespace) -> int:
         L[0], lengths[:, None], out=np.zeros_like(L[0]), where=lengths[:, None] > 0
     )
     margin = simplex_inradius(regular_simplex(robot.n))
+    quality = closure_metrics(robot, P, orientation)  # NaN unless closed
+    tf, cm = float(quality.tension_factor[0]), float(quality.margin[0])
     out = {
         "robot": robot.name,
         "motion": robot.motion,
@@ -87,6 +90,8 @@ def run(args: argparse.Namespace) -> int:
         "valid": bool(res.valid[0]),
         "distances": res.distances[0].tolist(),
         "margin": margin,
+        "tension_factor": None if math.isnan(tf) else tf,
+        "closure_margin": None if math.isnan(cm) else cm,
         "moment_length": float(robot.moment_length),
         "iterations": int(res.iterations[0]),
         "cables": [
@@ -114,6 +119,15 @@ def run(args: argparse.Namespace) -> int:
         print(
             f"  (distances in the normalised wrench space: moments divided by the "
             f"moment length {robot.moment_length:.4g} m)"
+        )
+    if out["tension_factor"] is not None:
+        print(
+            f"  tension factor {tf:.6g} (min t / max t of the most even internal tensions, "
+            f"1 = all equal)"
+        )
+        print(
+            f"  closure margin {cm:.6g} (largest ball of wrenches from tensions in [0, 1], "
+            f"normalised wrench space)"
         )
     for c in out["cables"]:
         u = ", ".join(f"{x:+.4f}" for x in c["direction"])

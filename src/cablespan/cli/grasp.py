@@ -9,7 +9,7 @@ import time
 import numpy as np
 
 from ..cone.closure import regular_simplex, seed_simplex
-from ..grasp import SOFT_FINGER_MODELS, force_closure, load_grasp
+from ..grasp import SOFT_FINGER_MODELS, epsilon_quality, force_closure, load_grasp
 
 HELP = "Force-closure test of a grasp (TOML file of contacts), by the seed cone distance."
 
@@ -28,6 +28,12 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         choices=("regular", "seed"),
         default="regular",
         help="simplex targets: cablespan's regular simplex (default) or the seed's of Section V",
+    )
+    parser.add_argument(
+        "--epsilon",
+        action="store_true",
+        help="also print the Ferrari–Canny ε-quality, L1 and Linf (exact cones; can take "
+        "seconds: a qhull rebuild per refinement round)",
     )
     parser.add_argument(
         "--repeat",
@@ -58,6 +64,7 @@ def run(args: argparse.Namespace) -> int:
         times.append(time.perf_counter() - t0)
     ms = 1e3 * float(np.median(times))
     kinds = [c.kind for c in grasp.contacts]
+    eps = {norm: epsilon_quality(grasp, norm) for norm in ("L1", "Linf")} if args.epsilon else {}
     if args.json:
         out = {
             "file": str(args.file),
@@ -73,6 +80,15 @@ def run(args: argparse.Namespace) -> int:
             "iterations": [int(k) for k in result.iterations],
             "converged": bool(result.converged),
             "margin": float(result.margin),
+            **(
+                {
+                    "epsilon": {norm: e.value for norm, e in eps.items()},
+                    "epsilon_lower": {norm: e.lower for norm, e in eps.items()},
+                    "epsilon_direction": {norm: e.direction.tolist() for norm, e in eps.items()},
+                }
+                if eps
+                else {}
+            ),
             "time_ms_median": ms,
             "repeat": args.repeat,
         }
@@ -89,5 +105,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"  d(w{v}, co W) = {d:.6g}   ({k} iterations)")
     if not result.converged:
         print("  warning: some target stopped at the iteration cap; the verdict is not a proof")
+    for norm, e in eps.items():
+        bracket = "" if e.converged else f", proven ≥ {e.lower:.6g} (step cap reached)"
+        print(
+            f"  ε-quality {norm:<4} = {e.value:.6g}{bracket}  (Ferrari–Canny; wrenches with "
+            f"moments / {e.moment_length:.4g} m)"
+        )
     print(f"  time per force-closure test: {ms:.2f} ms (median of {args.repeat})")
     return 0

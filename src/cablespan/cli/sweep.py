@@ -44,6 +44,7 @@ from ..sweeps import (
 )
 from ..sweeps import run as run_in_process
 from .info import load_quietly
+from .metrics import add_metric_args, metrics_criterion_name
 from .plot import store_stem
 
 HELP = "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store."
@@ -107,6 +108,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         help="workspace kind (default: constant for one orientation, total for a set)",
     )
     parser.add_argument("--distances", action="store_true", help="keep the n+1 distances per pose")
+    add_metric_args(parser)
     parser.add_argument(
         "--workers",
         type=int,
@@ -292,6 +294,7 @@ def run(args: argparse.Namespace) -> int:
         kind=args.kind,
         distances=args.distances,
         chunk_size=chunk_size,
+        criterion=metrics_criterion_name(args),
     )
     print(
         f"sweep {robot.name}: {spec.size} poses = {' × '.join(map(str, spec.shape))} "
