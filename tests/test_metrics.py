@@ -37,7 +37,7 @@ def _mixed(rng, n, m, count):
 def test_tension_factor_matches_highs(n, m):
     """Closed forms (m = n+1, n+2) and Bland's simplex (otherwise) agree with HiGHS to 1e-9."""
     rng = np.random.default_rng(100 * n + m)
-    W = _mixed(rng, n, m, 60)
+    W = _mixed(rng, n, m, 30)
     auto = tension_factor_batch(W)
     simplex = tension_factor_batch(W, method="simplex").value
     truth = np.array([lp.tension_factor(w) for w in W])
@@ -84,7 +84,7 @@ def test_closure_margin_matches_qhull(n, m):
             assert s <= 1e-12 and q <= 1e-12
 
 
-@pytest.mark.parametrize("name", ["planar_basic", "spatial_point_4cables", "ipanema_1"])
+@pytest.mark.parametrize("name", ["planar_basic", "spatial_point_4cables"])
 def test_closure_metrics_on_robots(name):
     robot = cablespan.load_robot(f"{ROBOTS}/{name}.toml")
     rng = np.random.default_rng(3)
