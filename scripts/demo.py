@@ -4,6 +4,8 @@
 2. The default sweep of IPAnema 1 (spatial, 8 cables, constant orientation) and of CASPR's planar
    "basic" robot (total workspace over θ = −30…30°, with the distances to closure): for each a
    Zarr results store, a rerun recording ``NAME.rrd`` and the figures, all in ``--out``.
+3. IPAnema 1 again with its quality metrics stored: ``ipanema_1_metrics_tension_factor.png``
+   (the workspace coloured by tension factor) and ``..._margin.png``.
 
 Running it again resumes the stores (they are complete, so nothing is recomputed) and redraws.
 """
@@ -26,8 +28,12 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     cli = [sys.executable, "-m", "cablespan"]
     steps = [[sys.executable, str(HERE / "seed_examples.py"), "--out", str(args.out)]]
-    for robot, extra in (("ipanema_1", []), ("planar_basic", ["--distances"])):
-        store = args.out / f"{robot}.zarr"
+    for robot, extra, stem in (
+        ("ipanema_1", [], "ipanema_1"),
+        ("planar_basic", ["--distances"], "planar_basic"),
+        ("ipanema_1", ["--metrics", "tension_factor,margin"], "ipanema_1_metrics"),  # heat maps
+    ):
+        store = args.out / f"{stem}.zarr"
         steps.append([*cli, "sweep", str(ROBOTS / f"{robot}.toml"), "--out", str(store), *extra])
     for cmd in steps:
         print("+", " ".join(cmd), flush=True)

@@ -51,3 +51,15 @@ def test_sweep_metrics_flags(tmp_path, capsys):
     assert err[-1].endswith("--min-tension-factor: expected a number in (0, 1], got 1.5")
     assert main([*args, "--metrics", "volume"]) == 1
     assert "--metrics: expected some of tension_factor, margin" in capsys.readouterr().err
+
+
+def test_metric_heat_maps(tmp_path):
+    from cablespan.outputs import write
+
+    store = tmp_path / "h.zarr"
+    args = ["sweep", "robots/planar_basic.toml", "--count", "6", "--no-rrd", "--no-plots"]
+    assert main([*args, "--out", str(store), "--metrics", "tension_factor"]) == 0
+    robot = cablespan.load_robot("robots/planar_basic.toml")
+    paths = write("metric_maps", robot, cablespan.open_results(store), tmp_path / "figs")
+    assert [p.name for p in paths] == ["planar_basic_tension_factor.png"]
+    assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -349,6 +349,10 @@ def run(args: argparse.Namespace) -> int:
                 "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
             ):
                 print(f"figure     {fig}")
+            for fig in write(
+                "metric_maps", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
+            ):
+                print(f"figure     {fig}")
     return 0
 
 

@@ -5,7 +5,8 @@ none imports another:
 
 * :mod:`cablespan.outputs.rerun` — :func:`write_sweep_recording`,
   :func:`write_trajectory_recording`;
-* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions.
+* :mod:`cablespan.outputs.figures` — :func:`write_sweep_figures` and the ``plot_*`` functions;
+* :mod:`cablespan.outputs.metric_maps` — heat maps of the stored quality metrics.
 
 What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
 :mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
@@ -26,6 +27,7 @@ from .figures import (
     plot_workspace,
     write_sweep_figures,
 )
+from .metric_maps import plot_metric_map, write_metric_maps
 from .registry import SweepWriter, register_writer, write, writer, writer_for, writers
 from .rerun import write_sweep_recording, write_trajectory_recording
 
@@ -36,6 +38,7 @@ __all__ = [
     "new_figure",
     "plot_closed_region_3d",
     "plot_distance",
+    "plot_metric_map",
     "plot_orientation_workspace",
     "plot_orientations",
     "plot_poses",
@@ -44,6 +47,7 @@ __all__ = [
     "plot_workspace",
     "register_writer",
     "write",
+    "write_metric_maps",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",
