@@ -372,6 +372,10 @@ def main(argv=None) -> int:
 
     print("\n## grasp test (seed §V: the gold ingot, curved friction cones)")
     bench_grasps(args)
+
+    from bench_metrics import main as bench_metrics  # scripts/ is on sys.path when run as a script
+
+    bench_metrics(["--poses", "500" if args.quick else "2000"])
     return 0
 
 
