@@ -63,3 +63,13 @@ def test_metric_heat_maps(tmp_path):
     paths = write("metric_maps", robot, cablespan.open_results(store), tmp_path / "figs")
     assert [p.name for p in paths] == ["planar_basic_tension_factor.png"]
     assert paths[0].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_grasp_epsilon_flag(capsys):
+    # grasp (a) is not force-closure at μ = 0.5: ε = 0 in both norms, proven by a direction
+    assert main(["grasp", "robots/gold_ingot_a.toml", "--epsilon", "--repeat", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["epsilon"] == {"L1": 0.0, "Linf": 0.0}
+    assert len(out["epsilon_direction"]["L1"]) == 6
+    assert main(["grasp", "robots/gold_ingot_a.toml", "--repeat", "1", "--json"]) == 0
+    assert "epsilon" not in json.loads(capsys.readouterr().out)
