@@ -1,4 +1,4 @@
-"""The Ferrari–Canny ε-quality of a grasp, exact on the seed's friction cones and soft fingers.
+"""The Ferrari–Canny ε-quality of a grasp, on the seed's exact friction cones and soft fingers.
 
 **Definition** (Ferrari & Canny, "Planning optimal grasps", ICRA 1992): the grasp's quality is
 the radius ε of the largest ball about the origin inside the set K of wrenches the contacts can
@@ -165,7 +165,13 @@ def epsilon_of_sets(
     batch : int
         Facets refined per round (the nearest ones).
     """
-    from scipy.spatial import QhullError
+    try:
+        from scipy.spatial import QhullError
+    except ImportError:  # pragma: no cover - scipy is in the quality and dev extras
+        raise ImportError(
+            "epsilon_quality needs scipy (qhull keeps the inner polytope): "
+            "pip install 'cablespan[quality]'"
+        ) from None
 
     if norm not in NORMS:
         raise ValueError(f"norm: expected one of {', '.join(NORMS)}, got {norm!r}")
@@ -257,7 +263,7 @@ def epsilon_of_sets(
 def epsilon_quality(
     grasp: Grasp | Any, norm: str = "L1", *, rtol: float = 1e-6, max_steps: int = 40
 ) -> EpsilonQuality:
-    """The Ferrari–Canny ε-quality of a grasp, exact (module docstring).
+    """The Ferrari–Canny ε-quality of a grasp on the exact cones, as a bracket (module docstring).
 
     Parameters
     ----------
