@@ -23,7 +23,14 @@ from .cone import (
     regular_simplex,
     seed_simplex,
 )
-from .criteria import WrenchClosure, WrenchFeasible, wrench_closure, wrench_feasible
+from .criteria import (
+    ClosureMetrics,
+    WrenchClosure,
+    WrenchFeasible,
+    closure_metrics,
+    wrench_closure,
+    wrench_feasible,
+)
 from .errors import ArgumentError, CablespanError, ConfigError, OutputError
 from .model import CableRobot, load_robot
 from .poses import Orientations, PositionGrid, PositionList
@@ -37,6 +44,7 @@ __all__ = [
     "ArgumentError",
     "CableRobot",
     "CablespanError",
+    "ClosureMetrics",
     "ClosureResult",
     "ConeDistance",
     "ConfigError",
@@ -51,6 +59,7 @@ __all__ = [
     "WrenchClosure",
     "WrenchFeasible",
     "__version__",
+    "closure_metrics",
     "closure_test",
     "cone_distance",
     "load_robot",

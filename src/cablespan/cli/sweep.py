@@ -44,6 +44,7 @@ from ..sweeps import (
 )
 from ..sweeps import run as run_in_process
 from .info import load_quietly
+from .metrics import add_metric_args, metrics_criterion_name
 from .paths import Output, check_outputs, figure_files
 from .plot import store_stem
 from .size import MAX_ORIENTATIONS, MAX_POSES, check_size, count_poses
@@ -123,6 +124,7 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "together, each one's variables kept (e.g. closure,interference); default: the file's "
         "[sweep] criterion, else closure",
     )
+    add_metric_args(parser)
     parser.add_argument(
         "--workers",
         type=int,
@@ -294,7 +296,19 @@ def _criterion(args: argparse.Namespace, robot):
     from ..criteria.feasible import check_finite_limits
 
     default = robot.default_sweep.criterion if robot.default_sweep is not None else None
-    crit = criterion_arg(args.criterion or default or "closure")
+    text = args.criterion or default or "closure"
+    family = metrics_criterion_name(args)  # --metrics / --min-tension-factor: closure's
+    if family is not None:
+        parts = [t.strip() for t in text.split(",")]
+        at = [i for i, t in enumerate(parts) if t in ("closure", "wrench_closure")]
+        if not at:
+            raise CablespanError(
+                f"--metrics/--min-tension-factor: quality metrics of wrench closure, but the "
+                f"criterion is {text!r}; add closure to --criterion"
+            )
+        parts[at[0]] = family
+        text = ",".join(parts)
+    crit = criterion_arg(text)
     for part in getattr(crit, "parts", ()) or (crit,):
         if "tension_limits" in part.needs:
             check_finite_limits(robot, f"criterion {part.name}")
@@ -429,6 +443,10 @@ def run(args: argparse.Namespace) -> int:
             prefix = store_stem(args.out) if args.out else None
             for fig in write(
                 "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
+            ):
+                print(f"figure     {fig}")
+            for fig in write(
+                "metric_maps", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
             ):
                 print(f"figure     {fig}")
         if hasattr(spec.criterion_spec, "breakdown"):  # a combination: where the parts differ

@@ -11,6 +11,9 @@
   interference (:func:`interference`, :data:`INTERFERENCE`), its closed forms in
   :mod:`cablespan.criteria.segments`;
 * :mod:`cablespan.criteria.combined` — several criteria at once (:func:`combine`, :func:`parse`).
+* :mod:`cablespan.criteria.tension` — the tension factor, exact and compiled;
+* :mod:`cablespan.criteria.metrics` — quality metrics of closed poses (:func:`closure_metrics`)
+  and the criteria that store or threshold them (``tension_factor>=0.1``).
 
 A new criterion is a new module here that builds a :class:`Criterion` and registers it.
 """
@@ -29,11 +32,14 @@ from .base import (
     names,
     provides,
     register,
+    register_family,
 )
 from .closure import WRENCH_CLOSURE
 from .combined import Combined, combine, parse, part_view
 from .feasible import STATIC, WRENCH_FEASIBLE, WrenchFeasible, wrench_feasible
 from .interference import INTERFERENCE, interference, swept_interference
+from .metrics import METRICS, ClosureMetrics, closure_metrics, criterion_name
+from .tension import tension_factor, tension_factor_batch
 from .workspace import METHODS, WrenchClosure, wrench_closure
 
 __all__ = [
@@ -43,17 +49,21 @@ __all__ = [
     "LABEL_INVALID",
     "LABEL_NOT",
     "METHODS",
+    "METRICS",
     "NEEDS",
     "STATIC",
     "WRENCH_CLOSURE",
     "WRENCH_FEASIBLE",
+    "ClosureMetrics",
     "Combined",
     "Criterion",
     "Label",
     "Variable",
     "WrenchClosure",
     "WrenchFeasible",
+    "closure_metrics",
     "combine",
+    "criterion_name",
     "criterion_of",
     "get",
     "interference",
@@ -62,7 +72,10 @@ __all__ = [
     "part_view",
     "provides",
     "register",
+    "register_family",
     "swept_interference",
+    "tension_factor",
+    "tension_factor_batch",
     "wrench_closure",
     "wrench_feasible",
 ]

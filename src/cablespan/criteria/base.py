@@ -42,6 +42,7 @@ __all__ = [
     "names",
     "provides",
     "register",
+    "register_family",
     "set_combiner",
 ]
 
@@ -234,12 +235,22 @@ def set_combiner(combiner: Callable[[str], Criterion]) -> None:
     _COMBINER = combiner
 
 
+#: Parsers of parameterised criterion names (``"tension_factor>=0.1"``): name -> Criterion or None.
+_FAMILIES: list[Callable[[str], Criterion | None]] = []
+
+
 def register(criterion: Criterion) -> Criterion:
     """Make ``criterion`` known by its name and aliases (replacing one of the same name)."""
     _REGISTRY[criterion.name] = criterion
     for alias in criterion.aliases:
         _ALIASES[alias] = criterion.name
     return criterion
+
+
+def register_family(parse: Callable[[str], Criterion | None]) -> None:
+    """Make a family of criteria known by name: :func:`get` asks ``parse(name)`` for a name not
+    registered, and registers the criterion it returns (None: not one of the family)."""
+    _FAMILIES.append(parse)
 
 
 def names() -> tuple[str, ...]:
@@ -262,6 +273,10 @@ def get(criterion: str | Criterion | None = None) -> Criterion:
     except KeyError:
         if "," in name and _COMBINER is not None:  # a combination, by the parts' names
             return _COMBINER(name)
+        for parse in _FAMILIES:  # a parameterised name (``tension_factor>=0.1``)
+            found = parse(name)
+            if found is not None:
+                return register(found)
         known = sorted({*_REGISTRY, *_ALIASES})
         raise ValueError(f"criterion: expected one of {', '.join(known)}, got {name!r}") from None
 

@@ -10,6 +10,7 @@ none imports another:
   combined criterion differs from its first part (figure, recording).
 * :mod:`cablespan.outputs.mesh` — :func:`write_mesh` (the refined boundary as PLY/STL/OBJ);
   :mod:`cablespan.outputs.shape_rrd` logs that shape into the sweep recording.
+* :mod:`cablespan.outputs.metric_maps` — heat maps of the stored quality metrics.
 
 What they draw comes from :mod:`cablespan.results.views`. Each registers its sweep writer in
 :mod:`cablespan.outputs.registry` (``write("rerun", robot, ds, path)``,
@@ -33,6 +34,7 @@ from .figures import (
     write_sweep_figures,
 )
 from .mesh import MESH_FORMATS, write_mesh
+from .metric_maps import plot_metric_map, write_metric_maps
 from .registry import SweepWriter, register_writer, write, writer, writer_for, writers
 from .rerun import write_sweep_recording, write_trajectory_recording
 
@@ -45,6 +47,7 @@ __all__ = [
     "plot_breakdown",
     "plot_closed_region_3d",
     "plot_distance",
+    "plot_metric_map",
     "plot_orientation_workspace",
     "plot_orientations",
     "plot_poses",
@@ -56,6 +59,7 @@ __all__ = [
     "write_breakdown_figure",
     "write_breakdown_recording",
     "write_mesh",
+    "write_metric_maps",
     "write_sweep_figures",
     "write_sweep_recording",
     "write_trajectory_recording",
