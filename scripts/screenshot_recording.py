@@ -1,0 +1,161 @@
+"""Screenshot a ``.rrd`` recording as the real rerun web viewer shows it, in headless Chromium.
+
+    python scripts/screenshot_recording.py FILE.rrd --out shot.png [--wait 35] [--size 1600 1000]
+
+A tool to look at recordings with one's own eyes, not a test. It serves the recording with the
+installed rerun (``rerun --serve-web``, a gRPC proxy plus the web viewer over HTTP, both bound to
+127.0.0.1), opens the viewer in headless Chromium through Playwright with WebGL on SwiftShader
+(``renderer=webgl``: the viewer's WebGPU path crashes under SwiftShader), waits for the software
+renderer, and saves a PNG.
+
+Needs the ``screenshot`` extra (``pip install -e '.[screenshot]'``: Playwright) and a Chromium
+binary: Playwright's own browser download (``playwright install chromium``) or the
+distribution's (``apt-get install chromium``), found on ``PATH`` or given with ``--chromium``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import socket
+import subprocess
+import sys
+import time
+from pathlib import Path
+from urllib.parse import quote
+
+CHROMIUM_FLAGS = (
+    "--no-sandbox",
+    "--use-gl=angle",
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def _wait_for_port(port: int, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        with socket.socket() as s:
+            if s.connect_ex(("127.0.0.1", port)) == 0:
+                return
+        time.sleep(0.2)
+    raise SystemExit(f"screenshot_recording: the rerun server did not open port {port}")
+
+
+def _rerun_binary() -> str:
+    here = Path(sys.executable).parent / "rerun"
+    found = here if here.is_file() else shutil.which("rerun")
+    if not found:
+        raise SystemExit("screenshot_recording: no `rerun` command (pip install rerun-sdk)")
+    return str(found)
+
+
+def _chromium(explicit: str | None) -> str | None:
+    if explicit:
+        return explicit
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        found = shutil.which(name)
+        if found:
+            return found
+    return None  # Playwright's own download, if installed
+
+
+def screenshot(
+    rrd: Path,
+    out: Path,
+    *,
+    wait: float = 35.0,
+    size: tuple[int, int] = (1600, 1000),
+    chromium: str | None = None,
+    console: bool = False,
+) -> Path:
+    """Serve ``rrd``, open it in headless Chromium, wait ``wait`` s, save a PNG to ``out``."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        raise SystemExit(
+            "screenshot_recording: needs Playwright: pip install -e '.[screenshot]'"
+        ) from None
+    if not rrd.is_file():
+        raise SystemExit(f"screenshot_recording: {rrd}: no such recording")
+    grpc, web = _free_port(), _free_port()
+    server = subprocess.Popen(
+        [
+            _rerun_binary(),
+            "--serve-web",
+            "--bind",
+            "127.0.0.1",
+            "--port",
+            str(grpc),
+            "--web-viewer-port",
+            str(web),
+            str(rrd),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        _wait_for_port(web, 30.0)
+        _wait_for_port(grpc, 30.0)
+        source = quote(f"rerun+http://127.0.0.1:{grpc}/proxy", safe="")
+        url = f"http://127.0.0.1:{web}/?url={source}&renderer=webgl"
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(
+                executable_path=_chromium(chromium), args=list(CHROMIUM_FLAGS), headless=True
+            )
+            try:
+                page = browser.new_page(viewport={"width": size[0], "height": size[1]})
+                if console:  # the viewer's own errors and warnings (a panic shows here)
+                    page.on(
+                        "console",
+                        lambda msg: (
+                            msg.type in ("error", "warning")
+                            and print(f"console {msg.type}: {msg.text}", file=sys.stderr)
+                        ),
+                    )
+                page.goto(url, wait_until="load", timeout=60_000)
+                page.wait_for_timeout(wait * 1000.0)
+                out.parent.mkdir(parents=True, exist_ok=True)
+                page.screenshot(path=str(out), timeout=180_000)
+            finally:
+                browser.close()
+    finally:
+        server.terminate()
+        try:
+            server.wait(10)
+        except subprocess.TimeoutExpired:
+            server.kill()
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("rrd", type=Path, metavar="FILE.rrd")
+    parser.add_argument("--out", type=Path, required=True, metavar="PNG")
+    parser.add_argument("--wait", type=float, default=35.0, help="seconds to let it render")
+    parser.add_argument("--size", type=int, nargs=2, default=(1600, 1000), metavar=("W", "H"))
+    parser.add_argument("--chromium", help="Chromium executable (default: found on PATH)")
+    parser.add_argument(
+        "--console", action="store_true", help="print the viewer's console errors and warnings"
+    )
+    args = parser.parse_args(argv)
+    path = screenshot(
+        args.rrd,
+        args.out,
+        wait=args.wait,
+        size=tuple(args.size),
+        chromium=args.chromium,
+        console=args.console,
+    )
+    print(path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
