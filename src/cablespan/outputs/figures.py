@@ -36,7 +36,6 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Polygon
 
 from ..criteria import WRENCH_CLOSURE, criterion_of
-from ..errors import OutputError
 from ..results.summary import verdict
 from ..results.views import (
     LABEL_CLOSED,
@@ -57,7 +56,7 @@ from ..results.views import (
     sweep_title,
     sweep_view,
 )
-from .registry import register_writer
+from .registry import atomic_output, register_writer
 
 __all__ = [
     "FORMATS",
@@ -671,11 +670,10 @@ def plot_orientation_workspace(robot: Any, ds: Any, *, ax: Any = None) -> Any:
 
 
 def _save(fig: Figure, path: Path) -> Path:
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=DPI)
-    except OSError as exc:
-        raise OutputError(f"{path}: cannot write the figure: {exc}") from exc
+    """Save through a temporary file renamed into place: no partial figure on a full disk or a
+    Ctrl-C (:func:`~cablespan.outputs.registry.atomic_output`); an OSError is one OutputError."""
+    with atomic_output(path, "figure") as tmp:
+        fig.savefig(tmp, dpi=DPI, format=path.suffix.lstrip(".").lower() or None)
     return path
 
 

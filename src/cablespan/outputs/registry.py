@@ -9,12 +9,25 @@ module in :mod:`cablespan.outputs` that calls :func:`register_writer`, plus one 
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+import os
+import tempfile
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-__all__ = ["SweepWriter", "register_writer", "write", "writer", "writer_for", "writers"]
+from ..errors import OutputError
+
+__all__ = [
+    "SweepWriter",
+    "atomic_output",
+    "register_writer",
+    "write",
+    "writer",
+    "writer_for",
+    "writers",
+]
 
 
 @dataclass(frozen=True)
@@ -87,3 +100,41 @@ def writer_for(path: str | Path) -> SweepWriter:
 def write(name: str, robot: Any, ds: Any, path: str | Path, **options: Any) -> list[Path]:
     """Write a sweep with the writer ``name``; the paths written."""
     return list(writer(name).write(robot, ds, path, **options))
+
+
+@contextlib.contextmanager
+def atomic_output(path: str | Path, what: str = "output") -> Iterator[Path]:
+    """A temporary path beside ``path`` to write to; renamed onto ``path`` when the block ends.
+
+    The temporary file (``.NAME.tmp-XXXXXXXX.EXT`` in ``path``'s directory, so the rename is
+    atomic on one filesystem) is removed when the block raises anything, a ``KeyboardInterrupt``
+    included: ``path`` is either the complete new file or what it was before, never a part. An
+    ``OSError`` (disk full, permissions...) becomes one :class:`~cablespan.errors.OutputError`
+    line naming ``path``; ``what`` says what was being written (``"recording"``, ``"figure"``).
+    """
+    path = Path(path)
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        prefix = f".{path.stem}.tmp-"
+        fd, name = tempfile.mkstemp(prefix=prefix, suffix=path.suffix, dir=path.parent)
+        os.close(fd)
+        umask = os.umask(0o022)
+        os.umask(umask)
+        os.chmod(name, 0o666 & ~umask)  # mkstemp's 0600 is for secrets; outputs are shared
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write the {what}: {exc.strerror or exc}") from None
+    tmp = Path(name)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    except OSError as exc:
+        _unlink(tmp)
+        raise OutputError(f"{path}: cannot write the {what}: {exc.strerror or exc}") from None
+    except BaseException:
+        _unlink(tmp)
+        raise
+
+
+def _unlink(path: Path) -> None:
+    with contextlib.suppress(OSError):
+        path.unlink()
