@@ -14,7 +14,7 @@ import xarray as xr
 from cablespan.cli import main
 from cablespan.criteria import wrench_closure
 from cablespan.model import CableRobot, load_robot
-from cablespan.outputs.rerun import write_sweep_recording
+from cablespan.outputs.rerun import readable_label_colors, write_sweep_recording
 from cablespan.results.views import (
     LABEL_CLOSED,
     LABEL_COLORS,
@@ -67,19 +67,37 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     ):
         assert e in ents, f"{e} missing; have {sorted(ents)}"
     N, n_or = 21 * 17, 3
-    # static geometry: anchors and cables of the robot, 2-D
+    # static geometry: the anchors, 2-D
     (anchors,) = column(ents["/world/frame/anchors"], "Points2D:positions", True)
     np.testing.assert_allclose(anchors, robot.anchors[:, :2])
-    (strips,) = column(ents["/world/cables"], "LineStrips2D:strips", True)
-    assert len(strips) == robot.m
-    np.testing.assert_allclose([s[0] for s in strips], robot.anchors[:, :2])
-    # the workspace: positions once (static), one colour row per orientation step
-    (positions,) = column(ents["/workspace/closure"], "Points2D:positions", True)
-    assert len(positions) == N
-    colors = column(ents["/workspace/closure"], "Points2D:colors", False)
-    assert len(colors) == n_or
+    # the platform and the cables move with the orientation: one row per step, at R_k
+    strips = column(ents["/world/cables"], "LineStrips2D:strips", False)
+    att = column(ents["/world/platform/attachments"], "Points2D:positions", False)
+    assert len(strips) == len(att) == n_or
+    p_ref = np.asarray(att[1]).mean(axis=0) - robot.attachments[:, :2].mean(axis=0)  # θ = 0
+    for k, theta in enumerate(np.radians([-20.0, 0.0, 20.0])):
+        c, s_ = np.cos(theta), np.sin(theta)
+        want = p_ref + robot.attachments[:, :2] @ np.array([[c, -s_], [s_, c]]).T
+        np.testing.assert_allclose(att[k], want, atol=1e-6)
+        np.testing.assert_allclose([st[0] for st in strips[k]], robot.anchors[:, :2])
+        np.testing.assert_allclose([st[1] for st in strips[k]], want, atol=1e-6)
+    # the workspace per step: closed (and invalid) positions in workspace/closure, the open ones
+    # in workspace/open, coloured by their label
+    from cablespan.results.views import sweep_positions
+
+    grid = sweep_positions(ds)
+    closed_pos = column(ents["/workspace/closure"], "Points2D:positions", False)
+    closed_col = column(ents["/workspace/closure"], "Points2D:colors", False)
+    open_pos = column(ents["/workspace/open"], "Points2D:positions", False)
+    assert len(closed_pos) == len(open_pos) == n_or
     for k in range(n_or):
-        np.testing.assert_array_equal(unpack_rgba(colors[k]), label_colors(expected_labels(ds, k)))
+        lab = expected_labels(ds, k)
+        np.testing.assert_allclose(closed_pos[k], grid[lab != LABEL_OPEN], atol=1e-6)
+        np.testing.assert_array_equal(
+            unpack_rgba(closed_col[k]), label_colors(lab[lab != LABEL_OPEN])
+        )
+        np.testing.assert_allclose(open_pos[k], grid[lab == LABEL_OPEN], atol=1e-6)
+        assert len(open_pos[k]) + len(closed_pos[k]) == N
     times = [
         t
         for s, rb in ents["/workspace/closure"]
@@ -87,16 +105,18 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
         for t in rb.column("orientation").to_pylist()
     ]
     assert times == list(range(n_or))
-    # the open layer: exactly the valid, not closed poses, coloured by distance
-    open_pos = column(ents["/workspace/distance"], "Points2D:positions", False)
-    assert [len(p) for p in open_pos] == [
+    # the metric layer: exactly the valid, not closed poses
+    dist_pos = column(ents["/workspace/distance"], "Points2D:positions", False)
+    assert [len(p) for p in dist_pos] == [
         int((expected_labels(ds, k) == LABEL_OPEN).sum()) for k in range(n_or)
     ]
     # the reduction: total = closed at every orientation
     (red,) = column(ents["/workspace/total/closure"], "Points2D:colors", True)
+    (red_pos,) = column(ents["/workspace/total/closure"], "Points2D:positions", True)
     total = ds["closure"].all("orientation").transpose("x", "y").values.reshape(-1)
-    got = unpack_rgba(red)
-    assert np.all((got == LABEL_COLORS[LABEL_CLOSED]).all(axis=1) == total)
+    got = (unpack_rgba(red) == LABEL_COLORS[LABEL_CLOSED]).all(axis=1)
+    assert got.sum() == total.sum()
+    np.testing.assert_allclose(np.asarray(red_pos)[got], grid[total], atol=1e-6)
     # scalars: the closed fraction per step
     frac = column(ents["/stats/closed_fraction"], "Scalars:scalars", False)
     want = [float(np.mean(expected_labels(ds, k) == LABEL_CLOSED)) for k in range(n_or)]
@@ -125,9 +145,12 @@ def test_spatial_recording_is_3d(tmp_path, make_sweep):
     ds = make_sweep(robot, axes, distances=False)
     ents = read_rrd(write_sweep_recording(robot, ds, tmp_path / "sp.rrd"))
     (positions,) = column(ents["/workspace/closure"], "Points3D:positions", True)
-    assert len(positions) == 7 * 6 * 5
+    (open_positions,) = column(ents["/workspace/open"], "Points3D:positions", True)
+    lab = expected_labels(ds, 0)
+    assert len(positions) == int((lab != LABEL_OPEN).sum())
+    assert len(positions) + len(open_positions) == 7 * 6 * 5
     (colors,) = column(ents["/workspace/closure"], "Points3D:colors", True)
-    np.testing.assert_array_equal(unpack_rgba(colors), label_colors(expected_labels(ds, 0)))
+    np.testing.assert_array_equal(unpack_rgba(colors), label_colors(lab[lab != LABEL_OPEN]))
     assert "/workspace/distance" not in ents  # no distances asked
     assert not any(e.startswith("/workspace/total") for e in ents)  # a single orientation
     assert not any(column(v, "Transform3D:scale", True) for v in ents.values())  # 3-D: no flip
@@ -156,26 +179,32 @@ def synthetic_disc_sweep(n_side, n_or):
     )
 
 
-def test_large_sweep_batched(tmp_path, monkeypatch):
+def test_large_sweep_decimated_and_counted_whole(tmp_path, monkeypatch):
     import cablespan.outputs.rerun as record
 
     robot = CableRobot.from_arrays(
         "planar-point", [[-1.2, -1.2], [1.2, -1.2], [0.0, 1.3]], name="tri"
     )
     ds = synthetic_disc_sweep(1001, 3)  # 1.0e6 positions x 3 orientations
-    monkeypatch.setattr(record, "BATCH_POINTS", 2_100_000)  # two batches: steps (0, 1), (2)
+    monkeypatch.setattr(record, "BATCH_POINTS", 300_000)  # drawn: every 2nd point, 501 x 501
     ents = read_rrd(write_sweep_recording(robot, ds, tmp_path / "big.rrd"))
-    (positions,) = column(ents["/workspace/closure"], "Points2D:positions", True)
-    assert len(positions) == 1001 * 1001
-    colors = column(ents["/workspace/closure"], "Points2D:colors", False)
-    assert [len(c) for c in colors] == [1001 * 1001] * 3
-    k = 2
-    closed = (unpack_rgba(colors[k]) == LABEL_COLORS[LABEL_CLOSED]).all(axis=1)
-    assert closed.sum() == int(ds["closure"].isel(orientation=k).sum())
+    closed = column(ents["/workspace/closure"], "Points2D:positions", False)
+    opened = column(ents["/workspace/open"], "Points2D:positions", False)
+    assert [len(c) + len(o) for c, o in zip(closed, opened, strict=True)] == [501 * 501] * 3
+    sub = ds.isel(x=slice(None, None, 2), y=slice(None, None, 2))
+    for k in range(3):
+        assert len(closed[k]) == int(sub["closure"].isel(orientation=k).sum())
     (maximal,) = column(ents["/workspace/maximal/closure"], "Points2D:colors", True)
     assert (unpack_rgba(maximal) == LABEL_COLORS[LABEL_CLOSED]).all(axis=1).sum() == int(
-        ds["closure"].any("orientation").sum()
+        sub["closure"].any("orientation").sum()
     )
+    # the fractions and counts are of the whole sweep, and the summary says what is drawn
+    frac = np.ravel(column(ents["/stats/closed_fraction"], "Scalars:scalars", False))
+    np.testing.assert_allclose(frac, ds["closure"].mean(["x", "y"]).values)
+    (text,) = column(ents["/summary"], "TextDocument:text", True)
+    text = str(np.ravel(text)[0])
+    assert "decimated: one grid point in 2 along each axis" in text
+    assert f"{501 * 501} of {1001 * 1001} positions" in text
 
 
 def test_rerun_cli_verifies_the_file(planar_set, tmp_path):
@@ -226,9 +255,18 @@ def test_record_cli_trajectory(tmp_path, capsys):
     verdict = np.ravel(column(ents["/trajectory/closure"], "Scalars:scalars", False))
     np.testing.assert_array_equal(verdict.astype(bool), truth)
     cable_colors = column(ents["/world/cables"], "LineStrips2D:colors", False)
+    readable = readable_label_colors()
     for t in range(T):
-        want = LABEL_COLORS[LABEL_CLOSED if truth[t] else LABEL_OPEN]
+        want = readable[LABEL_CLOSED if truth[t] else LABEL_OPEN]
         assert (unpack_rgba(cable_colors[t]) == want).all()
+    # the verdict log gives the position and the orientation of each step
+    verdicts = [
+        str(v) for v in np.ravel(column(ents["/trajectory/verdict"], "TextLog:text", False))
+    ]
+    assert len(verdicts) == T
+    for t in (0, T - 1):
+        assert f"θ = {np.degrees(theta[t]):.1f}°" in verdicts[t]
+        assert ("closed" if truth[t] else "open") in verdicts[t]
     assert_y_up_2d(ents, "/world", "/trajectory/path")
 
 

@@ -4,50 +4,77 @@ No viewer is spawned and no display is needed: an explicit :class:`rerun.Recordi
 global one) saves to a file sink, and is disconnected at the end so the file footer is written and
 the ``.rrd`` is complete when the function returns. Open it with ``rerun NAME.rrd``.
 
+The recording is written to a temporary file beside ``path`` and renamed into place when it is
+complete (:func:`cablespan.outputs.registry.atomic_output`): a full disk, a failed write or a
+Ctrl-C leave no partial ``.rrd`` behind, and a failure is one :class:`~cablespan.errors.OutputError`
+line.
+
 Entity tree of a sweep recording (:func:`write_sweep_recording`); ``2D`` archetypes for planar
 robots (the viewer opens a 2-D view), ``3D`` for spatial ones::
 
-    world/frame/anchors            static  Points   the cable anchors a_i, labelled by cable name
-    world/platform/attachments     static  Points   the attachments at the reference pose, in W
-    world/platform/body            static  Lines    the platform outline (planar) / bounding box
-    world/cables                   static  Lines    one strip a_i -> p + R b_i per cable
+    world/frame/anchors            static  Points   the cable anchors a_i (labels on hover)
+    world/frame/anchor_labels      static  Points   one label per group of coincident anchors
+    world/platform/attachments     [o]     Points   the attachments p + R_k b_i at the drawn pose
+    world/platform/attachment_labels [o]   Points   one label per group of coincident attachments
+    world/platform/body            [o]     Lines    the platform outline (planar) / bounding box
+    world/platform/origin          [o]     Points   p, labelled with the orientation of the step
+    world/cables                   [o]     Lines    one strip a_i -> p + R_k b_i per cable, coloured
+                                                    by the label of the drawn pose
     workspace/box                  static  Boxes    the swept box
-    workspace/closure              [o]     Points   every position, coloured by its label
-    workspace/distance             [o]     Points   the open (valid, not closed) positions, coloured
-                                                    by the distance to closure (with distances only)
+    workspace/closure              [o]     Points   the positions where the criterion holds, and
+                                                    the invalid ones, coloured by their label
+    workspace/open                 [o]     Points   the positions where it does not (hidden by
+                                                    default in 3-D: one click on its eye shows them)
+    workspace/distance             [o]     Points   the open positions coloured by the criterion's
+                                                    metric (with a metric only; hidden in 3-D)
+    workspace/legend               static  Points   the label colours and the metric's colour scale
     workspace/<reduction>/closure  static  Points   the reduction over orientations, ``total`` or
-    workspace/<reduction>/distance static  Points   ``maximal`` (orientation sets only)
-    stats/closed_fraction          [o]     Scalars  closed share of the positions
+    workspace/<reduction>/open     static  Points   ``maximal`` (orientation sets only)
+    workspace/<reduction>/distance static  Points
+    stats/closed_fraction          [o]     Scalars  share of the positions where the criterion holds
     stats/invalid_fraction         [o]     Scalars
     stats/mean_iterations          [o]     Scalars
     stats/theta | roll,pitch,yaw   [o]     Scalars  the orientation parameters of each step (rad)
-    summary                        static  TextDocument  robot, sweep parameters, counts
+    summary                        static  TextDocument  robot, sweep parameters, counts, scale
 
-``[o]``: on the ``orientation`` sequence timeline (one step per orientation of the set); a sweep at
-a single orientation has its workspace layers logged static. Positions of ``workspace/closure`` are
-logged once (static) and only the colours and radii are logged per step, in columns
-(:meth:`rerun.RecordingStream.send_columns`) and in batches of at most :data:`BATCH_POINTS` points.
+``[o]``: on the ``orientation`` sequence timeline (one step per orientation of the set; static for a
+sweep at a single orientation). The platform and the cables are drawn at the reference position (the
+closed position nearest to the closed region's centroid) at the orientation of each step. The
+viewer opens paused at the first step; the reference orientation (the one nearest the identity) is
+named in the summary and each step's orientation is the label of ``world/platform/origin`` and the
+``orientation`` plot.
 
-The labels and their colours are the criterion's (:func:`cablespan.results.views.label_palette`;
-wrench closure: :data:`~cablespan.results.views.LABEL_COLORS`); distances use a
-viridis ramp, normalised by the largest distance of the open poses in the sweep. The sweep layout
-read here is the one of :mod:`cablespan.sweeps.layout` (dims ``x, y[, z], orientation`` or ``pose,
-orientation``, a trailing ``target`` dim on ``distance``).
+Every layer is sent one orientation step at a time, read from the dataset (a lazily opened store is
+read step by step), so memory stays bounded by one step. A sweep with more than
+:data:`BATCH_POINTS` positions is drawn decimated (every s-th grid point along each axis, the
+smallest s that fits) and the summary says so; the counts and fractions are those of the whole
+sweep.
+
+Colours: the labels and their colours are the criterion's
+(:attr:`cablespan.criteria.Criterion.labels`), except that the cables and the trajectory use
+:func:`readable_label_colors` (a label colour too light or too dark to read on both the light and
+the dark viewer theme is replaced: wrench closure's light-grey "open" becomes orange). The metric
+(:attr:`cablespan.criteria.Criterion.metric`) is drawn on :data:`METRIC_RAMP`, vivid orange just
+outside the workspace fading to grey far from it, so that the closed region (green) and its
+neighbourhood stand out; its scale is in ``workspace/legend`` and in the summary. The sweep layout
+read here is the one of :mod:`cablespan.sweeps.layout`.
 
 A trajectory recording (:func:`write_trajectory_recording`, ``cablespan record``) has the same
 ``world/...`` entities on the ``step`` sequence timeline (and a ``time`` duration timeline when the
 poses give one), plus ``trajectory/path`` (static), ``trajectory/closure`` (0/1 scalar),
-``trajectory/distance`` and ``trajectory/verdict`` (a text log).
+``trajectory/distance`` and ``trajectory/verdict`` (a text log with the position and the
+orientation of each step).
 
 Planar recordings also carry a static ``Transform3D(scale=[1, −1, 1])`` on ``world``,
 ``workspace`` and ``trajectory/path`` (:data:`Y_UP_2D`): rerun's 2-D views draw +y downward, and
 the flip shows the y-up data as the matplotlib figures do. Spatial recordings log
-``ViewCoordinates.RIGHT_HAND_Z_UP`` on ``/`` instead.
+``ViewCoordinates.RIGHT_HAND_Z_UP`` on ``/`` instead, and the 3-D view opens framed on the robot.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -55,58 +82,184 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from ..criteria import criterion_of
 from ..errors import OutputError
+from ..results.summary import verdict
 from ..results.views import (
     LABEL_CLOSED,
+    LABEL_COLORS,
     LABEL_INVALID,
     LABEL_NAMES,
     LABEL_OPEN,
-    SweepView,
-    distance_colors,
+    distance_to_closure,
+    flat,
+    grid_spacing,
     is_planar,
     label_colors,
     label_names,
     label_palette,
+    labels,
     outline_order,
     platform_points,
-    reference_pose,
+    position_dims,
+    reduce_orientations,
+    reduction_kind,
+    rotation_of,
+    sweep_positions,
     sweep_title,
-    sweep_view,
 )
-from .registry import register_writer
+from .registry import atomic_output, register_writer
 
-__all__ = ["APPLICATION_ID", "BATCH_POINTS", "write_sweep_recording", "write_trajectory_recording"]
+__all__ = [
+    "APPLICATION_ID",
+    "BATCH_POINTS",
+    "METRIC_RAMP",
+    "metric_colors",
+    "readable_label_colors",
+    "write_sweep_recording",
+    "write_trajectory_recording",
+]
 
-#: Largest number of points sent in one ``send_columns`` call.
-BATCH_POINTS = 4_000_000
+#: Largest number of positions drawn per point layer and orientation step; a sweep with more is
+#: drawn decimated (every s-th grid point along each axis), and its summary says so.
+BATCH_POINTS = 1_000_000
 APPLICATION_ID = "cablespan"
+
+#: The metric's colour ramp (RGB anchors at 0, 0.5, 1 of the scale): vivid orange just outside
+#: the workspace, through mauve, to a neutral grey far from it. No green (the closed label), no
+#: bright end that would outshine the workspace, mid-luminance so it reads on both themes.
+METRIC_RAMP = np.array([[235, 90, 10], [196, 110, 150], [150, 150, 165]], dtype=float)
+
+#: Colours that replace a label colour unreadable on a light or a dark background, by label code.
+_FALLBACK = np.array([[214, 39, 40, 255], [240, 125, 0, 255], [44, 160, 44, 255]], np.uint8)
+#: The viewer's light and dark backgrounds, relative luminance (white; rerun's dark grey).
+_BACKGROUNDS = (1.0, 0.006)
+_ANCHOR_COLOR = [110, 110, 110]
+_PLATFORM_COLOR = [120, 80, 190]
+_CABLE_COLOR = [50, 110, 200, 255]
+
+
+# ---------------------------------------------------------------------------------------------
+# Colours
+
+
+def _luminance(rgb: np.ndarray) -> np.ndarray:
+    """WCAG relative luminance of sRGB ``uint8`` colours, shape (..., 3) -> (...)."""
+    c = np.asarray(rgb, dtype=float)[..., :3] / 255.0
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return lin @ np.array([0.2126, 0.7152, 0.0722])
+
+
+def contrast(rgb: np.ndarray, background_luminance: float) -> np.ndarray:
+    """WCAG contrast ratio of colours against a background of the given relative luminance."""
+    a = _luminance(rgb)
+    hi, lo = np.maximum(a, background_luminance), np.minimum(a, background_luminance)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def readable_label_colors(palette: np.ndarray | None = None, minimum: float = 2.0) -> np.ndarray:
+    """The label palette with every colour of contrast below ``minimum`` against the light or the
+    dark viewer background replaced (wrench closure's light-grey "open" becomes orange).
+
+    Parameters
+    ----------
+    palette : array_like of uint8, shape (3, 4), optional
+        A criterion's :attr:`~cablespan.criteria.Criterion.label_colors` (default: wrench
+        closure's).
+    """
+    pal = np.array(LABEL_COLORS if palette is None else palette, dtype=np.uint8).copy()
+    for code in range(len(pal)):
+        if min(float(contrast(pal[code], bg)) for bg in _BACKGROUNDS) < minimum:
+            pal[code] = _FALLBACK[code]
+    return pal
+
+
+def metric_colors(values: np.ndarray, vmax: float) -> np.ndarray:
+    """RGBA ``uint8`` colours of metric values on :data:`METRIC_RAMP` over ``[0, vmax]``."""
+    t = np.clip(np.asarray(values, dtype=float) / (vmax if vmax > 0 else 1.0), 0.0, 1.0)
+    t = np.nan_to_num(t) * (len(METRIC_RAMP) - 1)
+    i = np.minimum(t.astype(np.intp), len(METRIC_RAMP) - 2)
+    f = (t - i)[..., None]
+    rgb = METRIC_RAMP[i] * (1 - f) + METRIC_RAMP[i + 1] * f
+    out = np.empty((*rgb.shape[:-1], 4), dtype=np.uint8)
+    out[..., :3] = np.rint(rgb).astype(np.uint8)
+    out[..., 3] = 255
+    return out
+
+
+def _hex(rgba: Any) -> str:
+    r, g, b = (int(v) for v in np.asarray(rgba)[:3])
+    return f"#{r:02x}{g:02x}{b:02x}"
 
 
 # ---------------------------------------------------------------------------------------------
 # Logging
 
 
-def _new_stream(path: Path, blueprint: rrb.Blueprint, recording_id: str | None = None):
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise OutputError(f"{path}: cannot create the directory: {exc}") from exc
+def _open_stream(tmp: Path, path: Path, recording_id: str | None = None) -> rr.RecordingStream:
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id)
     rec.set_log_time_enabled(False)
     rec.set_log_tick_enabled(False)
     try:
-        rec.save(path, default_blueprint=blueprint)
+        rec.save(tmp)
     except RuntimeError as exc:  # rerun reports an unwritable sink as a RuntimeError
-        raise OutputError(f"{path}: cannot write the recording: {exc}") from None
+        raise OutputError(f"{path}: cannot write the recording: {_first_line(exc)}") from None
     return rec
 
 
-def _close(rec: rr.RecordingStream, path: Path) -> Path:
-    rec.flush()
-    rec.disconnect()  # finalises the file sink: footer written, the .rrd is complete
-    if not path.is_file():
+def _first_line(exc: BaseException) -> str:
+    text = str(exc).strip()
+    for line in text.splitlines():
+        if "os error" in line or "No space" in line:
+            return line.strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
+def _finish(rec: rr.RecordingStream, blueprint: rrb.Blueprint, tmp: Path, path: Path) -> None:
+    """Send the blueprint, flush and finalise the file sink (footer written)."""
+    try:
+        rec.send_blueprint(blueprint, make_active=True, make_default=True)
+        rec.flush()
+        rec.disconnect()
+    except RuntimeError as exc:  # the file writer failed: disk full, file removed...
+        raise OSError(_first_line(exc)) from None
+    if not tmp.is_file() or tmp.stat().st_size == 0:
         raise OutputError(f"{path}: the recording was not written")
-    return path
+
+
+class _Recording:
+    """A recording being written to ``path`` through a temporary file (see the module doc)."""
+
+    def __init__(self, path: Path, recording_id: str | None = None):
+        self.path = path
+        self._atomic = atomic_output(path, "recording")
+        self.tmp = self._atomic.__enter__()
+        try:
+            self.rec = _open_stream(self.tmp, path, recording_id)
+        except BaseException as exc:
+            self._atomic.__exit__(type(exc), exc, exc.__traceback__)
+            raise
+
+    def close(self, blueprint: rrb.Blueprint) -> Path:
+        try:
+            _finish(self.rec, blueprint, self.tmp, self.path)
+        except BaseException as exc:
+            if not self._atomic.__exit__(type(exc), exc, exc.__traceback__):
+                raise
+        self._atomic.__exit__(None, None, None)
+        return self.path
+
+    def abort(self, exc: BaseException) -> None:
+        """Stop writing (without waiting for the sink) and remove the temporary file."""
+        try:
+            self.rec.flush(timeout_sec=0.0)
+            self.rec.disconnect()
+        except BaseException:  # the original error is the one to report
+            pass
+        try:
+            self._atomic.__exit__(type(exc), exc, exc.__traceback__)
+        except OutputError:
+            pass
 
 
 def _points(planar: bool):
@@ -122,30 +275,80 @@ def _xy(a: np.ndarray, planar: bool) -> np.ndarray:
     return a[..., :2] if planar else a
 
 
-def _log_robot(
-    rec: rr.RecordingStream,
-    robot: Any,
-    position: np.ndarray,
-    rotation: np.ndarray,
-    span: float,
-    planar: bool,
-) -> None:
-    """Static: the anchors, the platform at one pose and the cables."""
+def label_groups(points: np.ndarray, names: list[str], tol: float) -> list[tuple[np.ndarray, str]]:
+    """Points closer than ``tol`` (single linkage), each group as (its centroid, its names joined
+    by ", "), in the order of their first member."""
+    pts = np.asarray(points, dtype=float)
+    group = list(range(len(pts)))
+
+    def root(i: int) -> int:
+        while group[i] != i:
+            group[i] = group[group[i]]
+            i = group[i]
+        return i
+
+    for i in range(len(pts)):
+        for j in range(i):
+            if np.linalg.norm(pts[i] - pts[j]) <= tol:
+                a, b = root(i), root(j)
+                group[max(a, b)] = min(a, b)
+    out: dict[int, list[int]] = {}
+    for i in range(len(pts)):
+        out.setdefault(root(i), []).append(i)
+    return [(pts[m].mean(axis=0), ", ".join(names[i] for i in m)) for m in out.values()]
+
+
+def _robot_span(robot: Any, planar: bool) -> float:
+    anchors = _xy(np.asarray(robot.anchors, dtype=float).reshape(-1, 3), planar)
+    return float(max(np.ptp(anchors, axis=0).max(), 1e-12))
+
+
+#: Points closer than this share of the robot's size get one combined label.
+LABEL_MERGE = 0.04
+
+
+def _log_anchors(rec: rr.RecordingStream, robot: Any, span: float, planar: bool) -> None:
+    """Static: the anchors (labels on hover) and one readable label per group of them."""
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     names = [str(s) for s in robot.cable_names]
-    radius = 0.012 * span
+    P = _points(planar)
+    order = {"draw_order": 45.0} if planar else {}
     rec.log(
         "world/frame/anchors",
-        _points(planar)(
+        P(
             _xy(anchors, planar),
-            radii=radius,
-            colors=[30, 30, 30],
+            radii=0.012 * span,
+            colors=_ANCHOR_COLOR,
             labels=names,
             show_labels=False,
+            **order,
         ),
         static=True,
     )
-    _log_platform(rec, robot, position[None, :], rotation[None], planar, span, colors=None)
+    groups = label_groups(anchors, names, LABEL_MERGE * _robot_span(robot, planar))
+    rec.log(
+        "world/frame/anchor_labels",
+        P(
+            [_xy(c, planar) for c, _ in groups],
+            radii=0.004 * span,
+            colors=_ANCHOR_COLOR,
+            labels=[n for _, n in groups],
+            show_labels=True,
+            **order,
+        ),
+        static=True,
+    )
+
+
+def _attachment_label_groups(robot: Any, planar: bool) -> list[list[int]] | None:
+    """Groups of attachments (indices) that share one label; None when all share one (the
+    anchors' labels then name the cables and a label on the platform would only hide it)."""
+    b = np.asarray(robot.attachments, dtype=float).reshape(-1, 3)
+    names = [str(i) for i in range(len(b))]
+    groups = label_groups(b, names, LABEL_MERGE * _robot_span(robot, planar))
+    if len(groups) <= 1:
+        return None
+    return [[int(i) for i in g.split(", ")] for _, g in groups]
 
 
 def _log_platform(
@@ -157,9 +360,10 @@ def _log_platform(
     span: float,
     colors: np.ndarray | None,
     timeline: list[Any] | None = None,
+    origin_labels: list[str] | None = None,
 ) -> None:
-    """The platform (attachments, body) and the cables at T poses: static when T == 1 and no
-    timeline, else one row per pose in columns.
+    """The platform (attachments, body, origin) and the cables at T poses: static when there is
+    no timeline (T == 1), else one row per pose in columns on ``timeline``.
     """
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     m = anchors.shape[0]
@@ -168,66 +372,71 @@ def _log_platform(
     att = np.stack([platform_points(robot, positions[t], rotations[t]) for t in range(T)])
     strips = np.stack([anchors[None].repeat(T, 0), att], axis=2)  # (T, m, 2, 3)
     if colors is None:
-        cable_col = np.tile(np.array([[70, 110, 200, 255]], np.uint8), (T, 1))
+        cable_col = np.tile(np.array([_CABLE_COLOR], np.uint8), (T, 1))
     else:
         cable_col = np.asarray(colors, np.uint8).reshape(T, 4)
     body = _platform_body(robot, att, rotations, planar)  # (T, S, K, 3) or None
+    groups = _attachment_label_groups(robot, planar)
     radius = 0.008 * span
     P, L = _points(planar), _strips(planar)
-    if timeline is None:
-        rec.log(
-            "world/platform/attachments",
-            P(_xy(att[0], planar), radii=radius, colors=[230, 120, 20], labels=names),
-            static=True,
+    origin = np.zeros((T, 3))
+    origin[:, : positions.shape[1]] = positions[:, :3]
+    # entity: (archetype, fields of every row, per-row fields flattened over the rows, lengths)
+    rows: dict[str, tuple[Any, dict, dict, list[int]]] = {
+        "world/platform/attachments": (
+            P,
+            {"radii": radius, "colors": _PLATFORM_COLOR, "labels": names, "show_labels": False},
+            {"positions": _xy(att.reshape(-1, 3), planar)},
+            [m] * T,
+        ),
+        "world/cables": (
+            L,
+            {"radii": 0.3 * radius, "labels": names, "show_labels": False},
+            {
+                "strips": [_xy(s, planar) for s in strips.reshape(-1, 2, 3)],
+                "colors": np.repeat(cable_col, m, axis=0),
+            },
+            [m] * T,
+        ),
+        "world/platform/origin": (
+            P,
+            {"radii": 0.5 * radius, "colors": _PLATFORM_COLOR, "show_labels": True},
+            {
+                "positions": _xy(origin, planar),
+                **({"labels": list(origin_labels)} if origin_labels else {}),
+            },
+            [1] * T,
+        ),
+    }
+    if groups is not None:
+        centres = np.stack([att[:, g].mean(axis=1) for g in groups], axis=1)  # (T, G, 3)
+        rows["world/platform/attachment_labels"] = (
+            P,
+            {
+                "radii": 0.3 * radius,
+                "colors": _PLATFORM_COLOR,
+                "labels": [", ".join(names[i] for i in g) for g in groups],
+                "show_labels": True,
+            },
+            {"positions": _xy(centres.reshape(-1, 3), planar)},
+            [len(groups)] * T,
         )
-        rec.log(
-            "world/cables",
-            L(
-                [_xy(s, planar) for s in strips[0]],
-                radii=0.3 * radius,
-                colors=cable_col[0],
-                labels=names,
-            ),
-            static=True,
-        )
-        if body is not None:
-            rec.log(
-                "world/platform/body",
-                L([_xy(b, planar) for b in body[0]], radii=0.4 * radius, colors=[230, 120, 20]),
-                static=True,
-            )
-        return
-    rec.log("world/platform/attachments", P.from_fields(radii=radius, labels=names), static=True)
-    rec.send_columns(
-        "world/platform/attachments",
-        indexes=timeline,
-        columns=P.columns(
-            positions=_xy(att.reshape(-1, 3), planar),
-            colors=np.repeat(cable_col, m, axis=0),
-        ).partition([m] * T),
-    )
-    rec.log("world/cables", L.from_fields(radii=0.3 * radius, labels=names), static=True)
-    rec.send_columns(
-        "world/cables",
-        indexes=timeline,
-        columns=L.columns(
-            strips=[_xy(s, planar) for s in strips.reshape(-1, 2, 3)],
-            colors=np.repeat(cable_col, m, axis=0),
-        ).partition([m] * T),
-    )
     if body is not None:
-        rec.log(
-            "world/platform/body",
-            L.from_fields(radii=0.4 * radius, colors=[230, 120, 20]),
-            static=True,
+        rows["world/platform/body"] = (
+            L,
+            {"radii": 0.4 * radius, "colors": _PLATFORM_COLOR},
+            {"strips": [_xy(b, planar) for b in body.reshape(-1, *body.shape[2:])]},
+            [body.shape[1]] * T,
         )
-        rec.send_columns(
-            "world/platform/body",
-            indexes=timeline,
-            columns=L.columns(
-                strips=[_xy(b, planar) for b in body.reshape(-1, *body.shape[2:])]
-            ).partition([body.shape[1]] * T),
-        )
+    for entity, (kind, fixed, per_row, lengths) in rows.items():
+        if planar:  # above the workspace layers (draw orders 1-3)
+            fixed["draw_order"] = 40.0 if kind is L else 50.0
+        if not timeline:  # one pose, static
+            rec.log(entity, kind.from_fields(**fixed, **per_row), static=True)
+            continue
+        rec.log(entity, kind.from_fields(**fixed), static=True)
+        columns = kind.columns(**per_row).partition(lengths)
+        rec.send_columns(entity, indexes=timeline, columns=columns)
 
 
 def _platform_body(robot: Any, att: np.ndarray, rotations: np.ndarray, planar: bool):
@@ -258,6 +467,11 @@ def _platform_body(robot: Any, att: np.ndarray, rotations: np.ndarray, planar: b
     return np.stack([world[:, [a, c]] for a, c in edges], axis=1)
 
 
+def _has_body(robot: Any, planar: bool) -> bool:
+    b = np.asarray(robot.attachments, dtype=float).reshape(1, -1, 3)
+    return _platform_body(robot, b, np.eye(3)[None], planar) is not None
+
+
 def _properties(rec: rr.RecordingStream, robot: Any, ds: Any | None, extra: dict) -> None:
     from ..version import __version__
 
@@ -270,7 +484,7 @@ def _properties(rec: rr.RecordingStream, robot: Any, ds: Any | None, extra: dict
         "cablespan_version": __version__,
         "rerun_version": rr.__version__,
     }
-    for key in ("robot_file", "robot_hash", "kind", "complete"):
+    for key in ("robot_file", "robot_hash", "kind", "complete", "criterion"):
         if key in attrs:
             info[key] = (
                 attrs[key] if isinstance(attrs[key], bool | int | float) else str(attrs[key])
@@ -281,10 +495,10 @@ def _properties(rec: rr.RecordingStream, robot: Any, ds: Any | None, extra: dict
     if sweep:
         # a component name keeps its first type for the whole process: prefix the names and
         # log every sweep parameter as a string (JSON for non-strings)
-        flat = {
+        flat_ = {
             f"sweep_{k}": (v if isinstance(v, str) else json.dumps(v)) for k, v in sweep.items()
         }
-        rec.send_property("sweep", rr.AnyValues(**flat))
+        rec.send_property("sweep", rr.AnyValues(**flat_))
     versions = _json_attr(attrs.get("versions"))
     if versions:
         rec.send_property(
@@ -304,32 +518,6 @@ def _json_attr(value: Any) -> dict:
     return out if isinstance(out, dict) else {"value": out}
 
 
-def _summary_markdown(robot: Any, ds: Any, view: SweepView) -> str:
-    n_pos, n_or = view.labels.shape
-    names = label_names(ds)
-    counts = {name: int((view.labels == code).sum()) for code, name in enumerate(names)}
-    lines = [
-        f"# {sweep_title(robot, ds)}",
-        "",
-        f"- motion: `{ds.attrs.get('motion', getattr(robot, 'motion', '?'))}`, "
-        f"n = {ds.attrs.get('n', getattr(robot, 'n', '?'))}, "
-        f"m = {np.asarray(robot.anchors).reshape(-1, 3).shape[0]} cables",
-        f"- robot file: `{ds.attrs.get('robot_file', '?')}` "
-        f"(hash `{ds.attrs.get('robot_hash', '?')}`)",
-        f"- {n_pos} positions × {n_or} orientations = {n_pos * n_or} poses",
-        "- poses: " + ", ".join(f"{v} {k}" for k, v in counts.items()),
-    ]
-    if view.reduced_labels is not None:
-        share = float(np.mean(view.reduced_labels == LABEL_CLOSED))
-        lines.append(f"- {view.reduction} workspace: {share:.1%} of the positions")
-    if "complete" in ds.attrs:
-        lines.append(f"- complete: {ds.attrs['complete']}")
-    sweep = _json_attr(ds.attrs.get("sweep"))
-    if sweep:
-        lines += ["", "## Sweep parameters", "", "```json", json.dumps(sweep, indent=2), "```"]
-    return "\n".join(lines)
-
-
 #: The static transform that shows planar data with +y up in rerun's 2-D views.
 Y_UP_2D = rr.Transform3D(scale=[1.0, -1.0, 1.0])
 
@@ -345,75 +533,191 @@ def _y_up_2d(rec: rr.RecordingStream, *entities: str) -> None:
         rec.log(entity, Y_UP_2D, static=True)
 
 
-def _sweep_blueprint(view: SweepView, has_distance: bool) -> rrb.Blueprint:
-    Space = rrb.Spatial2DView if view.planar else rrb.Spatial3DView
-    per = ["+ /world/**", "+ /workspace/box", "+ /workspace/closure"]
-    if has_distance:
-        per.append("+ /workspace/distance")
-    views: list[Any] = [
-        Space(
-            name="workspace (per orientation)" if view.reduction else "workspace",
-            origin="/",
-            contents=per,
-        )
+# ---------------------------------------------------------------------------------------------
+# Orientations
+
+
+def _rpy(R: np.ndarray) -> np.ndarray:
+    """Roll, pitch, yaw (rad) of ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+    R = np.asarray(R, dtype=float)
+    pitch = math.asin(float(np.clip(-R[2, 0], -1.0, 1.0)))
+    return np.array([math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])])
+
+
+def orientation_text(R: np.ndarray, planar: bool) -> str:
+    """The orientation ``world_R_platform`` in words: ``θ = 10.0°`` or ``rpy = (…)°``."""
+    if planar:
+        return f"θ = {math.degrees(math.atan2(R[1, 0], R[0, 0])) + 0.0:.1f}°"
+    r, p, y = np.round(np.degrees(_rpy(R)), 1) + 0.0  # no "-0.0"
+    return f"rpy = ({r:.1f}, {p:.1f}, {y:.1f})°"
+
+
+# ---------------------------------------------------------------------------------------------
+# Sweeps
+
+
+def decimate(ds: Any, limit: int | None = None) -> tuple[Any, int]:
+    """The dataset restricted to at most ``limit`` (default :data:`BATCH_POINTS`) positions:
+    every s-th grid point along each position axis (or pose of a pose list), the smallest s.
+
+    Returns ``(dataset, s)``; ``s == 1`` and the dataset itself when it fits.
+    """
+    limit = BATCH_POINTS if limit is None else int(limit)
+    dims = position_dims(verdict(ds))
+    sizes = [ds.sizes[d] for d in dims]
+    if math.prod(sizes) <= limit:
+        return ds, 1
+    s = max(2, math.floor((math.prod(sizes) / limit) ** (1.0 / len(dims))))
+    while math.prod(-(-n // s) for n in sizes) > limit:
+        s += 1
+    return ds.isel({d: slice(None, None, s) for d in dims}), s
+
+
+def _orientation_series(ds: Any, n_or: int) -> dict[str, np.ndarray]:
+    out = {}
+    for name in ("theta", "roll", "pitch", "yaw"):
+        if name in ds.coords and "orientation" in ds[name].dims:
+            out[f"stats/{name}"] = np.asarray(ds[name].values, dtype=float).reshape(n_or)
+    return out
+
+
+def _sweep_blueprint(
+    planar: bool,
+    reduction: str | None,
+    has_metric: bool,
+    series: list[str],
+    orient_series: list[str],
+    has_attachment_labels: bool,
+    has_body: bool,
+    eye: rrb.EyeControls3D | None,
+) -> rrb.Blueprint:
+    """The layout, with every view's contents listed entity by entity."""
+    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
+    world = [
+        "/world/frame/anchors",
+        "/world/frame/anchor_labels",
+        "/world/platform/attachments",
+        "/world/platform/origin",
+        "/world/cables",
+        "/workspace/orientation",
     ]
-    if view.reduction:
-        views.append(
-            Space(
-                name=f"{view.reduction} workspace",
-                origin="/",
-                contents=["+ /world/**", "+ /workspace/box", f"+ /workspace/{view.reduction}/**"],
+    if has_attachment_labels:
+        world.append("/world/platform/attachment_labels")
+    if has_body:
+        world.append("/world/platform/body")
+    layers = ["/workspace/closure", "/workspace/open"]
+    if has_metric:
+        layers.append("/workspace/distance")
+    extra = {} if planar else {"eye_controls": eye}
+
+    def space(name: str, base: str) -> Any:
+        ents = [f"{base}/{e.rsplit('/', 1)[1]}" for e in layers]
+        over = {} if planar else {e: rrb.EntityBehavior(visible=False) for e in ents[1:]}
+        return Space(
+            name=name,
+            origin="/",
+            contents=[f"+ {e}" for e in (*world, "/workspace/box", *ents, "/workspace/legend")],
+            overrides=over,
+            **extra,
+        )
+
+    views: list[Any] = [
+        space("workspace (per orientation)" if reduction else "workspace", "/workspace")
+    ]
+    if reduction:
+        views.append(space(f"{reduction} workspace", f"/workspace/{reduction}"))
+    side: list[Any] = []
+    if series:
+        side.append(
+            rrb.TimeSeriesView(
+                name="closed fraction", origin="/stats", contents=[f"+ /{e}" for e in series]
             )
         )
-    side = rrb.Vertical(
-        rrb.TimeSeriesView(name="closed fraction", origin="/stats", contents="+ /stats/*_fraction"),
-        rrb.TextDocumentView(name="summary", origin="/summary"),
-        row_shares=[1, 2],
-    )
+    if orient_series:
+        side.append(
+            rrb.TimeSeriesView(
+                name="orientation (rad)",
+                origin="/stats",
+                contents=[f"+ /{e}" for e in orient_series],
+            )
+        )
+    side.append(rrb.TextDocumentView(name="summary", origin="/summary", contents=["+ /summary"]))
+    shares = [1] * (len(side) - 1) + [2]
     return rrb.Blueprint(
-        rrb.Horizontal(*views, side, column_shares=[3] * len(views) + [2]),
-        rrb.TimePanel(timeline="orientation", state="expanded" if view.reduction else "collapsed"),
+        rrb.Horizontal(
+            *views, rrb.Vertical(*side, row_shares=shares), column_shares=[3] * len(views) + [2]
+        ),
+        rrb.TimePanel(
+            timeline="orientation",
+            state="expanded" if reduction else "collapsed",
+            play_state="paused",
+        ),
+        rrb.SelectionPanel(state="collapsed"),
         collapse_panels=False,
     )
 
 
-def _send_point_steps(
-    rec: rr.RecordingStream,
-    entity: str,
-    planar: bool,
-    steps: list[tuple[np.ndarray | None, np.ndarray, np.ndarray]],
-    step_ids: np.ndarray,
-) -> None:
-    """Send per-step point layers (positions or None, colors, radii) in batches of columns."""
-    P = _points(planar)
-    start = 0
-    while start < len(steps):
-        stop, total = start, 0
-        while stop < len(steps) and (stop == start or total + len(steps[stop][1]) <= BATCH_POINTS):
-            total += len(steps[stop][1])
-            stop += 1
-        chunk = steps[start:stop]
-        lengths = [len(c[1]) for c in chunk]
-        fields: dict[str, Any] = {
-            "colors": np.concatenate([c[1] for c in chunk]),
-            "radii": np.concatenate([c[2] for c in chunk]),
-        }
-        if chunk[0][0] is not None:
-            fields["positions"] = np.concatenate([c[0] for c in chunk]).reshape(
-                -1, 2 if planar else 3
-            )
-        rec.send_columns(
-            entity,
-            indexes=[rr.TimeColumn("orientation", sequence=step_ids[start:stop])],
-            columns=P.columns(**fields).partition(lengths),
+def _eye(robot: Any) -> rrb.EyeControls3D:
+    """A 3-D camera framed on the robot (its anchors), looking down at it from a front corner."""
+    a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    lo, hi = a.min(axis=0), a.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    size = float(max(np.linalg.norm(hi - lo), 1e-9))
+    direction = np.array([0.9, -1.6, 0.8])
+    direction /= np.linalg.norm(direction)
+    return rrb.EyeControls3D(
+        position=centre + 1.25 * size * direction, look_target=centre, eye_up=[0.0, 0.0, 1.0]
+    )
+
+
+def _summary_markdown(
+    robot: Any,
+    ds: Any,
+    counts: dict[str, int],
+    reduced_share: float | None,
+    reduction: str | None,
+    stride: int,
+    n_drawn: int,
+    n_pos: int,
+    reference: str,
+    scale: list[tuple[str, str]],
+) -> str:
+    n_or = ds.sizes.get("orientation", 1)
+    crit = criterion_of(ds)
+    lines = [
+        f"# {sweep_title(robot, ds)}",
+        "",
+        f"- criterion: {crit.title}",
+        f"- motion: `{ds.attrs.get('motion', getattr(robot, 'motion', '?'))}`, "
+        f"n = {ds.attrs.get('n', getattr(robot, 'n', '?'))}, "
+        f"m = {np.asarray(robot.anchors).reshape(-1, 3).shape[0]} cables",
+        f"- robot file: `{ds.attrs.get('robot_file', '?')}` "
+        f"(hash `{ds.attrs.get('robot_hash', '?')}`)",
+        f"- {n_pos} positions × {n_or} orientations = {n_pos * n_or} poses",
+        "- poses: " + ", ".join(f"{v} {k}" for k, v in counts.items()),
+    ]
+    if reduced_share is not None:
+        lines.append(f"- {reduction} workspace: {reduced_share:.1%} of the positions")
+    lines.append(f"- platform drawn at {reference}")
+    if stride > 1:
+        lines.append(
+            f"- decimated: one grid point in {stride} along each axis, {n_drawn} of "
+            f"{n_pos} positions drawn (the counts above are of the whole sweep)"
         )
-        start = stop
+    if "complete" in ds.attrs:
+        lines.append(f"- complete: {ds.attrs['complete']}")
+    lines += ["", "## Colours", ""]
+    lines += [f"- `{code}` {what}" for code, what in scale]
+    sweep = _json_attr(ds.attrs.get("sweep"))
+    if sweep:
+        lines += ["", "## Sweep parameters", "", "```json", json.dumps(sweep, indent=2), "```"]
+    return "\n".join(lines)
 
 
 def _label_radii(codes: np.ndarray, spacing: float, planar: bool) -> np.ndarray:
     if planar:
         return np.full(codes.shape, 0.5 * spacing, dtype=np.float32)
-    r = np.where(codes == LABEL_CLOSED, 0.4 * spacing, 0.12 * spacing)
+    r = np.where(codes == LABEL_CLOSED, 0.22 * spacing, 0.12 * spacing)
     return r.astype(np.float32)
 
 
@@ -425,141 +729,284 @@ def write_sweep_recording(robot: Any, ds: Any, path: str | Path) -> Path:
     robot : CableRobot
         Uses ``name``, ``motion``, ``anchors`` (m, 3), ``attachments`` (m, 3), ``cable_names``.
     ds : xarray.Dataset
-        A sweep result (in memory, or ``xarray.open_zarr(store)``), layout of
-        :mod:`cablespan.sweeps.layout`, of any criterion (wrench closure: ``closure``, ``valid``,
-        ``iterations`` and optionally ``distance``). The entity tree is the same for every
-        criterion (``workspace/closure`` is the label layer, ``workspace/distance`` the metric);
-        the label colours and names are the criterion's.
+        A sweep result (in memory, or ``xarray.open_zarr(store)``: read one orientation step at a
+        time), layout of :mod:`cablespan.sweeps.layout`, of any criterion (wrench closure:
+        ``closure``, ``valid``, ``iterations`` and optionally ``distance``). The entity tree is
+        the same for every criterion (``workspace/closure`` where it holds, ``workspace/open``
+        where not, ``workspace/distance`` its metric); the label colours and names, the metric
+        and the reduction are the criterion's.
     path : str or Path
 
-    The entity tree is described in the module docstring.
+    The entity tree is described in the module docstring. Raises
+    :class:`~cablespan.errors.OutputError` (one line, no partial file) when the file cannot be
+    written.
     """
     path = Path(path)
-    view = sweep_view(ds)
+    out = _Recording(path)
+    try:
+        blueprint = _log_sweep(out.rec, robot, ds)
+    except BaseException as exc:
+        out.abort(exc)
+        raise
+    return out.close(blueprint)
+
+
+def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
+    crit = criterion_of(ds)
     palette = label_palette(ds)  # the criterion's label colours
-    planar = view.planar
-    pts = view.positions
+    names = label_names(ds)
+    dims = position_dims(verdict(ds))
+    motion = ds.attrs.get("motion", getattr(robot, "motion", "spatial" if "z" in dims else "p"))
+    planar = is_planar(motion)
+    if "orientation" not in verdict(ds).dims:
+        ds = ds.expand_dims("orientation")
+    n_or = ds.sizes["orientation"]
+    n_pos = math.prod(ds.sizes[d] for d in dims)
+    draw, stride = decimate(ds)
+    pts = sweep_positions(draw)
+    spacing = grid_spacing(draw, pts)  # the drawn grid's (coarser when decimated)
+    pos = _xy(pts, planar).astype(np.float32)
     lo, hi = pts.min(axis=0), pts.max(axis=0)
-    span = float(max(np.max(hi - lo), 1e-9))
-    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
-    span = float(max(span, np.ptp(_xy(anchors, planar), axis=0).max()))
-    has_distance = view.distance is not None
-    rec = _new_stream(path, _sweep_blueprint(view, has_distance))
+    span = float(max(np.max(hi - lo), _robot_span(robot, planar), 1e-9))
+    metric = crit.metric
+    has_metric = metric is not None and metric.name in ds
+    reduction = reduction_kind(ds)
+
     rec.send_recording_name(sweep_title(robot, ds))
-    _properties(rec, robot, ds, {"n_positions": len(pts), "n_orientations": view.n_orientations})
+    _properties(
+        rec,
+        robot,
+        ds,
+        {"n_positions": n_pos, "n_orientations": n_or, "n_positions_drawn": len(pts)},
+    )
     if not planar:
         rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     else:
         _y_up_2d(rec, "world", "workspace")
-
-    p_ref, R_ref, _ = reference_pose(ds, view)
-    _log_robot(rec, robot, p_ref, R_ref, span, planar)
-    half = 0.5 * (hi - lo) + 0.5 * view.spacing
+    _log_anchors(rec, robot, span, planar)
+    half = 0.5 * (hi - lo) + 0.5 * spacing
     centre = 0.5 * (hi + lo)
-    if planar:
-        box = rr.Boxes2D(centers=[centre], half_sizes=[half], colors=[120, 120, 120])
-    else:
-        box = rr.Boxes3D(centers=[centre], half_sizes=[half], colors=[120, 120, 120])
-    rec.log("workspace/box", box, static=True)
-
-    P = _points(planar)
-    pos = _xy(pts, planar).astype(np.float32)
-    draw = {"draw_order": 1.0} if planar else {}
-    vmax = 0.0
-    if has_distance:
-        open_any = view.labels == LABEL_OPEN
-        vmax = float(view.distance[open_any].max()) if open_any.any() else 1.0
-    n_or = view.n_orientations
-    dist_radius = (0.5 if planar else 0.3) * view.spacing
-
-    def open_layer(codes: np.ndarray, dist: np.ndarray):
-        sel = codes == LABEL_OPEN
-        return (
-            pos[sel],
-            distance_colors(dist[sel], vmax),
-            np.full(int(sel.sum()), dist_radius, np.float32),
-        )
-
-    if n_or == 1:
-        codes = view.labels[:, 0]
-        rec.log(
-            "workspace/closure",
-            P(
-                pos,
-                colors=label_colors(codes, palette),
-                radii=_label_radii(codes, view.spacing, planar),
-                **draw,
-            ),
-            static=True,
-        )
-        if has_distance:
-            p_o, c_o, r_o = open_layer(codes, view.distance[:, 0])
-            rec.log(
-                "workspace/distance",
-                P(p_o, colors=c_o, radii=r_o, **({"draw_order": 2.0} if planar else {})),
-                static=True,
-            )
-    else:
-        rec.log("workspace/closure", P.from_fields(positions=pos, **draw), static=True)
-        steps = [
-            (
-                None,
-                label_colors(view.labels[:, k], palette),
-                _label_radii(view.labels[:, k], view.spacing, planar),
-            )
-            for k in range(n_or)
-        ]
-        _send_point_steps(rec, "workspace/closure", planar, steps, np.arange(n_or))
-        if has_distance:
-            if planar:
-                rec.log("workspace/distance", P.from_fields(draw_order=2.0), static=True)
-            steps = [open_layer(view.labels[:, k], view.distance[:, k]) for k in range(n_or)]
-            _send_point_steps(rec, "workspace/distance", planar, steps, np.arange(n_or))
-    if view.reduction is not None:
-        base = f"workspace/{view.reduction}"
-        codes = view.reduced_labels
-        rec.log(
-            f"{base}/closure",
-            P(
-                pos,
-                colors=label_colors(codes, palette),
-                radii=_label_radii(codes, view.spacing, planar),
-                **draw,
-            ),
-            static=True,
-        )
-        if view.reduced_distance is not None:
-            p_o, c_o, r_o = open_layer(codes, view.reduced_distance)
-            rec.log(
-                f"{base}/distance",
-                P(p_o, colors=c_o, radii=r_o, **({"draw_order": 2.0} if planar else {})),
-                static=True,
-            )
-
-    _log_stats(rec, ds, view)
+    Box = rr.Boxes2D if planar else rr.Boxes3D
     rec.log(
-        "summary",
-        rr.TextDocument(_summary_markdown(robot, ds, view), media_type="text/markdown"),
+        "workspace/box",
+        Box(centers=[centre], half_sizes=[half], colors=[140, 140, 140]),
         static=True,
     )
-    return _close(rec, path)
 
+    # the reduction first: the drawn pose is the closed position nearest the closed centroid
+    red_codes = red_metric = None
+    if reduction is not None:
+        rl, rd = reduce_orientations(draw, reduction)
+        red_codes = flat(rl, dims)
+        red_metric = None if rd is None or not has_metric else flat(rd, dims).astype(float)
+    vmax = 0.0
+    if has_metric:
+        for k in range(n_or):  # one step at a time: memory of one step
+            step = draw.isel(orientation=k)
+            far = float(distance_to_closure(step).where(labels(step) == LABEL_OPEN).max())
+            vmax = max(vmax, far) if np.isfinite(far) else vmax
+        vmax = vmax if vmax > 0 else 1.0
 
-def _log_stats(rec: rr.RecordingStream, ds: Any, view: SweepView) -> None:
-    n_or = view.n_orientations
-    index = [rr.TimeColumn("orientation", sequence=np.arange(n_or))]
+    P = _points(planar)
+    order = {"closure": 3.0, "distance": 2.0, "open": 1.0}
+
+    def log_layers(base: str, codes: np.ndarray, dist: np.ndarray | None, static: bool) -> None:
+        held = codes != LABEL_OPEN
+        opened = ~held
+        layers = {
+            "closure": (
+                pos[held],
+                label_colors(codes[held], palette),
+                _label_radii(codes[held], spacing, planar),
+            ),
+            "open": (
+                pos[opened],
+                label_colors(codes[opened], palette),
+                _label_radii(codes[opened], spacing, planar),
+            ),
+        }
+        if dist is not None:
+            layers["distance"] = (
+                pos[opened],
+                metric_colors(dist[opened], vmax),
+                np.full(int(opened.sum()), (0.5 if planar else 0.15) * spacing, np.float32),
+            )
+        for name, (p, c, r) in layers.items():
+            kw = {"draw_order": order[name]} if planar else {}
+            rec.log(f"{base}/{name}", P(p, colors=c, radii=r, **kw), static=static)
+
+    first_codes = None
+    for k in range(n_or):
+        step = draw.isel(orientation=k)
+        codes = flat(labels(step), dims)
+        dist = None
+        if has_metric:
+            dist = flat(distance_to_closure(step), dims).astype(float)
+        if n_or > 1:
+            rec.set_time("orientation", sequence=k)
+        log_layers("workspace", codes, dist, static=n_or == 1)
+        if k == 0:
+            first_codes = codes
+        del codes, dist
+    if reduction is not None:
+        log_layers(f"workspace/{reduction}", red_codes, red_metric, static=True)
+    rec.reset_time()
+
+    # the platform: at the reference position, at every orientation of the set
+    closed = (red_codes if red_codes is not None else first_codes) == LABEL_CLOSED
+    if closed.any():
+        c = pts[closed].mean(axis=0)
+        i_ref = int(np.flatnonzero(closed)[np.argmin(np.linalg.norm(pts[closed] - c, axis=1))])
+    else:
+        i_ref = int(np.argmin(np.linalg.norm(pts - 0.5 * (lo + hi), axis=1)))
+    p_ref = np.zeros(3)
+    p_ref[: pts.shape[1]] = pts[i_ref]
+    rotations = np.stack([rotation_of(ds, k) for k in range(n_or)])
+    k_ref = int(np.argmax(np.trace(rotations, axis1=1, axis2=2)))
+    if dims == ["pose"]:
+        ref_index = {"pose": i_ref}
+    else:
+        where = np.unravel_index(i_ref, [draw.sizes[d] for d in dims])
+        ref_index = dict(zip(dims, where, strict=True))
+    ref_codes = np.asarray(labels(draw.isel({d: int(v) for d, v in ref_index.items()})).values)
+    ref_codes = ref_codes.reshape(n_or)
+    cable_colors = label_colors(ref_codes, readable_label_colors(palette))
+    texts = [
+        f"{orientation_text(rotations[k], planar)}: {names[int(ref_codes[k])]}"
+        + (f" (step {k} of {n_or})" if n_or > 1 else "")
+        for k in range(n_or)
+    ]
+    timeline = [rr.TimeColumn("orientation", sequence=np.arange(n_or))] if n_or > 1 else None
+    _log_platform(
+        rec,
+        robot,
+        np.repeat(p_ref[None], n_or, axis=0),
+        rotations,
+        planar,
+        span,
+        colors=cable_colors,
+        timeline=timeline,
+    )
+    # the orientation of the step, as a label above the drawing (top left)
+    if planar:
+        top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
+        spot = np.array([lo[0], top + 0.08 * span])
+    else:
+        a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+        spot = np.array([a[:, 0].min(), a[:, 1].max(), a[:, 2].max() + 0.1 * span])
+    style = {"draw_order": 50.0} if planar else {}
+    rec.log(
+        "workspace/orientation",
+        P.from_fields(radii=0.002 * span, colors=_PLATFORM_COLOR, show_labels=True, **style),
+        static=True,
+    )
+    if timeline:
+        rec.send_columns(
+            "workspace/orientation",
+            indexes=timeline,
+            columns=P.columns(positions=np.repeat(spot[None], n_or, axis=0), labels=texts),
+        )
+    else:
+        rec.log("workspace/orientation", P(spot[None], labels=texts), static=True)
+    reference = f"p = {np.array2string(pts[i_ref], precision=4)}" + (
+        f", reference orientation {orientation_text(rotations[k_ref], planar)} (step {k_ref})"
+        if n_or > 1
+        else f", {orientation_text(rotations[0], planar)}"
+    )
+
+    # legend: the label colours, then the metric scale, in a column beside the drawing
+    scale: list[tuple[str, str]] = [
+        (_hex(palette[LABEL_CLOSED]), f"{names[LABEL_CLOSED]} (workspace/closure)"),
+        (_hex(palette[LABEL_INVALID]), f"{names[LABEL_INVALID]} (workspace/closure)"),
+        (_hex(palette[LABEL_OPEN]), f"{names[LABEL_OPEN]} (workspace/open)"),
+    ]
+    legend_colors = [palette[LABEL_CLOSED], palette[LABEL_INVALID], palette[LABEL_OPEN]]
+    legend_labels = [names[LABEL_CLOSED], names[LABEL_INVALID], names[LABEL_OPEN]]
+    if has_metric:
+        for t in (0.0, 0.5, 1.0):
+            col = metric_colors(np.array([t * vmax]), vmax)[0]
+            what = f"{crit.metric_name} {t * vmax:.3g}"
+            scale.append((_hex(col), f"{what} (workspace/distance)"))
+            legend_colors.append(col)
+            legend_labels.append(what)
+    if not planar:
+        a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+        a_lo, a_hi = a.min(axis=0), a.max(axis=0)
+        x0 = a_hi[0] + 0.3 * span
+        zs = np.linspace(a_hi[2], a_lo[2], len(legend_labels)) if a_hi[2] > a_lo[2] else None
+        if zs is None:
+            zs = a_hi[2] - 0.08 * span * np.arange(len(legend_labels))
+        legend = np.column_stack([np.full(len(zs), x0), np.full(len(zs), a_hi[1]), zs])
+    else:
+        top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
+        right = max(hi[0], _xy(np.asarray(robot.anchors), True)[:, 0].max())
+        legend = np.column_stack(
+            [
+                np.full(len(legend_labels), right + 0.35 * span),
+                top - 0.07 * span * np.arange(len(legend_labels)),
+            ]
+        )
+    rec.log(
+        "workspace/legend",
+        P(
+            legend,
+            colors=np.asarray(legend_colors, np.uint8),
+            radii=0.02 * span,
+            labels=legend_labels,
+            show_labels=True,
+        ),
+        static=True,
+    )
+
+    # statistics over the whole sweep (lazily, a store is read chunk by chunk)
+    lab_all = labels(ds)
+    counts = {name: int((lab_all == code).sum()) for code, name in enumerate(names)}
     series = {
-        "stats/closed_fraction": np.mean(view.labels == LABEL_CLOSED, axis=0),
-        "stats/invalid_fraction": np.mean(view.labels == LABEL_INVALID, axis=0),
+        "stats/closed_fraction": np.asarray((lab_all == LABEL_CLOSED).mean(dims).values, float),
+        "stats/invalid_fraction": np.asarray((lab_all == LABEL_INVALID).mean(dims).values, float),
     }
-    if view.iterations is not None:
-        series["stats/mean_iterations"] = np.mean(view.iterations, axis=0, dtype=float)
-    for name in ("theta", "roll", "pitch", "yaw"):
-        if name in ds.coords and "orientation" in ds[name].dims:
-            series[f"stats/{name}"] = np.asarray(ds[name].values, dtype=float).reshape(n_or)
-    for entity, values in series.items():
+    if "iterations" in ds:
+        series["stats/mean_iterations"] = np.asarray(ds["iterations"].mean(dims).values, float)
+    orient = _orientation_series(ds, n_or)
+    index = [rr.TimeColumn("orientation", sequence=np.arange(n_or))]
+    for entity, values in {**series, **orient}.items():
         rec.log(entity, rr.SeriesLines(names=entity.split("/")[-1]), static=True)
-        rec.send_columns(entity, indexes=index, columns=rr.Scalars.columns(scalars=values))
+        rec.send_columns(
+            entity, indexes=index, columns=rr.Scalars.columns(scalars=values.reshape(n_or))
+        )
+    reduced_share = None
+    if reduction is not None:
+        red_full, _ = reduce_orientations(ds, reduction)
+        reduced_share = float((red_full == LABEL_CLOSED).mean())
+    rec.log(
+        "summary",
+        rr.TextDocument(
+            _summary_markdown(
+                robot,
+                ds,
+                counts,
+                reduced_share,
+                reduction,
+                stride,
+                len(pts),
+                n_pos,
+                reference,
+                scale,
+            ),
+            media_type="text/markdown",
+        ),
+        static=True,
+    )
+    return _sweep_blueprint(
+        planar,
+        reduction,
+        has_metric,
+        [e for e in series if e.endswith("_fraction")] if n_or > 1 else [],
+        list(orient) if n_or > 1 else [],
+        _attachment_label_groups(robot, planar) is not None,
+        _has_body(robot, planar),
+        None if planar else _eye(robot),
+    )
 
 
 # ---------------------------------------------------------------------------------------------
@@ -594,8 +1041,25 @@ def write_trajectory_recording(
         Seconds; adds a ``time`` duration timeline beside ``step``.
     source : str, optional
         The poses file, recorded as a property.
+
+    The cables and the platform origin are coloured by the verdict with
+    :func:`readable_label_colors` (closed green, open orange, invalid red). Raises
+    :class:`~cablespan.errors.OutputError` (one line, no partial file) when the file cannot be
+    written.
     """
     path = Path(path)
+    out = _Recording(path)
+    try:
+        blueprint = _log_trajectory(
+            out.rec, robot, positions, rotations, closure, valid, distance, times, source
+        )
+    except BaseException as exc:
+        out.abort(exc)
+        raise
+    return out.close(blueprint)
+
+
+def _log_trajectory(rec, robot, positions, rotations, closure, valid, distance, times, source):
     planar = is_planar(robot.motion)
     P = np.asarray(positions, dtype=float)
     T = P.shape[0]
@@ -608,25 +1072,6 @@ def write_trajectory_recording(
     if distance is not None:
         distance = np.asarray(distance, dtype=float).reshape(T, -1).max(axis=1)
 
-    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
-    blueprint = rrb.Blueprint(
-        rrb.Horizontal(
-            Space(name="trajectory", origin="/", contents=["+ /world/**", "+ /trajectory/path"]),
-            rrb.Vertical(
-                rrb.TimeSeriesView(
-                    name="closure", origin="/trajectory", contents="+ /trajectory/closure"
-                ),
-                rrb.TimeSeriesView(
-                    name="distance", origin="/trajectory", contents="+ /trajectory/distance"
-                ),
-                rrb.TextLogView(name="verdict", origin="/trajectory/verdict"),
-            ),
-            column_shares=[3, 2],
-        ),
-        rrb.TimePanel(timeline="step", state="expanded"),
-        collapse_panels=False,
-    )
-    rec = _new_stream(path, blueprint)
     name = getattr(robot, "name", "robot")
     rec.send_recording_name(f"{name}: trajectory of {T} poses")
     extra: dict[str, Any] = {"n_steps": T, "n_closed_steps": int(closure.sum())}
@@ -638,19 +1083,8 @@ def write_trajectory_recording(
     else:
         _y_up_2d(rec, "world", "trajectory/path")
 
-    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
-    span = float(max(np.ptp(_xy(anchors, planar), axis=0).max(), np.ptp(P, axis=0).max(), 1e-9))
-    rec.log(
-        "world/frame/anchors",
-        _points(planar)(
-            _xy(anchors, planar),
-            radii=0.012 * span,
-            colors=[30, 30, 30],
-            labels=[str(s) for s in robot.cable_names],
-            show_labels=False,
-        ),
-        static=True,
-    )
+    span = float(max(_robot_span(robot, planar), np.ptp(P, axis=0).max(), 1e-9))
+    _log_anchors(rec, robot, span, planar)
     rec.log(
         "trajectory/path",
         _strips(planar)([_xy(P3, planar)], radii=0.002 * span, colors=[150, 150, 150]),
@@ -659,14 +1093,23 @@ def write_trajectory_recording(
     timeline = [rr.TimeColumn("step", sequence=np.arange(T))]
     if times is not None:
         timeline.append(rr.TimeColumn("time", duration=np.asarray(times, dtype=float)))
-    colors = label_colors(codes)
-    _log_platform(rec, robot, P3, R, planar, span, colors=colors, timeline=timeline)
-    Pts = _points(planar)
-    rec.log("world/platform/origin", Pts.from_fields(radii=0.01 * span), static=True)
-    rec.send_columns(
-        "world/platform/origin",
-        indexes=timeline,
-        columns=Pts.columns(positions=_xy(P3, planar), colors=colors),
+    colors = label_colors(codes, readable_label_colors())
+    where = [
+        f"p = {np.array2string(P[t], precision=4)}, {orientation_text(R[t], planar)}"
+        for t in range(T)
+    ]
+    _log_platform(
+        rec,
+        robot,
+        P3,
+        R,
+        planar,
+        span,
+        colors=colors,
+        timeline=timeline,
+        origin_labels=[
+            f"{LABEL_NAMES[c]}: {orientation_text(R[t], planar)}" for t, c in enumerate(codes)
+        ],
     )
     rec.log("trajectory/closure", rr.SeriesLines(names="closed (1) / not (0)"), static=True)
     rec.send_columns(
@@ -679,17 +1122,55 @@ def write_trajectory_recording(
         rec.send_columns(
             "trajectory/distance", indexes=timeline, columns=rr.Scalars.columns(scalars=distance)
         )
-    texts = [
-        f"step {t}: {LABEL_NAMES[c]} at p = {np.array2string(P[t], precision=4)}"
-        for t, c in enumerate(codes)
-    ]
+    texts = [f"step {t}: {LABEL_NAMES[c]} at {where[t]}" for t, c in enumerate(codes)]
     levels = ["INFO" if c == LABEL_CLOSED else "WARN" for c in codes]
     rec.send_columns(
         "trajectory/verdict",
         indexes=timeline,
         columns=rr.TextLog.columns(text=texts, level=levels),
     )
-    return _close(rec, path)
+    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
+    world = [
+        "/world/frame/anchors",
+        "/world/frame/anchor_labels",
+        "/world/platform/attachments",
+        "/world/platform/origin",
+        "/world/cables",
+        "/trajectory/path",
+    ]
+    if _attachment_label_groups(robot, planar) is not None:
+        world.append("/world/platform/attachment_labels")
+    if _has_body(robot, planar):
+        world.append("/world/platform/body")
+    side = [
+        rrb.TimeSeriesView(name="closure", origin="/trajectory", contents="+ /trajectory/closure")
+    ]
+    if distance is not None:
+        side.append(
+            rrb.TimeSeriesView(
+                name="distance", origin="/trajectory", contents="+ /trajectory/distance"
+            )
+        )
+    side.append(
+        rrb.TextLogView(
+            name="verdict", origin="/trajectory/verdict", contents="+ /trajectory/verdict"
+        )
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            Space(
+                name="trajectory",
+                origin="/",
+                contents=[f"+ {e}" for e in world],
+                **({} if planar else {"eye_controls": _eye(robot)}),
+            ),
+            rrb.Vertical(*side),
+            column_shares=[3, 2],
+        ),
+        rrb.TimePanel(timeline="step", state="expanded", play_state="paused"),
+        rrb.SelectionPanel(state="collapsed"),
+        collapse_panels=False,
+    )
 
 
 def _write_sweep(robot: Any, ds: Any, path: str | Path) -> list[Path]:
