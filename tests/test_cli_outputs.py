@@ -89,3 +89,27 @@ def test_info_on_a_grasp_file_points_to_grasp(capsys):
         .err.strip()
         .endswith("gold_ingot_a.toml: a grasp (contacts), not a cable robot: use cablespan grasp")
     )
+
+
+def test_ctrl_c_while_writing_the_outputs(store, tmp_path, capsys, monkeypatch):
+    """SIGINT during the recording: exit 130, one line, no partial .rrd, the store kept."""
+    import cablespan.outputs.rerun as record
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(record, "_log_anchors", interrupted)  # after the temp file is open
+    copy = tmp_path / "pb.zarr"
+    shutil.copytree(store, copy)
+    before = sorted(p.relative_to(copy) for p in copy.rglob("*"))
+    args = ["sweep", str(ROBOTS / "point_xz_4cables.toml"), "--out", str(copy)]
+    code = main([*args, "--resolution", "0.1", "--no-plots", "--progress", "none"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 130
+    assert err[-1] == (
+        "cablespan sweep: interrupted by SIGINT while writing the outputs; the store "
+        f"{copy} is complete (cablespan plot redraws)"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pb.zarr"]  # no .rrd, no temp
+    assert sorted(p.relative_to(copy) for p in copy.rglob("*")) == before
+    assert zarr.open_group(copy, mode="r").attrs["complete"] is True

@@ -333,20 +333,30 @@ def run(args: argparse.Namespace) -> int:
     print(outcome.summary)
     if args.out:
         print(f"store      {args.out}  (xarray.open_zarr)")
-    rrd, plots = rrd_path, plots_dir
-    if rrd is not None or plots is not None:
-        from ..outputs import write  # the writers, by name (imports rerun and matplotlib)
-
-        if rrd is not None:
-            for path in write("rerun", robot, outcome.dataset, rrd):
-                print(f"recording  {path}  (open: rerun FILE)")
-        if plots is not None:
-            prefix = store_stem(args.out) if args.out else None
-            for fig in write(
-                "figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix
-            ):
-                print(f"figure     {fig}")
+    try:
+        _write_outputs(args, robot, outcome, rrd_path, plots_dir)
+    except KeyboardInterrupt:  # each output is whole or absent (written to a temp, renamed)
+        kept = f"; the store {args.out} is complete (cablespan plot redraws)" if args.out else ""
+        print(
+            f"cablespan sweep: interrupted by SIGINT while writing the outputs{kept}",
+            file=sys.stderr,
+        )
+        return 128 + int(signal.SIGINT)
     return 0
+
+
+def _write_outputs(args, robot, outcome, rrd: Path | None, plots: Path | None) -> None:
+    if rrd is None and plots is None:
+        return
+    from ..outputs import write  # the writers, by name (imports rerun and matplotlib)
+
+    if rrd is not None:
+        for path in write("rerun", robot, outcome.dataset, rrd):
+            print(f"recording  {path}  (open: rerun FILE)", flush=True)
+    if plots is not None:
+        prefix = store_stem(args.out) if args.out else None
+        for fig in write("figures", robot, outcome.dataset, plots, fmt=args.format, prefix=prefix):
+            print(f"figure     {fig}", flush=True)
 
 
 def _stored_chunk_size(out: str) -> int | None:
