@@ -153,7 +153,12 @@ def test_recording_and_figures(robot, tmp_path):
     (colors,) = column(ents["/workspace/closure"], "Points2D:colors", True)
     colors = unpack_rgba(colors)
     codes = np.where(ds["short"].values[..., 0], LABEL_HOLDS, LABEL_NOT).ravel()
-    np.testing.assert_array_equal(colors, SHORT_CABLES.label_colors[codes])
+    # workspace/closure holds where the criterion holds; workspace/open the rest
+    np.testing.assert_array_equal(colors, SHORT_CABLES.label_colors[codes[codes != LABEL_NOT]])
+    (opened,) = column(ents["/workspace/open"], "Points2D:colors", True)
+    np.testing.assert_array_equal(
+        unpack_rgba(opened), SHORT_CABLES.label_colors[codes[codes == LABEL_NOT]]
+    )
     assert "/workspace/distance" in ents  # the metric layer
     (summary_text,) = column(ents["/summary"], "TextDocument:text", True)
     assert "short" in str(summary_text) and "too long" in str(summary_text)
