@@ -296,7 +296,8 @@ def test_sweep_writes_a_static_store_and_refuses_another_criterion(tmp_path, cap
     grid = np.stack(np.meshgrid(ds.x, ds.y, ds.z, indexing="ij"), -1).reshape(-1, 3)
     api = cablespan.wrench_feasible(cablespan.load_robot(file), grid, wrenches=np.zeros((1, 6)))
     np.testing.assert_array_equal(feasible.reshape(-1), api.feasible)
-    assert (tmp_path / "cg.rrd").stat().st_size > 0 and list(tmp_path.glob("cg_*.png"))
+    assert (tmp_path / "cg.rrd").stat().st_size > 0
+    assert {p.name for p in tmp_path.glob("cg_*.png")} == {"cg_slices.png", "cg_margin.png"}
     again = main([*args[:-2], "--criterion", "closure", "--progress", "none"])
     assert again == 1
     lines = capsys.readouterr().err.strip().splitlines()

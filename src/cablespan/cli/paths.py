@@ -19,8 +19,19 @@ from ..errors import ArgumentError
 
 __all__ = ["FIGURE_KINDS", "Output", "check_outputs", "figure_files"]
 
-#: The figures a sweep may write, ``<prefix>_<kind>.<fmt>`` (:mod:`cablespan.outputs.figures`).
-FIGURE_KINDS = ("workspace", "slices", "orientations", "distance", "poses", "orientation_workspace")
+#: The figures a sweep may write, ``<prefix>_<kind>.<fmt>`` (:mod:`cablespan.outputs.figures`,
+#: the metric maps of :mod:`cablespan.outputs.metric_maps`, a combination's breakdown).
+FIGURE_KINDS = (
+    "workspace",
+    "slices",
+    "orientations",
+    "distance",
+    "margin",
+    "poses",
+    "orientation_workspace",
+    "tension_factor",
+    "breakdown",
+)
 
 
 @dataclass(frozen=True)

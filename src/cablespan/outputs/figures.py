@@ -64,6 +64,7 @@ __all__ = [
     "new_figure",
     "plot_closed_region_3d",
     "plot_distance",
+    "plot_margin",
     "plot_orientation_workspace",
     "plot_orientations",
     "plot_poses",
@@ -586,6 +587,73 @@ def plot_distance(
     return ax
 
 
+def plot_margin(
+    robot: Any,
+    ds: Any,
+    *,
+    orientation: int | None = None,
+    ax: Any = None,
+    point: Any = None,
+) -> Any:
+    """Heat map of a signed margin (wrench feasibility's capacity margin, N): green-blue where the
+    criterion holds (deeper = darker), brown where it fails, white at 0 with the boundary drawn;
+    invalid poses and flat wrench sets (margin −inf) grey. Over an orientation set, the worst
+    orientation (``total``) or the best (``maximal``). Spatial sweeps: the xy slice through
+    ``point`` (default the region's centre)."""
+    from matplotlib.colors import TwoSlopeNorm
+
+    crit = criterion_of(ds)
+    if crit.metric_kind != "margin" or crit.metric is None or crit.metric.name not in ds:
+        raise ValueError("plot_margin: the sweep holds no margin (a feasible or static sweep)")
+    ax = _axis(ax, figsize=(7.5, 6.0))
+    codes, what = _select(ds, orientation, None)
+    s = ds[crit.metric.name]
+    if "orientation" in s.dims:
+        kind = reduction_kind(ds)
+        if orientation is None and kind is not None:
+            s = crit.reduce_metric(s, kind)
+        else:
+            s = s.isel(orientation=0 if orientation is None else int(orientation))
+    if not _planar(ds):
+        at = _slice_point(ds, codes, point)
+        s = s.sel(z=at["z"], method="nearest")
+        codes = codes.sel(z=at["z"], method="nearest")
+        what = "; ".join(w for w in (what, f"xy slice at z = {float(s['z']):.3g} m") if w)
+    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
+    sv = np.asarray(s.transpose("x", "y").values, dtype=float)
+    cv = np.asarray(codes.transpose("x", "y").values)
+    finite = np.isfinite(sv)
+    ax.set_facecolor("0.8")  # masked cells: invalid poses, flat wrench sets
+    lo = float(sv[finite].min()) if finite.any() else -1.0
+    hi = float(sv[finite].max()) if finite.any() else 1.0
+    lo, hi = min(lo, -1e-9 * max(abs(hi), 1.0)), max(hi, 1e-9 * max(abs(lo), 1.0))
+    im = _field(
+        ax, xv, yv, np.ma.masked_where(~finite, sv), cmap="BrBG",
+        norm=TwoSlopeNorm(vcenter=0.0, vmin=lo, vmax=hi), zorder=1,
+    )  # fmt: skip
+    drawn = _boundary(ax, xv, yv, cv == LABEL_CLOSED)
+    cb = ax.figure.colorbar(im, ax=ax, shrink=0.85)
+    cb.set_label(f"{crit.metric_name}: ≥ 0 where it holds")
+    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    ax.plot(anchors[:, 0], anchors[:, 1], "^", color=_ANCHOR, ms=8, zorder=6)
+    _fit_limits(ax, xv, yv, anchors[:, :2])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    handles = []
+    if drawn:
+        handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
+    handles.append(Patch(facecolor="0.8", edgecolor="0.4", label="invalid or flat (−inf)"))
+    handles.append(Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"))
+    ax.legend(  # below the map: the anchors sit in its corners
+        handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=len(handles),
+        fontsize=8, framealpha=0.85,
+    )  # fmt: skip
+    ax.set_title(_title(robot, ds, "; ".join(w for w in (crit.metric_name, what) if w)))
+    ax.title.set_fontsize(10)
+    return ax
+
+
 def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
     """A pose-list sweep: the positions as points coloured by label (reduced over orientations)."""
     view = sweep_view(ds)
@@ -710,10 +778,15 @@ def write_sweep_figures(
     if n_or > 1:
         fig = plot_orientations(robot, ds)
         written.append(_save(fig, out / f"{name}_orientations.{fmt}"))
-    metric = criterion_of(ds).metric
+    crit = criterion_of(ds)
+    metric = crit.metric
     if metric is not None and metric.name in ds:
-        ax = plot_distance(robot, ds)
-        written.append(_save(ax.figure, out / f"{name}_distance.{fmt}"))
+        if crit.metric_kind == "margin":
+            ax = plot_margin(robot, ds)
+            written.append(_save(ax.figure, out / f"{name}_margin.{fmt}"))
+        else:
+            ax = plot_distance(robot, ds)
+            written.append(_save(ax.figure, out / f"{name}_distance.{fmt}"))
     return written
 
 

@@ -20,7 +20,7 @@ from matplotlib.figure import Figure
 
 from ..criteria import METRICS
 from ..errors import OutputError
-from .registry import register_writer
+from .registry import atomic_output, register_writer
 
 __all__ = ["plot_metric_map", "write_metric_maps"]
 
@@ -62,7 +62,13 @@ def plot_metric_map(ds: Any, name: str, ax=None):
 def write_metric_maps(robot, ds, directory, *, fmt: str = "png", prefix: str | None = None):
     """One heat map per stored metric into ``directory``; the paths written."""
     directory = Path(directory)
-    names = [n for n in METRICS if n in ds.data_vars]
+    # the quality metrics only: another criterion's variable of the same name (wrench
+    # feasibility's capacity margin, drawn by the figures writer) is not one
+    names = [
+        n
+        for n in METRICS
+        if n in ds.data_vars and ds[n].attrs.get("long_name") == METRICS[n].attrs.get("long_name")
+    ]
     if not names:
         return []
     try:
@@ -74,10 +80,8 @@ def write_metric_maps(robot, ds, directory, *, fmt: str = "png", prefix: str | N
     for name in names:
         ax = plot_metric_map(ds, name)
         path = directory / f"{stem}_{name}.{fmt}"
-        try:
-            ax.figure.savefig(path)
-        except OSError as exc:
-            raise OutputError(f"{path}: cannot write the figure: {exc}") from exc
+        with atomic_output(path, "figure") as tmp:  # no partial figure on a full disk or Ctrl-C
+            ax.figure.savefig(tmp, format=fmt)
         out.append(path)
     return out
 

@@ -103,14 +103,21 @@ def distance_to_closure(ds: Any) -> Any | None:
     """The distance of a pose to closure: the largest of its target distances (0 when closed).
 
     A pose is wrench-closure when every regular-simplex target is in the cone, so the largest
-    target distance is the natural scalar. ``None`` when the sweep holds no distances.
+    target distance is the natural scalar. For a criterion whose metric is a signed margin
+    (wrench feasibility: ≥ 0 where it holds), it is how far the margin falls short, ``max(0, −s)``
+    (0 where the criterion holds; an invalid pose or a flat wrench set, ``s = −inf``, gets 0 like
+    a NaN, its label says what it is). ``None`` when the sweep holds no metric.
     """
-    metric = criterion_of(ds).metric
+    crit = criterion_of(ds)
+    metric = crit.metric
     if metric is None or metric.name not in ds:
         return None
     d = ds[metric.name]
     if metric.extra_dim is not None and metric.extra_dim in d.dims:
         d = d.max(metric.extra_dim)
+    if crit.metric_kind == "margin":
+        short = (-d).clip(min=0.0)
+        return short.where(np.isfinite(short), 0.0)
     return d.fillna(0.0)
 
 
