@@ -1,7 +1,5 @@
 """``python -m cablespan``: the same as the ``cablespan`` command."""
 
-import sys
+from .cli import entry
 
-from .cli import main
-
-sys.exit(main())
+entry()

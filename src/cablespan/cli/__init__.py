@@ -57,5 +57,24 @@ def main(argv: list[str] | None = None) -> int:
         return 1
 
 
+#: Exit statuses of an interrupted run (SIGINT, SIGTERM): :func:`entry` ends the process at once.
+INTERRUPTED = (130, 143)
+
+
+def entry() -> None:  # pragma: no cover - exercised by the real-process tests
+    """The console script: :func:`main`, then exit. After an interruption the process ends at
+    once (``os._exit``, streams flushed): everything it wrote is already whole or removed, and
+    the interpreter's shutdown (joining worker and writer threads) took up to 18 s on a loaded
+    machine after Ctrl-C, while the user waits for the prompt."""
+    import os
+
+    code = main()
+    if code in INTERRUPTED:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    entry()
