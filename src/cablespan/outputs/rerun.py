@@ -926,7 +926,11 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
     if has_metric:
         for t in (0.0, 0.5, 1.0):
             col = metric_colors(np.array([t * vmax]), vmax)[0]
-            what = f"{crit.metric_name} {t * vmax:.3g}"
+            what = (  # a margin is drawn by its shortfall outside (views.distance_to_closure)
+                f"{crit.metric_name} {-t * vmax:.3g}"
+                if crit.metric_kind == "margin"
+                else f"{crit.metric_name} {t * vmax:.3g}"
+            )
             scale.append((_hex(col), f"{what} (workspace/distance)"))
             legend_colors.append(col)
             legend_labels.append(what)
