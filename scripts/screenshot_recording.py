@@ -16,7 +16,9 @@ distribution's (``apt-get install chromium``), found on ``PATH`` or given with `
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -99,6 +101,7 @@ def screenshot(
         ],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
+        start_new_session=True,  # its own process group: the wrapper's viewer child goes too
     )
     try:
         _wait_for_port(web, 30.0)
@@ -125,13 +128,20 @@ def screenshot(
                 page.screenshot(path=str(out), timeout=180_000)
             finally:
                 browser.close()
-    finally:
-        server.terminate()
+    finally:  # the group: `rerun` may be a wrapper whose server child would outlive it
+        _signal_group(server, signal.SIGTERM)
         try:
             server.wait(10)
         except subprocess.TimeoutExpired:
-            server.kill()
+            _signal_group(server, signal.SIGKILL)
     return out
+
+
+def _signal_group(proc: subprocess.Popen, sig: int) -> None:
+    try:
+        os.killpg(proc.pid, sig)
+    except ProcessLookupError:
+        pass
 
 
 def main(argv: list[str] | None = None) -> int:
