@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
-
-rc = pytest.importorskip("rerun.chunk")
+import rerun.chunk as rc
 
 
 def read_rrd(path):

@@ -122,7 +122,8 @@ def test_the_private_import_check_sees_one(tmp_path):
 
 
 def test_no_import_cycles():
-    grimp = pytest.importorskip("grimp")
+    import grimp  # import-linter's graph library, in dev: never skipped
+
     graph = grimp.build_graph("cablespan", exclude_type_checking_imports=True)
     modules = sorted(graph.modules)
     state: dict[str, int] = {}

@@ -12,6 +12,7 @@ import threading
 import time
 from pathlib import Path
 
+import distributed  # the distributed extra, which `make test` installs: never skipped
 import pytest
 import xarray as xr
 
@@ -22,8 +23,6 @@ from cablespan.poses import Orientations, PositionGrid
 from cablespan.results import DONE_DIR
 from cablespan.sweeps import make_spec, run, sweep
 from store_helpers import CLI, markers, run_cli, tree
-
-distributed = pytest.importorskip("distributed")
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")

@@ -23,20 +23,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import skimage  # noqa: F401  (the shape extra, in dev: a missing one fails, never skips)
+import trimesh
 import xarray as xr
+from scipy.spatial import ConvexHull
 
-skimage = pytest.importorskip("skimage")
-trimesh = pytest.importorskip("trimesh")
-from scipy.spatial import ConvexHull  # noqa: E402
-
-import cablespan  # noqa: E402
-from cablespan.cli import main  # noqa: E402
-from cablespan.criteria import Criterion, Variable, register  # noqa: E402
-from cablespan.errors import ArgumentError  # noqa: E402
-from cablespan.poses import Orientations, PositionGrid  # noqa: E402
-from cablespan.results.shape import bisect, mesh_volume, polygon_area  # noqa: E402
-from cablespan.testing.robots import random_robot  # noqa: E402
-from rrd_helpers import column, read_rrd  # noqa: E402
+import cablespan
+from cablespan.cli import main
+from cablespan.criteria import Criterion, Variable, register
+from cablespan.errors import ArgumentError
+from cablespan.poses import Orientations, PositionGrid
+from cablespan.results.shape import bisect, mesh_volume, polygon_area
+from cablespan.testing.robots import random_robot
+from rrd_helpers import column, read_rrd
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 
