@@ -77,12 +77,16 @@ def rot_x(deg: float) -> np.ndarray:
 
 
 def structure(motion: str, A, B, P, R) -> np.ndarray:
-    """W (N, n, m): u = (a − p − R b)/|·|, w = [u ; (R b) × u] (planar: fx, fy, mz)."""
+    """W (N, n, m): u = (a − p − R b)/|·|, w = [u ; (R b) × u / L] (planar: fx, fy, mz), with the
+    kernel's default moment length L = max |b_i|: the normalised wrench space in which the
+    kernel measures its distances (labels do not depend on L; distances do)."""
+    radius = float(np.max(np.linalg.norm(B, axis=1)))
+    L = radius if radius > 0 else 1.0
     rb = B @ R.T
     ell = A[None] - P[:, None] - rb[None]
     with np.errstate(invalid="ignore", divide="ignore"):  # a zero-length cable: NaN → invalid
         u = ell / np.linalg.norm(ell, axis=2, keepdims=True)
-    mom = np.cross(rb[None], u)
+    mom = np.cross(rb[None], u) / L
     if motion == "planar_rigid":
         W = np.concatenate([u[..., :2], mom[..., 2:]], axis=2)
     else:
