@@ -6,6 +6,8 @@
    Zarr results store, a rerun recording ``NAME.rrd`` and the figures, all in ``--out``.
 3. IPAnema 1 again with its quality metrics stored: ``ipanema_1_metrics_tension_factor.png``
    (the workspace coloured by tension factor) and ``..._margin.png``.
+4. CoGiRo, suspended and never wrench-closure: its default sweep is the static workspace
+   (``[sweep] criterion = "static"``), with its capacity-margin map ``cogiro_margin.png``.
 
 Running it again resumes the stores (they are complete, so nothing is recomputed) and redraws.
 """
@@ -32,6 +34,7 @@ def main(argv: list[str] | None = None) -> int:
         ("ipanema_1", [], "ipanema_1"),
         ("planar_basic", ["--distances"], "planar_basic"),
         ("ipanema_1", ["--metrics", "tension_factor,margin"], "ipanema_1_metrics"),  # heat maps
+        ("cogiro", [], "cogiro"),  # static: where it can hold its 91 kg within the limits
     ):
         store = args.out / f"{stem}.zarr"
         steps.append([*cli, "sweep", str(ROBOTS / f"{robot}.toml"), "--out", str(store), *extra])
