@@ -103,6 +103,7 @@ from ..errors import ArgumentError, ConfigError
 from ..poses import MAX_LENGTH, PositionGrid, grid_counts
 from .orientation import OrientationSet
 from .requirements import FORCE_MOMENT, Requirements, default_gravity
+from .schema import pydantic_message
 from .shapes import load_geometry
 
 __all__ = [
@@ -319,49 +320,10 @@ def _location(loc: tuple, raw: Any) -> str:
     return "".join(parts)
 
 
-def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return f"the string {value!r}"
-    if isinstance(value, bool):
-        return f"the boolean {str(value).lower()}"
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    return repr(value)
-
-
 def _pydantic_message(err: dict) -> tuple[tuple, str]:
-    kind, loc, value = err["type"], tuple(err["loc"]), err.get("input")
-    if kind == "missing":
-        return loc[:-1], f"missing required key {loc[-1]!r}"
-    if kind == "extra_forbidden":
-        return loc[:-1], f"unknown key {loc[-1]!r}"
-    if kind == "finite_number":
-        return loc, f"expected a finite number, got {value!r}"
-    if kind in ("float_type", "float_parsing"):
-        return loc, f"expected a number, got {_describe(value)}"
-    if kind in ("int_type", "int_parsing", "int_from_float"):
-        return loc, f"expected an integer, got {_describe(value)}"
-    if kind == "string_type":
-        return loc, f"expected a string, got {_describe(value)}"
-    if kind == "list_type":
-        return loc, f"expected a list, got {_describe(value)}"
-    if kind in ("model_type", "model_attributes_type", "dict_type"):
-        return loc, f"expected a table, got {_describe(value)}"
-    if kind == "literal_error":
-        expected = err.get("ctx", {}).get("expected", "")
-        return loc, f"expected one of {expected}, got {_describe(value)}"
-    if kind == "union_tag_invalid":
-        return (*loc, "kind"), (
-            f"expected kind one of {', '.join(map(repr, _ORIENTATION_TAGS))}, "
-            f"got {_describe(err.get('ctx', {}).get('tag'))}"
-        )
-    if kind == "union_tag_not_found":
-        return loc, "missing required key 'kind'"
-    if kind == "too_short" and loc == ("cables",):
-        return loc, "expected at least one cable, got none"
-    return loc, err["msg"]
+    if err["type"] == "too_short" and tuple(err["loc"]) == ("cables",):
+        return ("cables",), "expected at least one cable, got none"
+    return pydantic_message(err, "kind", _ORIENTATION_TAGS)
 
 
 # --------------------------------------------------------------------------------------------------

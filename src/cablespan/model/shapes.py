@@ -61,6 +61,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import ConfigError
 from .orientation import from_rpy
+from .schema import pydantic_message
 
 __all__ = [
     "CYLINDER_SIDES",
@@ -190,33 +191,6 @@ def _location(loc: tuple) -> str:
     return out
 
 
-def _message(err: dict) -> tuple[tuple, str]:
-    kind, loc, value = err["type"], tuple(err["loc"]), err.get("input")
-    if kind == "missing":
-        return loc[:-1], f"missing required key {loc[-1]!r}"
-    if kind == "extra_forbidden":
-        return loc[:-1], f"unknown key {loc[-1]!r}"
-    if kind == "finite_number":
-        return loc, f"expected a finite number, got {value!r}"
-    if kind in ("float_type", "float_parsing"):
-        return loc, f"expected a number, got {value!r}"
-    if kind == "string_type":
-        return loc, f"expected a string, got {value!r}"
-    if kind == "list_type":
-        return loc, f"expected a list, got {value!r}"
-    if kind in ("model_type", "model_attributes_type", "dict_type"):
-        return loc, f"expected a table, got {value!r}"
-    if kind == "union_tag_invalid":
-        tag = err.get("ctx", {}).get("tag")
-        return (
-            *loc,
-            "shape",
-        ), f"expected shape one of {', '.join(map(repr, _SHAPES))}, got {tag!r}"
-    if kind == "union_tag_not_found":
-        return loc, f"missing required key 'shape' (one of {', '.join(map(repr, _SHAPES))})"
-    return loc, err["msg"]
-
-
 def _vector(path, v, n, where, positive=False) -> np.ndarray:
     if len(v) != n:
         _fail(path, where, f"expected {n} numbers, got {len(v)}")
@@ -337,7 +311,7 @@ def load_geometry(raw: Any, path: Path | None, robot: Any) -> Geometry:
     try:
         cfg = _Geometry.model_validate(raw)
     except ValidationError as exc:
-        loc, message = _message(exc.errors()[0])
+        loc, message = pydantic_message(exc.errors()[0], "shape", _SHAPES)
         raise ConfigError(path, _location(loc), message) from None
     names = list(robot.cable_names)
     if cfg.cable_diameter < 0:
