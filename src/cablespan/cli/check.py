@@ -139,15 +139,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(out))
         return 0
-    pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
-    if args.rpy_deg is not None:
-        pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
-    if args.theta_deg is not None:
-        pose += f" θ {args.theta_deg:g} deg"
-    verdict = crit.title if out["closed"] else f"NOT {crit.title}"
-    if not out["valid"]:
-        verdict += " (invalid pose: a cable has zero length)"
-    print(f"{robot.name} at {pose}: {verdict}")
+    print(_headline(args, robot, crit, out["closed"], out["valid"]))
     dist = ", ".join(f"{x:.3g}" for x in out["distances"])
     print(f"  distances to the {robot.n + 1} simplex targets: [{dist}]")
     print(f"  (closed iff all are 0; an open pose has one ≥ ρ = {margin:.3g})")
@@ -179,16 +171,25 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _headline(args, robot, crit, holds: bool, valid: bool) -> str:
+    """``NAME at (x, y, z) rpy (…) deg: [NOT ]<criterion>``, with the invalid-pose reason."""
+    pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
+    if args.rpy_deg is not None:
+        pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
+    if args.theta_deg is not None:
+        pose += f" θ {args.theta_deg:g} deg"
+    verdict = crit.title if holds else f"NOT {crit.title}"
+    if not valid:
+        verdict += " (invalid pose: a cable has zero length)"
+    return f"{robot.name} at {pose}: {verdict}"
+
+
 def _feasibility(args, robot, notes, crit, P, orientation, d) -> int:
     """``--criterion feasible|static``: verdict, capacity margin, one tension vector a wrench."""
     from ..criteria import feasible as wf
 
+    wf.require(crit, robot)
     static = crit.name == "static"
-    if static and (robot.platform is None or robot.platform.mass is None):
-        raise CablespanError(
-            f"{args.file}: platform.mass: criterion static needs the platform's mass (kg) in a "
-            "[platform] table"
-        )
     wrenches = np.zeros((1, robot.n)) if static else None
     res = wf.wrench_feasible(robot, P, orientation, wrenches, margin=True)
     pairs = wf.certificate(robot, P[0], orientation, wrenches)
@@ -216,15 +217,7 @@ def _feasibility(args, robot, notes, crit, P, orientation, d) -> int:
     if args.json:
         print(json.dumps(out, allow_nan=True))
         return 0
-    pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
-    if args.rpy_deg is not None:
-        pose += " rpy " + "(" + ", ".join(f"{x:g}" for x in args.rpy_deg) + ") deg"
-    if args.theta_deg is not None:
-        pose += f" θ {args.theta_deg:g} deg"
-    verdict = crit.title if out["feasible"] else f"NOT {crit.title}"
-    if not out["valid"]:
-        verdict += " (invalid pose: a cable has zero length)"
-    print(f"{robot.name} at {pose}: {verdict}")
+    print(_headline(args, robot, crit, out["feasible"], out["valid"]))
     print(
         f"  capacity margin {out['margin']:.6g} N (≥ 0 iff it holds; moments divided by "
         f"{res.moment_length:.4g} m)"

@@ -292,8 +292,7 @@ def _orientations(args, robot):
 def _criterion(args: argparse.Namespace, robot):
     """``--criterion``, else the file's ``[sweep] criterion``, else closure; what each part
     needs from the robot is checked up front (one line naming the file's field)."""
-    from ..criteria import provides
-    from ..criteria.feasible import check_finite_limits
+    from ..criteria.feasible import require
 
     default = robot.default_sweep.criterion if robot.default_sweep is not None else None
     text = args.criterion or default or "closure"
@@ -309,14 +308,7 @@ def _criterion(args: argparse.Namespace, robot):
         parts[at[0]] = family
         text = ",".join(parts)
     crit = criterion_arg(text)
-    for part in getattr(crit, "parts", ()) or (crit,):
-        if "tension_limits" in part.needs:
-            check_finite_limits(robot, f"criterion {part.name}")
-        if "mass" in part.needs and "mass" not in provides(robot):
-            raise CablespanError(
-                f"{args.file}: platform.mass: criterion {part.name} needs the platform's mass "
-                "(kg) in a [platform] table"
-            )
+    require(crit, robot)
     return crit
 
 

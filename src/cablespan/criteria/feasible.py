@@ -46,7 +46,7 @@ from ..model.structure import CABLE_LENGTH_REL, structure_matrices
 from ..model.structure import pose_positions as _positions
 from ..model.structure import pose_rotations as _rotations
 from ..model.structure import pose_thetas as _thetas
-from .base import Criterion, Label, Variable, register
+from .base import Criterion, Label, Variable, provides, register
 
 if TYPE_CHECKING:
     from ..model.robot import CableRobot
@@ -58,6 +58,7 @@ __all__ = [
     "certificate",
     "check_finite_limits",
     "gravity_of",
+    "require",
     "required_wrenches",
     "wrench_feasible",
 ]
@@ -109,6 +110,20 @@ def check_finite_limits(robot: CableRobot, criterion: str = "wrench feasibility"
             f"{criterion} needs finite tension limits [min, max] (N) on every cable, got "
             f"[{robot.tension_limits[i, 0]:g}, inf]",
         )
+
+
+def require(criterion: Any, robot: CableRobot) -> None:
+    """What ``criterion`` (or each part of a combination) needs from the robot, or one
+    :class:`ConfigError` naming the file's field: finite tension limits, the platform's mass."""
+    for part in getattr(criterion, "parts", ()) or (criterion,):
+        if "tension_limits" in part.needs:
+            check_finite_limits(robot, f"criterion {part.name}")
+        if "mass" in part.needs and "mass" not in provides(robot):
+            raise ConfigError(
+                getattr(robot, "path", None),
+                "platform.mass",
+                f"criterion {part.name} needs the platform's mass (kg) in a [platform] table",
+            )
 
 
 def gravity_of(robot: CableRobot) -> tuple[float, np.ndarray, np.ndarray]:
