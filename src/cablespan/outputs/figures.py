@@ -551,15 +551,7 @@ def plot_distance(
             _, d = reduce_orientations(ds, kind)
         else:
             d = d.isel(orientation=0 if orientation is None else int(orientation))
-    planar = _planar(ds)
-    if not planar:
-        at = _slice_point(ds, codes, point)
-        d = d.sel(z=at["z"], method="nearest")
-        codes = codes.sel(z=at["z"], method="nearest")
-        what = "; ".join(w for w in (what, f"xy slice at z = {float(d['z']):.3g} m") if w)
-    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
-    dv = np.asarray(d.transpose("x", "y").values, dtype=float)
-    cv = np.asarray(codes.transpose("x", "y").values)
+    xv, yv, dv, cv, what = _map_cells(ds, d, codes, what, point)
     masked = np.ma.masked_where(cv == LABEL_CLOSED, dv)
     vmax = float(masked.max()) if masked.count() else 1.0
     im = _field(ax, xv, yv, masked, cmap="viridis", vmin=0.0, vmax=vmax, zorder=1)
@@ -570,21 +562,46 @@ def plot_distance(
         if criterion_of(ds) is WRENCH_CLOSURE
         else _metric_name(ds)
     )
+    held = label_names(ds)[LABEL_CLOSED]
+    handles = [Patch(facecolor="white", edgecolor="0.4", label=f"{held} (distance 0)")]
+    if drawn:
+        handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
+    _finish_map(ax, robot, ds, xv, yv, handles, what, **_BELOW)
+    return ax
+
+
+#: A heat map's legend goes below it, in one row: the anchors sit in the map's corners.
+_BELOW = {"loc": "upper center", "bbox_to_anchor": (0.5, -0.1), "ncol": 3}
+
+
+def _map_cells(ds: Any, values: Any, codes: Any, what: str, point: Any):
+    """``(x, y, values (nx, ny), codes (nx, ny), what)`` of a heat map; a spatial sweep's is the
+    xy slice through ``point`` (default the region's centre), named in ``what``."""
+    if not _planar(ds):
+        at = _slice_point(ds, codes, point)
+        values = values.sel(z=at["z"], method="nearest")
+        codes = codes.sel(z=at["z"], method="nearest")
+        what = "; ".join(w for w in (what, f"xy slice at z = {float(values['z']):.3g} m") if w)
+    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
+    vals = np.asarray(values.transpose("x", "y").values, dtype=float)
+    return xv, yv, vals, np.asarray(codes.transpose("x", "y").values), what
+
+
+def _finish_map(ax, robot, ds, xv, yv, handles: list, what: str, **legend: Any) -> None:
+    """A heat map's anchors, limits, axes, legend (``handles`` + the anchors) and title."""
     anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     ax.plot(anchors[:, 0], anchors[:, 1], "^", color=_ANCHOR, ms=8, zorder=6)
     _fit_limits(ax, xv, yv, anchors[:, :2])
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    held = label_names(ds)[LABEL_CLOSED]
-    handles = [Patch(facecolor="white", edgecolor="0.4", label=f"{held} (distance 0)")]
-    if drawn:
-        handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
-    handles.append(Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"))
-    ax.legend(handles=handles, loc="lower left", fontsize=8, framealpha=0.85)
+    handles = [
+        *handles,
+        Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"),
+    ]
+    ax.legend(handles=handles, fontsize=8, framealpha=0.85, **legend)
     ax.set_title(_title(robot, ds, "; ".join(w for w in (_metric_name(ds), what) if w)))
     ax.title.set_fontsize(10)
-    return ax
 
 
 def plot_margin(
@@ -614,14 +631,7 @@ def plot_margin(
             s = crit.reduce_metric(s, kind)
         else:
             s = s.isel(orientation=0 if orientation is None else int(orientation))
-    if not _planar(ds):
-        at = _slice_point(ds, codes, point)
-        s = s.sel(z=at["z"], method="nearest")
-        codes = codes.sel(z=at["z"], method="nearest")
-        what = "; ".join(w for w in (what, f"xy slice at z = {float(s['z']):.3g} m") if w)
-    xv, yv = np.asarray(ds["x"].values), np.asarray(ds["y"].values)
-    sv = np.asarray(s.transpose("x", "y").values, dtype=float)
-    cv = np.asarray(codes.transpose("x", "y").values)
+    xv, yv, sv, cv, what = _map_cells(ds, s, codes, what, point)
     finite = np.isfinite(sv)
     ax.set_facecolor("0.8")  # masked cells: invalid poses, flat wrench sets
     lo = float(sv[finite].min()) if finite.any() else -1.0
@@ -634,23 +644,11 @@ def plot_margin(
     drawn = _boundary(ax, xv, yv, cv == LABEL_CLOSED)
     cb = ax.figure.colorbar(im, ax=ax, shrink=0.85)
     cb.set_label(f"{crit.metric_name}: ≥ 0 where it holds")
-    anchors = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
-    ax.plot(anchors[:, 0], anchors[:, 1], "^", color=_ANCHOR, ms=8, zorder=6)
-    _fit_limits(ax, xv, yv, anchors[:, :2])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
     handles = []
     if drawn:
         handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
     handles.append(Patch(facecolor="0.8", edgecolor="0.4", label="invalid or flat (−inf)"))
-    handles.append(Line2D([], [], color=_ANCHOR, marker="^", ls="", ms=8, label="anchors $a_i$"))
-    ax.legend(  # below the map: the anchors sit in its corners
-        handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=len(handles),
-        fontsize=8, framealpha=0.85,
-    )  # fmt: skip
-    ax.set_title(_title(robot, ds, "; ".join(w for w in (crit.metric_name, what) if w)))
-    ax.title.set_fontsize(10)
+    _finish_map(ax, robot, ds, xv, yv, handles, what, **_BELOW)
     return ax
 
 
