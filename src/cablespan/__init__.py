@@ -8,35 +8,84 @@ The pipeline, one subpackage a stage: :mod:`~cablespan.model` (robot file → :c
 (the per-pose kernels) → :mod:`~cablespan.sweeps` (chunks, driver, executors) →
 :mod:`~cablespan.results` (store, views, summary) → :mod:`~cablespan.outputs` (rerun, figures)
 → :mod:`~cablespan.cli`. ``cablespan.sweep(...)`` runs a sweep.
+
+The names below are imported on first use (PEP 562): ``import cablespan`` loads neither numba nor
+the results store's xarray/zarr/dask, so that ``cablespan --help`` and ``cablespan info`` answer
+at once. ``from cablespan import X`` and ``cablespan.X`` behave as before.
 """
 
-from . import compat, sweep  # sweep: a callable module, cablespan.sweep(...) runs a sweep
-from .cone import (
-    ClosureResult,
-    ConeDistance,
-    FiniteSet,
-    LinearImage,
-    SupportSet,
-    Union,
-    closure_test,
-    cone_distance,
-    regular_simplex,
-    seed_simplex,
-)
-from .criteria import (
-    ClosureMetrics,
-    WrenchClosure,
-    WrenchFeasible,
-    closure_metrics,
-    wrench_closure,
-    wrench_feasible,
-)
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING
+
+from . import compat
 from .errors import ArgumentError, CablespanError, ConfigError, OutputError
-from .model import CableRobot, load_robot
-from .poses import Orientations, PositionGrid, PositionList
-from .results import open_results
-from .results.shape import workspace_shape
 from .version import __version__
+
+#: public name -> the module that defines it (imported when the name is first used)
+_LAZY: dict[str, str] = {
+    **dict.fromkeys(
+        (
+            "ClosureResult",
+            "ConeDistance",
+            "FiniteSet",
+            "LinearImage",
+            "SupportSet",
+            "Union",
+            "closure_test",
+            "cone_distance",
+            "regular_simplex",
+            "seed_simplex",
+        ),
+        "cablespan.cone",
+    ),
+    **dict.fromkeys(
+        (
+            "ClosureMetrics",
+            "WrenchClosure",
+            "WrenchFeasible",
+            "closure_metrics",
+            "wrench_closure",
+            "wrench_feasible",
+        ),
+        "cablespan.criteria",
+    ),
+    "CableRobot": "cablespan.model",
+    "load_robot": "cablespan.model",
+    "Orientations": "cablespan.poses",
+    "PositionGrid": "cablespan.poses",
+    "PositionList": "cablespan.poses",
+    "open_results": "cablespan.results",
+    "workspace_shape": "cablespan.results.shape",
+}
+
+if TYPE_CHECKING:  # for type checkers and IDEs: the eager imports these names stand for
+    from . import sweep
+    from .cone import (
+        ClosureResult,
+        ConeDistance,
+        FiniteSet,
+        LinearImage,
+        SupportSet,
+        Union,
+        closure_test,
+        cone_distance,
+        regular_simplex,
+        seed_simplex,
+    )
+    from .criteria import (
+        ClosureMetrics,
+        WrenchClosure,
+        WrenchFeasible,
+        closure_metrics,
+        wrench_closure,
+        wrench_feasible,
+    )
+    from .model import CableRobot, load_robot
+    from .poses import Orientations, PositionGrid, PositionList
+    from .results import open_results
+    from .results.shape import workspace_shape
 
 compat.install()  # the old module paths (cablespan.kernel, cablespan.robot, ...) as aliases
 
@@ -74,7 +123,18 @@ __all__ = [
 
 
 def __getattr__(name: str):
-    """``cablespan.orientation``, ``cablespan.kernel``...: the old module names, imported on use."""
+    """The public names of :data:`_LAZY` and ``cablespan.sweep``, imported on first use; then the
+    old module names (``cablespan.orientation``, ``cablespan.kernel``...)."""
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value  # later look-ups skip this function
+        return value
+    if name == "sweep":  # a callable module: importing it binds cablespan.sweep
+        return importlib.import_module("cablespan.sweep")
     if name in compat.MOVED:
         return compat.moved(name)
     raise AttributeError(f"module 'cablespan' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

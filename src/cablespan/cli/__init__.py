@@ -9,21 +9,63 @@ import sys
 from ..errors import CablespanError
 from ..version import __version__
 
-#: subcommand name -> module in this package (each defines HELP, add_args(parser), run(args))
-SUBCOMMANDS = {
-    "grasp": "grasp",
-    "info": "info",
-    "check": "check",
-    "sweep": "sweep",
-    "record": "record",
-    "plot": "plot",
-    "shape": "shape",
-    "import": "import_",
-    "export": "export",
+#: subcommand name -> (module in this package, its one-line help). Each module defines
+#: ``add_args(parser)`` and ``run(args)``; it is imported only when its subcommand runs, so that
+#: ``cablespan --help`` loads none of them and each subcommand loads only what it needs.
+SUBCOMMANDS: dict[str, tuple[str, str]] = {
+    "grasp": (
+        "grasp",
+        "Force-closure test of a grasp (TOML file of contacts), by the seed cone distance.",
+    ),
+    "info": (
+        "info",
+        "Summarise a cable robot config: motion, cables, platform and gravity, required wrenches, "
+        "default sweep, source, warnings.",
+    ),
+    "check": (
+        "check",
+        "Check one pose of a robot: wrench closure (verdict, n+1 distances, cables), or wrench "
+        "feasibility / static (verdict, capacity margin, tensions).",
+    ),
+    "sweep": (
+        "sweep",
+        "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store.",
+    ),
+    "record": (
+        "record",
+        "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file.",
+    ),
+    "plot": (
+        "plot",
+        "Redraw the figures of a saved sweep (results store) without recomputing.",
+    ),
+    "shape": (
+        "shape",
+        "Refine a saved sweep's workspace boundary: area/volume, components, surface mesh.",
+    ),
+    "import": (
+        "import_",
+        "Import a robot from another tool's model files (CASPR) into a cablespan robot file.",
+    ),
+    "export": (
+        "export",
+        "Export a cablespan robot file as another tool's model files (CASPR).",
+    ),
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _command_of(argv: list[str]) -> str | None:
+    """The subcommand named on a command line: its first word that is not an option (the top
+    level takes no option with a value)."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in SUBCOMMANDS else None
+    return None
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser. Given the command line ``argv``, only the subcommand it names gets its
+    arguments (and its module imported); without ``argv`` every subcommand does."""
     parser = argparse.ArgumentParser(
         prog="cablespan",
         description="Wrench-closure workspaces of cable-driven parallel robots "
@@ -31,18 +73,20 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"cablespan {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for name, module_name in SUBCOMMANDS.items():
-        module = importlib.import_module(f"{__name__}.{module_name}")
-        p = sub.add_parser(name, help=module.HELP, description=module.HELP)
-        module.add_args(p)
-        p.set_defaults(_run=module.run)
+    chosen = None if argv is None else _command_of(argv)
+    for name, (module_name, help_text) in SUBCOMMANDS.items():
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        if argv is None or name == chosen:
+            module = importlib.import_module(f"{__name__}.{module_name}")
+            module.add_args(p)
+            p.set_defaults(_run=module.run)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (0 success, 1 a domain error, 2 a usage error)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(argv).parse_args(argv)
     try:
         return int(args._run(args) or 0)
     except CablespanError as exc:

@@ -18,20 +18,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..cone.closure import regular_simplex, simplex_inradius
-from ..criteria import closure_metrics
-from ..criteria import get as get_criterion
-from ..criteria.interference import clearance_report
 from ..errors import CablespanError
-from ..model.orientation import from_rpy
-from ..model.structure import cable_vectors
 from ..poses import MAX_LENGTH
 from .info import load_quietly
-
-HELP = (
-    "Check one pose of a robot: wrench closure (verdict, n+1 distances, cables), or wrench "
-    "feasibility / static (verdict, capacity margin, tensions)."
-)
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
@@ -64,6 +53,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..cone.closure import regular_simplex, simplex_inradius
+    from ..criteria import closure_metrics
+    from ..criteria import get as get_criterion
+    from ..criteria.interference import clearance_report
+    from ..model.orientation import from_rpy
+    from ..model.structure import cable_vectors
+
     robot, notes = load_quietly(args.file)
     planar = robot.motion in ("planar", "planar-point")
     d = 2 if planar else 3

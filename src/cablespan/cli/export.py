@@ -7,8 +7,6 @@ import argparse
 from ..interop.caspr import export_caspr
 from .import_ import force_hint, format_parser, run_format
 
-HELP = "Export a cablespan robot file as another tool's model files (CASPR)."
-
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     p = format_parser(

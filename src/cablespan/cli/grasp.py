@@ -8,13 +8,10 @@ import time
 
 import numpy as np
 
-from ..cone.closure import regular_simplex, seed_simplex
-from ..grasp import SOFT_FINGER_MODELS, epsilon_quality, force_closure, load_grasp
-
-HELP = "Force-closure test of a grasp (TOML file of contacts), by the seed cone distance."
-
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    from ..grasp import SOFT_FINGER_MODELS
+
     parser.add_argument("file", metavar="FILE", help="grasp file, e.g. robots/gold_ingot_b.toml")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument(
@@ -55,6 +52,9 @@ def _positive_int(text: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..cone.closure import regular_simplex, seed_simplex
+    from ..grasp import epsilon_quality, force_closure, load_grasp
+
     grasp = load_grasp(args.file, soft_finger_model=args.soft_model)
     targets = seed_simplex() if args.targets == "seed" else regular_simplex(6)
     times = []

@@ -15,8 +15,6 @@ from pathlib import Path
 from ..errors import OutputError
 from ..interop.caspr import OutputExistsError, import_caspr, write_text_atomic
 
-HELP = "Import a robot from another tool's model files (CASPR) into a cablespan robot file."
-
 
 def format_parser(
     parser: argparse.ArgumentParser,

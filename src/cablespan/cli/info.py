@@ -11,11 +11,6 @@ import numpy as np
 
 from ..model import CableRobot, load_robot
 
-HELP = (
-    "Summarise a cable robot config: motion, cables, platform and gravity, required wrenches, "
-    "default sweep, source, warnings."
-)
-
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/ipanema_1.toml")

@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import argparse
 
-from ..criteria import METRICS, criterion_name
 from ..errors import CablespanError
 
 
 def add_metric_args(parser: argparse.ArgumentParser) -> None:
+    from ..criteria import METRICS
+
     parser.add_argument(
         "--metrics",
         metavar="NAMES",
@@ -31,6 +32,8 @@ def add_metric_args(parser: argparse.ArgumentParser) -> None:
 
 def metrics_criterion_name(args: argparse.Namespace) -> str | None:
     """The criterion the flags ask for (None: the default, wrench closure)."""
+    from ..criteria import criterion_name
+
     metrics = tuple(m.strip() for m in (args.metrics or "").split(",") if m.strip())
     if not metrics and args.min_tension_factor is None:
         return None

@@ -13,19 +13,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ..criteria import criterion_of
 from ..errors import CablespanError, OutputError
-from ..outputs import FORMATS, write
-from ..results import open_results
-from ..results.integrity import RECOVER, open_group
-from ..results.store import verify_store, zarr_store
 from .info import load_quietly
 from .paths import Output, check_outputs, figure_files
 
-HELP = "Redraw the figures of a saved sweep (results store) without recomputing."
-
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    from ..outputs import FORMATS
+
     parser.add_argument("store", metavar="STORE", help="results store written by cablespan sweep")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: beside STORE)")
     parser.add_argument("--format", choices=FORMATS, default="png", help="file format (png)")
@@ -42,6 +37,8 @@ def store_stem(store: str | Path) -> str:
 
 def open_store(path: str | Path):
     """The sweep Dataset of a results store (lazy, ``xarray.open_zarr``)."""
+    from ..results import open_results
+
     return open_results(Path(path))
 
 
@@ -76,6 +73,11 @@ def load_store_robot(ds, store: str | Path, robot_file: str | None = None):
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..criteria import criterion_of
+    from ..outputs import write
+    from ..results.integrity import RECOVER, open_group
+    from ..results.store import verify_store, zarr_store
+
     store = Path(args.store)
     if not store.exists():
         raise CablespanError(f"{store}: no such results store")

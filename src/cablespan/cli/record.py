@@ -27,16 +27,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..criteria import INTERFERENCE, swept_interference
 from ..errors import CablespanError, ConfigError
-from ..model.orientation import from_rpy, rotation_about_z
-from ..outputs.rerun import write_trajectory_recording
 from ..poses import csv_numbers, read_csv_lines
 from .info import load_quietly
 from .paths import Output, check_outputs
 from .sweep import criterion_arg
-
-HELP = "Record a trajectory (CSV of poses) with its closure verdicts as a rerun .rrd file."
 
 #: The largest |t| (s) of a recording: rerun keeps times as 64-bit nanoseconds (2⁶³ ns ≈ 292 y).
 MAX_TIME = 9.2e9
@@ -76,6 +71,8 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
     (what :func:`wrench_closure` takes: θ (T,) planar, R (T, 3, 3) spatial, or None) and
     ``times`` (T,) or None.
     """
+    from ..model.orientation import from_rpy, rotation_about_z
+
     path = Path(path)
     planar = motion.startswith("planar")
     pos_cols = ("x", "y") if planar else ("x", "y", "z")
@@ -141,6 +138,9 @@ def read_poses(path: str | Path, motion: str) -> dict[str, np.ndarray]:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..criteria import INTERFERENCE, swept_interference
+    from ..outputs.rerun import write_trajectory_recording
+
     robot, notes = load_quietly(args.file)
     out = Path(args.out) if args.out else Path(args.poses).with_suffix(".rrd")
     check_outputs({"robot file": args.file, "--poses file": args.poses}, [Output("--out", out)])

@@ -24,13 +24,12 @@ import argparse
 from pathlib import Path
 
 from ..errors import CablespanError
-from ..results.shape import DEFAULT_TOL, store_shape, workspace_shape
 from .plot import load_store_robot, open_store, store_stem
-
-HELP = "Refine a saved sweep's workspace boundary: area/volume, components, surface mesh."
 
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    from ..results.shape import DEFAULT_TOL
+
     parser.add_argument("store", metavar="STORE", help="results store written by cablespan sweep")
     parser.add_argument(
         "--tol",
@@ -69,6 +68,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..results.shape import store_shape, workspace_shape
+
     store = Path(args.store)
     if args.rrd and args.no_rrd:
         raise CablespanError("--rrd and --no-rrd: expected at most one of them")

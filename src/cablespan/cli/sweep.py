@@ -31,28 +31,16 @@ from pathlib import Path
 
 from ..errors import CablespanError
 from ..poses import Orientations, PositionGrid, PositionList
-from ..results import is_url
-from ..sweeps import (
-    CLUSTER_CHUNK_SIZE,
-    DEFAULT_CHUNK_SIZE,
-    DEFAULT_RETRIES,
-    KINDS,
-    SweepInterrupted,
-    default_chunk_size,
-    import_distributed,
-    make_spec,
-)
-from ..sweeps import run as run_in_process
 from .info import load_quietly
 from .metrics import add_metric_args, metrics_criterion_name
 from .paths import Output, check_outputs, figure_files
 from .plot import store_stem
 from .size import MAX_ORIENTATIONS, MAX_POSES, check_size, count_poses
 
-HELP = "Sweep a robot's workspace over a pose grid; write a resumable Zarr results store."
-
 
 def add_args(parser: argparse.ArgumentParser) -> None:
+    from ..sweeps import CLUSTER_CHUNK_SIZE, DEFAULT_CHUNK_SIZE, DEFAULT_RETRIES, KINDS
+
     parser.add_argument("file", metavar="FILE", help="robot config, e.g. robots/ipanema_1.toml")
     parser.add_argument(
         "--out",
@@ -348,6 +336,8 @@ def _count(value: float, opt: str) -> int:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..sweeps import SweepInterrupted, default_chunk_size, import_distributed, make_spec
+
     robot, notes = load_quietly(args.file)
     for note in notes:
         print(f"cablespan sweep: note: {note}", file=sys.stderr)
@@ -525,6 +515,8 @@ def _artefact_paths(args: argparse.Namespace, robot) -> tuple[Path | None, Path 
     """Where the recording and the figures go: explicit flags, else beside the store, named
     after it (``out/run.zarr`` → ``out/run.rrd``, ``out/run_workspace.png``), so two stores in
     one directory never overwrite each other's outputs."""
+    from ..results import is_url
+
     beside = None
     if args.out and not is_url(args.out):
         beside = Path(args.out).resolve().parent
@@ -552,6 +544,8 @@ def write_breakdown(robot, ds, rrd, plots, args) -> list:
 
 
 def run_sweep(robot, spec, args):
+    from ..sweeps import run as run_in_process
+
     return run_in_process(
         robot,
         spec,

@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 __all__ = [
     "ORTHONORMAL_TOL",
@@ -51,12 +50,16 @@ def _three(values: Any, what: str) -> np.ndarray:
 
 def from_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """Roll-pitch-yaw in radians, pinocchio's convention: ``R = Rz(yaw) Ry(pitch) Rx(roll)``."""
+    import pinocchio as pin  # on first use: loading a robot does not need it
+
     r, p, y = _three([roll, pitch, yaw], "rpy")
     return np.array(pin.rpy.rpyToMatrix(r, p, y))
 
 
 def from_euler_xyz(a: float, b: float, c: float) -> np.ndarray:
     """CASPR's SPATIAL_EULER_XYZ in radians: ``R = Rx(a) Ry(b) Rz(c)``."""
+    import pinocchio as pin  # on first use: loading a robot does not need it
+
     a, b, c = _three([a, b, c], "euler_xyz")
     Rx = pin.rpy.rpyToMatrix(a, 0.0, 0.0)
     Ry = pin.rpy.rpyToMatrix(0.0, b, 0.0)
@@ -66,6 +69,8 @@ def from_euler_xyz(a: float, b: float, c: float) -> np.ndarray:
 
 def from_quaternion(x: float, y: float, z: float, w: float) -> np.ndarray:
     """A quaternion in the order ``(x, y, z, w)`` (scalar last), normalised before use."""
+    import pinocchio as pin  # on first use: loading a robot does not need it
+
     q = np.asarray([x, y, z, w], dtype=float)
     norm = float(np.linalg.norm(q))
     if not np.all(np.isfinite(q)) or norm < 1e-12:
@@ -109,6 +114,8 @@ def rotation_about_z(theta: np.ndarray) -> np.ndarray:
 
 def _axis_angle(axes: np.ndarray, angles: np.ndarray) -> np.ndarray:
     """Rotation matrices about unit ``axes`` (k, 3) by ``angles`` (k,), via ``pin.exp3``."""
+    import pinocchio as pin  # on first use: loading a robot does not need it
+
     return np.array([pin.exp3(a * t) for a, t in zip(axes, angles, strict=True)]).reshape(-1, 3, 3)
 
 
@@ -165,6 +172,8 @@ class OrientationSet:
 
     def matrices(self) -> np.ndarray:
         """Rotation matrices ``world_R_platform``, shape (k, 3, 3)."""
+        import pinocchio as pin  # on first use: loading a robot does not need it
+
         if self.kind == "fixed":
             return from_rpy(*self.rpy)[None]
         if self.kind == "theta_range":

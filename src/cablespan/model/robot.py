@@ -87,16 +87,16 @@ is wrench-closure.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import tomllib
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import numpy as np
-import pinocchio as pin
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ..errors import ArgumentError, ConfigError
@@ -105,6 +105,9 @@ from .orientation import OrientationSet
 from .requirements import FORCE_MOMENT, Requirements, default_gravity
 from .schema import pydantic_message
 from .shapes import load_geometry
+
+if TYPE_CHECKING:
+    import pinocchio as pin
 
 __all__ = [
     "MOTIONS",
@@ -506,11 +509,8 @@ def _check_platform(cfg: _Config, ck: _Checker) -> PlatformInertia | None:
                 "platform.inertia",
                 f"expected a positive semi-definite matrix (kg m²), got an eigenvalue {lowest:g}",
             )
-        try:
-            pin.Inertia(1.0 if p.mass is None else p.mass, np.zeros(3), I3)
-        except (RuntimeError, ValueError) as exc:
-            ck.fail("platform.inertia", f"not an inertia pinocchio accepts ({exc})")
-        inertia = tuple(tuple(r) for r in I3.tolist())
+        # symmetric to rounding: keep the exact symmetric part, which pin.Inertia requires
+        inertia = tuple(tuple(r) for r in ((I3 + I3.T) / 2.0).tolist())
     return PlatformInertia(mass=p.mass, com=com, inertia=inertia)
 
 
@@ -662,7 +662,6 @@ class CableRobot:
                 "no pose can be wrench-closure"
             )
         self.warnings = tuple(found)
-        self.model, self.frame_ids = self._build_model()
 
     # -- construction ------------------------------------------------------------------------------
     @classmethod
@@ -771,7 +770,23 @@ class CableRobot:
             warnings.warn(f"{robot.name}: {w}", stacklevel=2)
         return robot
 
+    @functools.cached_property
+    def _pinocchio(self) -> tuple[pin.Model, tuple[int, ...]]:
+        return self._build_model()
+
+    @property
+    def model(self) -> pin.Model:
+        """The pinocchio model (built on first use: loading a robot does not import pinocchio)."""
+        return self._pinocchio[0]
+
+    @property
+    def frame_ids(self) -> tuple[int, ...]:
+        """Frame index of each attachment in :attr:`model`."""
+        return self._pinocchio[1]
+
     def _build_model(self) -> tuple[pin.Model, tuple[int, ...]]:
+        import pinocchio as pin
+
         model = pin.Model()
         model.name = self.name
         root = pin.SE3.Identity()
@@ -800,6 +815,8 @@ class CableRobot:
     # -- poses -------------------------------------------------------------------------------------
     def pose(self, position: Any, orientation: Any = None) -> pin.SE3:
         """``world_T_platform`` from a position ((2,) or (3,)) and a rotation matrix / θ (rad)."""
+        import pinocchio as pin
+
         from .orientation import from_matrix, from_theta
 
         p = np.zeros(3)
@@ -817,6 +834,8 @@ class CableRobot:
 
     def configuration(self, pose: pin.SE3) -> np.ndarray:
         """The pinocchio configuration q of ``pose`` (planar robots: the in-plane part of it)."""
+        import pinocchio as pin
+
         p = np.asarray(pose.translation)
         if self.motion == "spatial":
             return pin.SE3ToXYZQUAT(pose)
@@ -830,6 +849,8 @@ class CableRobot:
 
     def attachment_points(self, pose: pin.SE3) -> np.ndarray:
         """Attachment points ``p + R b_i`` in W, shape (m, 3), by pinocchio forward kinematics."""
+        import pinocchio as pin
+
         data = self.model.createData()
         pin.forwardKinematics(self.model, data, self.configuration(pose))
         pin.updateFramePlacements(self.model, data)

@@ -50,12 +50,13 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pinocchio as pin
 
 from ..cone import tolerances as tol
 from .orientation import rotation_about_z
 
 if TYPE_CHECKING:
+    import pinocchio as pin
+
     from .robot import CableRobot
 
 __all__ = [
@@ -87,6 +88,8 @@ def structure_matrix_pinocchio(robot: CableRobot, pose: pin.SE3) -> np.ndarray:
         ``world_T_platform``. Planar robots use its in-plane part (x, y and the rotation's angle
         about z); point masses use its translation only.
     """
+    import pinocchio as pin
+
     data = robot.model.createData()
     pin.forwardKinematics(robot.model, data, robot.configuration(pose))
     pin.updateFramePlacements(robot.model, data)

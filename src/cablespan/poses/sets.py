@@ -23,7 +23,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
 from ..errors import ArgumentError, ConfigError
 
@@ -469,6 +468,8 @@ class Orientations:
     @classmethod
     def from_angles(cls, thetas, spec: dict | None = None) -> Orientations:
         """Planar orientations from θ values (rad), shape (K,)."""
+        import pinocchio as pin
+
         t = np.asarray(thetas, dtype=float).reshape(-1)
         mats = np.array([pin.rpy.rpyToMatrix(0.0, 0.0, float(v)) for v in t]).reshape(-1, 3, 3)
         if spec is None:
@@ -478,6 +479,8 @@ class Orientations:
     @classmethod
     def rpy(cls, roll: float, pitch: float, yaw: float) -> Orientations:
         """One spatial orientation, roll-pitch-yaw in rad (pinocchio's convention)."""
+        import pinocchio as pin
+
         R = np.array(pin.rpy.rpyToMatrix(float(roll), float(pitch), float(yaw)))
         return cls(
             "spatial", R[None], {"type": "rpy", "rpy": [float(roll), float(pitch), float(yaw)]}
@@ -486,6 +489,8 @@ class Orientations:
     @classmethod
     def rpy_grid(cls, roll, pitch, yaw) -> Orientations:
         """A roll × pitch × yaw grid; each argument ``(min, max, count)`` in rad (roll-major)."""
+        import pinocchio as pin
+
         axes = []
         for name, r in zip(("roll", "pitch", "yaw"), (roll, pitch, yaw), strict=True):
             lo, hi, k = float(r[0]), float(r[1]), int(r[2])
@@ -511,6 +516,8 @@ class Orientations:
         ``(r sin α, r cos α, R sin β, R cos β)`` (x, y, z, w) covers S³ — hence SO(3) — with low
         discrepancy. No randomness: the same N always gives the same set.
         """
+        import pinocchio as pin
+
         count = int(count)
         if count < 1:
             raise ArgumentError("so3", f"expected a count ≥ 1, got {count}")
@@ -539,6 +546,8 @@ class Orientations:
         count : int ≥ 1
         nominal : (roll, pitch, yaw), rad
         """
+        import pinocchio as pin
+
         count, max_tilt = int(count), float(max_tilt)
         if count < 1:
             raise ArgumentError("tilt", f"expected a count ≥ 1, got {count}")
@@ -592,11 +601,15 @@ class Orientations:
     @property
     def rpys(self) -> np.ndarray:
         """Roll, pitch, yaw (rad) per orientation, pinocchio's ``matrixToRpy``, shape (K, 3)."""
+        import pinocchio as pin
+
         return np.array([pin.rpy.matrixToRpy(R) for R in self.matrices]).reshape(-1, 3)
 
     @property
     def quaternions(self) -> np.ndarray:
         """Unit quaternions, order x y z w, w ≥ 0, shape (K, 4)."""
+        import pinocchio as pin
+
         q = np.array([pin.Quaternion(R).coeffs() for R in self.matrices]).reshape(-1, 4)
         q *= np.where(q[:, 3:4] < 0, -1.0, 1.0)
         return q

@@ -1,0 +1,75 @@
+"""What each command loads: ``cablespan --help`` and ``import cablespan`` answer at once because
+they import none of the heavy libraries, and each subcommand imports only what it uses (issue 16).
+
+Each case runs in a fresh interpreter and reads its ``sys.modules``; no timing is asserted (the
+latencies are measured by ``scripts/cli_latency.py``).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HEAVY = ("numba", "xarray", "zarr", "dask", "pandas", "rerun", "matplotlib", "pinocchio", "scipy")
+
+PROBE = """
+import contextlib, io, json, sys
+from cablespan.cli import main
+argv = json.loads(sys.argv[1])
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    try:
+        code = main(argv) if argv is not None else 0
+    except SystemExit as exc:  # --help
+        code = exc.code
+if argv is None:
+    import cablespan  # noqa: F401
+print(json.dumps({"code": code, "modules": sorted({m.split('.')[0] for m in sys.modules})}))
+"""
+
+
+def _loaded(argv: list[str] | None) -> tuple[int, set[str]]:
+    out = subprocess.run(
+        [sys.executable, "-c", PROBE, json.dumps(argv)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    return result["code"], set(result["modules"])
+
+
+@pytest.mark.parametrize(
+    ("argv", "allowed"),
+    [
+        (None, ()),  # import cablespan
+        (["--help"], ()),
+        (["info", "robots/ipanema_1.toml"], ()),
+        (["check", "--help"], ()),
+        (
+            ["check", "robots/ipanema_1.toml", "--position", "0", "0", "1"],
+            ("numba", "pinocchio", "scipy"),
+        ),
+    ],
+    ids=["import", "help", "info", "check-help", "check"],
+)
+def test_a_command_loads_only_what_it_uses(argv, allowed):
+    code, modules = _loaded(argv)
+    assert code == 0
+    assert "cablespan" in modules
+    assert sorted(set(HEAVY) & modules - set(allowed)) == []
+
+
+def test_the_probe_sees_a_heavy_import(tmp_path):
+    """The probe itself can fail: a sweep's store writer loads xarray and zarr."""
+    out = str(tmp_path / "s.zarr")
+    argv = ["sweep", "robots/planar_basic.toml", "--resolution", "0.5", "--out", out]
+    code, modules = _loaded([*argv, "--no-rrd", "--no-plots"])
+    assert code == 0
+    assert {"xarray", "zarr", "numba"} <= modules
