@@ -664,7 +664,24 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
     rho = prm[_P_RHO]
     total = 0
     warm_ok = flags[_WARM_POSES] and have_prev
-    if flags[_CERTIFICATES] and rho > 0.0:
+    if flags[_CERTIFICATES] and rho > 0.0 and 1 <= mz - n <= 2:
+        # a null space of dimension 1 or 2: one null basis decides either way (_certify)
+        verdict = _certify(
+            U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, warm_ok and last[0] == 1, yv, not want_dist
+        )
+        if verdict == 1:
+            last[0] = 1
+            for jj in range(mz):
+                tw[nzi[jj]] = tt[nzi[jj]]
+            if want_dist:
+                for tv in range(k_t):
+                    drow[tv] = 0.0
+            return True, 0
+        if verdict == 0:
+            last[0] = 0
+            return False, 0
+        last[0] = -1
+    elif flags[_CERTIFICATES] and rho > 0.0:
         labels_mode = not want_dist
         for attempt in range(2):
             try_open = (attempt == 0) == (last[0] == 0)
@@ -678,7 +695,8 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
                     last[0] = 0
                     return False, 0
             elif not try_open:
-                if _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, warm_ok and last[0] == 1):
+                use_tw = warm_ok and last[0] == 1
+                if _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, use_tw, yv, False) == 1:
                     last[0] = 1
                     for jj in range(mz):
                         tw[nzi[jj]] = tt[nzi[jj]]
@@ -864,55 +882,65 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     """
     m = A.shape[0]
     dims = 2 if code <= 1 else 3
-    rb = np.empty(3)
-    ell = np.empty(3)
     mz = 0
     il = prm[_P_INVLEVER]
-    for j in range(m):
-        for d in range(3):
-            rb[d] = 0.0
-        if code == 1 or code == 3:
-            for d in range(3):
-                s = 0.0
-                for e in range(3):
-                    s += Rm[d, e] * B[j, e]
-                rb[d] = s
-        scale = 0.0
-        la = 0.0
-        lp = 0.0
-        lb = 0.0
-        ln2 = 0.0
-        for d in range(dims):
-            ell[d] = A[j, d] - p[d] - rb[d]
-            la += A[j, d] * A[j, d]
-            lp += p[d] * p[d]
-            lb += rb[d] * rb[d]
-            ln2 += ell[d] * ell[d]
-        scale = math.sqrt(la) + math.sqrt(lp) + math.sqrt(lb)
-        ln = math.sqrt(ln2)
-        floor = max(prm[_P_ROUNDING] * dims * prm[_P_UNIT] * scale, prm[_P_MINLEN])
+    rounding = prm[_P_ROUNDING] * dims * prm[_P_UNIT]
+    rotated = code == 1 or code == 3
+    p0 = p[0]
+    p1 = p[1]
+    p2 = p[2] if dims == 3 else 0.0
+    lp = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
+    for j in range(m):  # scalars only: no per-pose allocation
+        b0 = B[j, 0]
+        b1 = B[j, 1]
+        b2 = B[j, 2]
+        if rotated:
+            r0 = Rm[0, 0] * b0 + Rm[0, 1] * b1 + Rm[0, 2] * b2
+            r1 = Rm[1, 0] * b0 + Rm[1, 1] * b1 + Rm[1, 2] * b2
+            r2 = Rm[2, 0] * b0 + Rm[2, 1] * b1 + Rm[2, 2] * b2
+        else:
+            r0 = 0.0
+            r1 = 0.0
+            r2 = 0.0
+        a0 = A[j, 0]
+        a1 = A[j, 1]
+        a2 = A[j, 2] if dims == 3 else 0.0
+        if dims == 2:
+            r2 = 0.0
+        e0 = a0 - p0 - r0
+        e1 = a1 - p1 - r1
+        e2 = a2 - p2 - r2
+        la = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+        lb = math.sqrt(r0 * r0 + r1 * r1 + r2 * r2)
+        ln = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+        floor = max(rounding * (la + lp + lb), prm[_P_MINLEN])
         if not (ln > floor and ln < np.inf):
             return False, 0
-        for d in range(dims):
-            ell[d] /= ln
-        if code == 0 or code == 2:
-            for d in range(dims):
-                U[j, d] = ell[d]
+        e0 /= ln
+        e1 /= ln
+        e2 /= ln
+        if code == 0:
+            U[j, 0] = e0
+            U[j, 1] = e1
+        elif code == 2:
+            U[j, 0] = e0
+            U[j, 1] = e1
+            U[j, 2] = e2
         elif code == 1:
-            U[j, 0] = ell[0]
-            U[j, 1] = ell[1]
-            U[j, 2] = (rb[0] * ell[1] - rb[1] * ell[0]) * il
+            U[j, 0] = e0
+            U[j, 1] = e1
+            U[j, 2] = (r0 * e1 - r1 * e0) * il
         else:
-            U[j, 0] = ell[0]
-            U[j, 1] = ell[1]
-            U[j, 2] = ell[2]
-            U[j, 3] = (rb[1] * ell[2] - rb[2] * ell[1]) * il
-            U[j, 4] = (rb[2] * ell[0] - rb[0] * ell[2]) * il
-            U[j, 5] = (rb[0] * ell[1] - rb[1] * ell[0]) * il
-        s = 0.0
+            U[j, 0] = e0
+            U[j, 1] = e1
+            U[j, 2] = e2
+            U[j, 3] = (r1 * e2 - r2 * e1) * il
+            U[j, 4] = (r2 * e0 - r0 * e2) * il
+            U[j, 5] = (r0 * e1 - r1 * e0) * il
+        acc = 0.0
         for d in range(n):
-            s += U[j, d] * U[j, d]
-        nw = math.sqrt(s)
+            acc += U[j, d] * U[j, d]
+        nw = math.sqrt(acc)
         for d in range(n):
             U[j, d] /= nw
         nzi[mz] = j
@@ -1331,8 +1359,10 @@ def _check_null(U, nzi, mz, n, t, sigma, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
-    """Try to prove closure with a strictly positive null vector of W: True if proven.
+def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
+    """Try to prove closure with a strictly positive null vector of W; for a null space of
+    dimension k ≤ 2 (m = n + 1, n + 2), or else to prove non-closure from the same null basis.
+    Returns 1 (closure proven), 0 (non-closure proven; only with ``want_open``) or −1 (neither).
 
     **Claim.** Let ``t`` have ``t_min = min t_i > 0``, ``e = W t`` and ``σ ≤ σ_min(W)``. If
     ``√m |e| < σ t_min`` then W positively spans R^n.
@@ -1345,23 +1375,31 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
     **The candidate t.** The null space of W has dimension k = m − n (rank n); it is spanned by
     the projections ``P e_j`` (``P = I − Wᵀ(WWᵀ)⁻¹W``). For k = 1 the candidate is ``±P e_j``; for
     k = 2 the rows of the null basis N (m × 2) are points of the plane, ``N α > 0`` asks for a
-    direction inside every half-plane ``{α : N_i·α > 0}``, an intersection of angular intervals,
-    and α is the bisector of the intersection (the most interior direction); for k ≥ 3 the
+    direction inside every half-plane ``{α : N_i·α > 0}``, an arc of directions (kept as its two
+    end rays, by sign tests, no trigonometry), and α is the bisector of the arc (the most interior
+    direction); for k ≥ 3 the
     candidate is the projection ``P 1`` of the all-ones tension. With ``use_tw`` the previous
     pose's certificate ``tw``, projected, is tried first. A candidate that does not prove closure
     proves nothing: the caller falls back to the simplex test.
+
+    **Non-closure from the null basis (k ≤ 2).** If no α has ``N α > 0`` (the half-planes have an
+    empty intersection; k = 1: the null vector has entries of both signs), look for ``s > 0``
+    with ``Nᵀ s = 0`` (:func:`_open_weights`). Such an s lies in the row space of W, so
+    ``y = −(W Wᵀ)⁻¹ W s`` has ``Wᵀ y = −s < 0``: every generator strictly on the negative side of
+    y, the certificate of :func:`_certify_open`, which then checks it against the rounding floor
+    (that check is the proof; s and y are only candidates).
     """
     k = mz - n
     if k < 1:
-        return False
+        return -1
     sigma = _gram_cholesky(U, nzi, mz, n, S, zb)
     if not sigma > 0.0:
-        return False
+        return -1
     m = U.shape[0]
     if use_tw:  # the previous pose's certificate, projected on this pose's null space
         _project_null(U, nzi, mz, n, S, zb, tw, t)
         if _check_null(U, nzi, mz, n, t, sigma, prm):
-            return True
+            return 1
     for j in range(m):
         t0[j] = 0.0
         t[j] = 0.0
@@ -1369,7 +1407,7 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
         for jj in range(mz):
             t0[nzi[jj]] = 1.0
         _project_null(U, nzi, mz, n, S, zb, t0, t)
-        return _check_null(U, nzi, mz, n, t, sigma, prm)
+        return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
     # A null basis of k orthonormal vectors (columns of Nb) from P e_j, j = nzi[0], nzi[1], ...
     got = 0
     for jj in range(mz):
@@ -1398,37 +1436,145 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw):
             Nb[nzi[ii], got] = t[nzi[ii]] / nrm
         got += 1
     if got < k:
-        return False
+        return -1
     if k == 1:
-        sgn = 0.0
+        pos = 0
+        neg = 0
         for ii in range(mz):
-            sgn += Nb[nzi[ii], 0]
-        sgn = 1.0 if sgn >= 0.0 else -1.0
+            v = Nb[nzi[ii], 0]
+            if v > 0.0:
+                pos += 1
+            elif v < 0.0:
+                neg += 1
+        if pos > 0 and neg > 0:  # entries of both signs: no positive null vector
+            return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+        sgn = 1.0 if pos > 0 else -1.0
         for ii in range(mz):
             t[nzi[ii]] = sgn * Nb[nzi[ii], 0]
-        return _check_null(U, nzi, mz, n, t, sigma, prm)
-    # k == 2: intersect the angular intervals (φ_i − π/2, φ_i + π/2), relative to φ_0.
-    phi0 = math.atan2(Nb[nzi[0], 1], Nb[nzi[0], 0])
-    lo = -0.5 * math.pi
-    hi = 0.5 * math.pi
+        return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
+    # k == 2: intersect the half-planes {α : N_i·α > 0} (N_i the rows of Nb). The intersection
+    # is the open arc of directions from the ray Lo counter-clockwise to the ray Hi; after the
+    # first half-plane it is narrower than π, so a half-plane that holds neither end holds none
+    # of it (the arc would need a width ≥ π to leave the closed complement).
+    j = nzi[0]
+    lo0 = Nb[j, 1]  # Lo = N_0 turned clockwise, Hi = N_0 turned counter-clockwise
+    lo1 = -Nb[j, 0]
+    hi0 = -Nb[j, 1]
+    hi1 = Nb[j, 0]
+    full = True  # the arc is still the whole half-plane of N_0 (width π, Hi = −Lo)
     for ii in range(1, mz):
         j = nzi[ii]
-        dphi = math.atan2(Nb[j, 1], Nb[j, 0]) - phi0
-        if dphi > math.pi:
-            dphi -= 2.0 * math.pi
-        elif dphi <= -math.pi:
-            dphi += 2.0 * math.pi
-        lo = max(lo, dphi - 0.5 * math.pi)
-        hi = min(hi, dphi + 0.5 * math.pi)
-        if not lo < hi:
-            return False
-    ang = phi0 + 0.5 * (lo + hi)
-    ca = math.cos(ang)
-    sa = math.sin(ang)
+        n0 = Nb[j, 0]
+        n1 = Nb[j, 1]
+        s_lo = n0 * lo0 + n1 * lo1
+        s_hi = n0 * hi0 + n1 * hi1
+        if full:
+            if s_lo == 0.0:  # N_i parallel to N_0: the same half-plane, or the opposite one
+                if n0 * Nb[nzi[0], 0] + n1 * Nb[nzi[0], 1] > 0.0:
+                    continue
+                return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+            if s_lo > 0.0:
+                hi0 = -n1
+                hi1 = n0
+            else:
+                lo0 = n1
+                lo1 = -n0
+            full = False
+        elif s_lo > 0.0 and s_hi > 0.0:
+            continue
+        elif not s_lo > 0.0 and not s_hi > 0.0:  # no direction inside every half-plane
+            return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+        elif s_hi > 0.0:
+            lo0 = n1
+            lo1 = -n0
+        else:
+            hi0 = -n1
+            hi1 = n0
+    if full:
+        j = nzi[0]
+        ca = Nb[j, 0]
+        sa = Nb[j, 1]
+    else:  # the bisector of the arc: the most interior direction
+        rl = math.sqrt(lo0 * lo0 + lo1 * lo1)
+        rh = math.sqrt(hi0 * hi0 + hi1 * hi1)
+        ca = lo0 / rl + hi0 / rh
+        sa = lo1 / rl + hi1 / rh
     for ii in range(mz):
         j = nzi[ii]
         t[j] = Nb[j, 0] * ca + Nb[j, 1] * sa
-    return _check_null(U, nzi, mz, n, t, sigma, prm)
+    return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _open_weights(nzi, mz, Nb, k, s):
+    """``s ≥ 1`` on the generators with ``Σ s_i N_i = 0`` (N_i the rows of the null basis Nb,
+    k = 1 or 2 columns), if found: True. Start from ``s = 1`` with residual ``v = Σ N_i``; cancel
+    it with ``−v = α N_a + β N_b``, ``α, β ≥ 0`` (k = 1: one entry of the opposite sign), so the
+    weights stay ≥ 1. Found whenever the rows positively span R^k; a candidate only."""
+    v0 = 0.0
+    v1 = 0.0
+    for ii in range(mz):
+        j = nzi[ii]
+        s[j] = 1.0
+        v0 += Nb[j, 0]
+        if k == 2:
+            v1 += Nb[j, 1]
+    if k == 1:
+        best = -1
+        for ii in range(mz):  # the entry of the opposite sign with the largest magnitude
+            j = nzi[ii]
+            if Nb[j, 0] * v0 < 0.0 and (best < 0 or abs(Nb[j, 0]) > abs(Nb[best, 0])):
+                best = j
+        if v0 == 0.0:
+            return True
+        if best < 0:
+            return False
+        s[best] += abs(v0) / abs(Nb[best, 0])
+        return True
+    if v0 == 0.0 and v1 == 0.0:
+        return True
+    for ia in range(mz):
+        a = nzi[ia]
+        for ib in range(ia + 1, mz):
+            b = nzi[ib]
+            det = Nb[a, 0] * Nb[b, 1] - Nb[a, 1] * Nb[b, 0]
+            if det == 0.0:
+                continue
+            # −v = α N_a + β N_b by Cramer's rule
+            al = (-v0 * Nb[b, 1] + v1 * Nb[b, 0]) / det
+            be = (-Nb[a, 0] * v1 + Nb[a, 1] * v0) / det
+            if al >= 0.0 and be >= 0.0:
+                s[a] += al
+                s[b] += be
+                return True
+    return False
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _open_from_null(U, nzi, mz, n, S, Nb, k, s, yv, prm):
+    """0 if ``y = −(W Wᵀ)⁻¹ W s`` (s from :func:`_open_weights`) proves non-closure
+    (:func:`_certify_open`'s check, no steps), else −1. S holds the Cholesky factor of W Wᵀ."""
+    if not _open_weights(nzi, mz, Nb, k, s):
+        return -1
+    for d in range(n):
+        acc = 0.0
+        for ii in range(mz):
+            j = nzi[ii]
+            acc += U[j, d] * s[j]
+        yv[d] = acc
+    for d in range(n):  # forward: C z = W s
+        acc = yv[d]
+        for f in range(d):
+            acc -= S[d, f] * yv[f]
+        yv[d] = acc / S[d, d]
+    for d in range(n - 1, -1, -1):  # back: Cᵀ y = z
+        acc = yv[d]
+        for f in range(d + 1, n):
+            acc -= S[f, d] * yv[f]
+        yv[d] = acc / S[d, d]
+    for d in range(n):
+        yv[d] = -yv[d]
+    return 0 if _certify_open(U, nzi, mz, n, yv, prm, 0) else -1
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
