@@ -163,6 +163,108 @@ def compile_times() -> list[tuple[str, float, float, float]]:
 # --------------------------------------------------------------------------------------------------
 # Cases
 # --------------------------------------------------------------------------------------------------
+_STAGES = None
+
+
+def _stage_kernel():
+    """A compiled harness over the kernel's own per-pose steps (its private functions), one
+    thread: stage 0 builds the structure matrix, 1 adds the Gram matrix and its Cholesky factor
+    (σ), 2 adds the whole certificate (:func:`cablespan.cone.kernel._certify`)."""
+    global _STAGES
+    if _STAGES is None:
+        from numba import njit
+
+        from cablespan.cone import kernel as K
+
+        @njit(cache=True)
+        def stages(code, A, B, P, Rm, prm, n, level):
+            m = A.shape[0]
+            U = np.zeros((m, n))
+            nzi = np.zeros(m, dtype=np.int64)
+            S = np.zeros((n, n))
+            zb = np.zeros(n)
+            Nb = np.zeros((m, 2))
+            t0 = np.zeros(m)
+            t = np.zeros(m)
+            tw = np.zeros(m)
+            yv = np.zeros(n)
+            decided = 0
+            for p in range(P.shape[0]):
+                ok, mz = K._wrenches(code, A, B, P[p], Rm, U, nzi, n, prm)
+                if not ok:
+                    continue
+                if level == 1:
+                    decided += K._gram_cholesky(U, nzi, mz, n, S, zb) > 0.0
+                elif level == 2:
+                    v = K._certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, False, yv, True)
+                    decided += v >= 0
+            return decided
+
+        _STAGES = stages
+    return _STAGES
+
+
+def cpu_us(fn, N: int, repeat: int = KERNEL_REPEAT) -> tuple[float, object]:
+    """CPU microseconds per pose of ``fn()`` on one thread (best of ``repeat``): CPU time is
+    steadier than wall time on a shared machine."""
+    best = np.inf
+    for _ in range(repeat):
+        t = time.process_time()
+        out = fn()
+        best = min(best, time.process_time() - t)
+    return best / N * 1e6, out
+
+
+def breakdown(motion, A, B, P, R, n) -> None:
+    """Where a pose's time goes, one thread: which step decides each pose, the cost per pose of
+    the poses each step decides, and the cost of the steps themselves."""
+    import numba
+
+    from cablespan.cone import kernel as K
+    from cablespan.cone.closure import regular_simplex, simplex_inradius
+
+    kw = dict(rotations=R) if motion == "spatial_rigid" else dict(thetas=0.0)
+    code = 3 if motion == "spatial_rigid" else 1
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    try:
+        N = len(P)
+        us, res = cpu_us(lambda: K.closure_poses(motion, A, B, P, **kw), N)
+        cert = (res.iterations == 0) & res.valid
+        paths = [
+            ("closed by the certificate", cert & res.closure),
+            ("open by a certificate", cert & ~res.closure),
+            ("iterated (one-query / simplex targets)", ~cert & res.valid),
+            ("invalid (a zero-length cable)", ~res.valid),
+        ]
+        print(f"cost per pose, one thread, CPU time: {us:.3f} µs over all {N:,} poses")
+        for label, mask in paths:
+            if not mask.any():
+                print(f"  {label:40s} {0.0:6.1%} of poses")
+                continue
+            sub = np.ascontiguousarray(P[mask])
+            u, _ = cpu_us(lambda sub=sub: K.closure_poses(motion, A, B, sub, **kw), len(sub))
+            print(f"  {label:40s} {mask.mean():6.1%} of poses, {u:7.3f} µs each (run alone)")
+        B_, A_ = np.zeros((len(B), 3)), np.zeros((len(A), 3))
+        A_[:, : A.shape[1]] = A
+        B_[:, : B.shape[1]] = B
+        P_ = np.zeros((N, 3))
+        P_[:, : P.shape[1]] = P
+        prm = K._params(simplex_inradius(regular_simplex(n)), 0.0, K._moment_length(B_))
+        Rm = np.ascontiguousarray(R if motion == "spatial_rigid" else np.eye(3))
+        stages = _stage_kernel()
+        stages(code, A_, B_, P_[:10], Rm, prm, n, 2)
+        costs = [cpu_us(lambda lv=lv: stages(code, A_, B_, P_, Rm, prm, n, lv), N)[0]
+                 for lv in range(3)]  # fmt: skip
+        print(
+            f"  steps alone: structure matrix {costs[0]:.3f} µs; Gram matrix and Cholesky "
+            f"+{costs[1] - costs[0]:.3f} µs; the whole certificate (null basis, both verdicts) "
+            f"+{costs[2] - costs[0]:.3f} µs"
+        )
+    finally:
+        numba.set_num_threads(threads)
+
+
 def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     from cablespan.cone import regular_simplex
     from cablespan.cone.batch import closure_batch_reference
@@ -217,6 +319,18 @@ def bench_case(name, motion, A, B, P, R, args, extra_sizes=()):
     )
     for label, r, cnt, agree, ratio, closed in rows:
         print(f"{label:34s} {r:14,.0f} {cnt:10,d} {closed:7.3f} {agree:16.6f} {ratio:10.1f}")
+
+    import numba
+
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)
+    r_1, _ = rate(lambda: closure_poses(motion, A, B, P, **kw), N, KERNEL_REPEAT)
+    numba.set_num_threads(threads)
+    print(
+        f"threads: 1 → {threads}: {r_1:,.0f} → {r_k:,.0f} poses/s ({r_k / r_1:.2f}×), "
+        f"closed fraction {labels.mean():.3f}"
+    )
+    breakdown(motion, A, B, P, R, n)
 
     # distances
     nd = min(N, args.batch_max)

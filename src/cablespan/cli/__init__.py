@@ -54,6 +54,53 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
 }
 
 
+#: the subcommands that run compiled kernels: on a cold JIT cache they say that they compile
+COMPILING = frozenset({"grasp", "check", "sweep", "record", "shape"})
+_ANNOUNCING: list[bool] = []  # announce_compiles() is registered once per process
+
+
+def announce_compiles(stream=None) -> None:
+    """Say on ``stream`` (stderr) when numba compiles a kernel because its on-disk cache lacks it
+    (the first run after an install or an upgrade), and how long that took, instead of silence.
+    :func:`main` does this when stderr is a terminal, as for the progress bar.
+    A cached kernel loads without a word (numba's ``numba:compile`` event fires on a cache miss
+    only)."""
+    from numba.core import event
+
+    out = sys.stderr if stream is None else stream
+
+    class _Announcer(event.Listener):
+        depth = 0
+        start = 0.0
+
+        def on_start(self, ev):
+            if self.depth == 0:
+                import time
+
+                self.start = time.perf_counter()
+                name = ev.data["dispatcher"].py_func.__qualname__
+                print(
+                    f"cablespan: compiling the numerical kernels ({name}; first run after an "
+                    "install or upgrade, cached on disk for later runs; about a minute) ...",
+                    file=out,
+                    flush=True,
+                )
+            self.depth += 1
+
+        def on_end(self, ev):
+            self.depth -= 1
+            if self.depth == 0:
+                import time
+
+                print(
+                    f"cablespan: compiled in {time.perf_counter() - self.start:.0f} s",
+                    file=out,
+                    flush=True,
+                )
+
+    event.register("numba:compile", _Announcer())
+
+
 def _command_of(argv: list[str]) -> str | None:
     """The subcommand named on a command line: its first word that is not an option (the top
     level takes no option with a value)."""
@@ -87,6 +134,9 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (0 success, 1 a domain error, 2 a usage error)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv).parse_args(argv)
+    if args.command in COMPILING and not _ANNOUNCING and sys.stderr.isatty():  # like a progress bar
+        announce_compiles()
+        _ANNOUNCING.append(True)
     try:
         return int(args._run(args) or 0)
     except CablespanError as exc:

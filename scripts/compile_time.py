@@ -1,0 +1,108 @@
+"""What a first run compiles: a sweep from an empty JIT cache, with the compile time of each kernel.
+
+Runs ``cablespan sweep ROBOT`` (a coarse grid, store only) in a fresh process whose numba cache
+directory is empty, then again with that cache warm, and prints both wall times and, for the
+empty-cache run, the compile time of every compiled function (numba's ``numba:compile`` events;
+nested compilations are included in their caller's time, so the top-level rows add up to the
+total).
+
+    python scripts/compile_time.py                       # IPAnema 1
+    python scripts/compile_time.py --robot robots/planar_basic.toml --top 25
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+CHILD = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from numba.core import event
+recorder = event.install_recorder("numba:compile")
+events = recorder.__enter__()
+from cablespan.cli import main
+t_import = time.perf_counter() - t0
+code = main(sys.argv[1:])
+total = time.perf_counter() - t0
+spans, open_ = [], {}
+for ts, ev in events.buffer:
+    key = id(ev.data["dispatcher"]), str(ev.data["args"])
+    func = ev.data["dispatcher"].py_func
+    name, mod = func.__qualname__, func.__module__
+    if ev.is_start:
+        open_[key] = (ts, len(open_))
+    else:
+        start, depth = open_.pop(key)
+        spans.append({"name": f"{mod}.{name}", "args": str(ev.data["args"]), "seconds": ts - start,
+                      "depth": depth})
+print(json.dumps({"code": code, "import": t_import, "total": total, "spans": spans}))
+"""
+
+
+def run(argv: list[str], cache: str) -> dict:
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+    with tempfile.TemporaryFile("w+") as stdout, tempfile.TemporaryFile("w+") as stderr:
+        proc = subprocess.Popen(
+            [sys.executable, "-c", CHILD, *argv], cwd=ROOT, env=env, stdout=stdout, stderr=stderr
+        )
+        _, status, usage = os.wait4(proc.pid, 0)
+        stdout.seek(0)
+        stderr.seek(0)
+        if os.waitstatus_to_exitcode(status) != 0:
+            raise SystemExit(f"the sweep failed: {stderr.read().strip()[-800:]}")
+        result = json.loads(stdout.read().strip().splitlines()[-1])
+    result["cpu"] = (
+        usage.ru_utime + usage.ru_stime
+    )  # CPU seconds: steadier than wall on a busy host
+    return result
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robot", default="robots/ipanema_1.toml")
+    parser.add_argument("--resolution", type=float, default=0.5, help="grid step, m")
+    parser.add_argument("--top", type=int, default=15, help="rows of the compile table")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        cache = str(Path(tmp) / "numba-cache")
+        argv = ["sweep", args.robot, "--resolution", str(args.resolution), "--no-rrd", "--no-plots"]
+        start = time.perf_counter()
+        cold = run([*argv, "--out", str(Path(tmp) / "cold.zarr")], cache)
+        cold_wall = time.perf_counter() - start
+        start = time.perf_counter()
+        warm = run([*argv, "--out", str(Path(tmp) / "warm.zarr")], cache)
+        warm_wall = time.perf_counter() - start
+    print(
+        f"load average {os.getloadavg()[0]:.2f}, {os.cpu_count()} CPUs; cablespan {' '.join(argv)}"
+    )
+    for label, r, wall in (("empty cache", cold, cold_wall), ("warm cache", warm, warm_wall)):
+        print(
+            f"{label + ':':12s} {wall:6.1f} s wall, {r['cpu']:6.1f} CPU-s "
+            f"(imports {r['import']:.1f} s)"
+        )
+    top = [s for s in cold["spans"] if s["depth"] == 0]
+    total = sum(s["seconds"] for s in top)
+    print(f"compiled at top level: {len(top)} signatures, {total:.1f} s:")
+    for s in sorted(top, key=lambda s: -s["seconds"]):
+        print(f"  {s['seconds']:6.1f} s  {s['name']}  {s['args'][:110]}")
+    rows = sorted(cold["spans"], key=lambda s: -s["seconds"])[: args.top]
+    print(
+        f"the {len(rows)} longest compilations, nested ones included (depth: how deep in a caller):"
+    )
+    for s in rows:
+        print(
+            f"  {s['seconds']:6.1f} s  depth {s['depth']}  {s['name'].removeprefix('cablespan.')}"
+        )
+
+
+if __name__ == "__main__":
+    main()
