@@ -65,6 +65,8 @@ def announce_compiles(stream=None) -> None:
     :func:`main` does this when stderr is a terminal, as for the progress bar.
     A cached kernel loads without a word (numba's ``numba:compile`` event fires on a cache miss
     only)."""
+    import time
+
     from numba.core import event
 
     out = sys.stderr if stream is None else stream
@@ -72,31 +74,27 @@ def announce_compiles(stream=None) -> None:
     class _Announcer(event.Listener):
         depth = 0
         start = 0.0
+        said = False
 
         def on_start(self, ev):
             if self.depth == 0:
-                import time
-
                 self.start = time.perf_counter()
-                name = ev.data["dispatcher"].py_func.__qualname__
-                print(
-                    f"cablespan: compiling the numerical kernels ({name}; first run after an "
-                    "install or upgrade, cached on disk for later runs; about a minute) ...",
-                    file=out,
-                    flush=True,
-                )
+                if not self.said:
+                    self.said = True
+                    print(
+                        "cablespan: compiling the numerical kernels (the first run after an "
+                        "install or upgrade; cached on disk for later runs; about a minute) ...",
+                        file=out,
+                        flush=True,
+                    )
             self.depth += 1
 
         def on_end(self, ev):
             self.depth -= 1
-            if self.depth == 0:
-                import time
-
-                print(
-                    f"cablespan: compiled in {time.perf_counter() - self.start:.0f} s",
-                    file=out,
-                    flush=True,
-                )
+            seconds = time.perf_counter() - self.start
+            if self.depth == 0 and seconds >= 1.0:
+                name = ev.data["dispatcher"].py_func.__qualname__.lstrip("_")
+                print(f"cablespan: compiled {name} in {seconds:.0f} s", file=out, flush=True)
 
     event.register("numba:compile", _Announcer())
 

@@ -1336,6 +1336,28 @@ def _project_null(U, nzi, mz, n, S, zb, t0, t):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
+def _project_unit(U, nzi, mz, n, S, zb, j0, t):
+    """``t = P e_j0 = e_j0 − Wᵀ (W Wᵀ)⁻¹ w_j0``: :func:`_project_null` of a unit tension, whose
+    image ``W e_j0`` is the generator itself (no product to form)."""
+    for d in range(n):
+        s = U[j0, d]
+        for f in range(d):
+            s -= S[d, f] * zb[f]
+        zb[d] = s / S[d, d]
+    for d in range(n - 1, -1, -1):
+        s = zb[d]
+        for f in range(d + 1, n):
+            s -= S[f, d] * zb[f]
+        zb[d] = s / S[d, d]
+    for jj in range(mz):
+        j = nzi[jj]
+        s = 0.0
+        for d in range(n):
+            s += U[j, d] * zb[d]
+        t[j] = (1.0 if j == j0 else 0.0) - s
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _check_null(U, nzi, mz, n, t, sigma, prm):
     """True if ``t`` proves closure: ``t_min > 0`` and ``√m (|W t| + floor) < σ t_min``."""
     tmin = np.inf
@@ -1413,10 +1435,7 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
     for jj in range(mz):
         if got == k:
             break
-        j0 = nzi[jj]
-        t0[j0] = 1.0
-        _project_null(U, nzi, mz, n, S, zb, t0, t)
-        t0[j0] = 0.0
+        _project_unit(U, nzi, mz, n, S, zb, nzi[jj], t)
         before = 0.0
         for ii in range(mz):
             before += t[nzi[ii]] * t[nzi[ii]]
