@@ -70,9 +70,12 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     # static geometry: the anchors, 2-D
     (anchors,) = column(ents["/world/frame/anchors"], "Points2D:positions", True)
     np.testing.assert_allclose(anchors, robot.anchors[:, :2])
+    # the steps start at the reference orientation (θ = 0, orientation 1) and go round the set;
+    # rows are put back in the set's order by their `orientation_index` time
+    assert step_index(ents["/world/cables"]) == [1, 2, 0]
     # the platform and the cables move with the orientation: one row per step, at R_k
-    strips = column(ents["/world/cables"], "LineStrips2D:strips", False)
-    att = column(ents["/world/platform/attachments"], "Points2D:positions", False)
+    strips = by_index(ents["/world/cables"], "LineStrips2D:strips")
+    att = by_index(ents["/world/platform/attachments"], "Points2D:positions")
     assert len(strips) == len(att) == n_or
     p_ref = np.asarray(att[1]).mean(axis=0) - robot.attachments[:, :2].mean(axis=0)  # θ = 0
     for k, theta in enumerate(np.radians([-20.0, 0.0, 20.0])):
@@ -86,9 +89,9 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     from cablespan.results.views import sweep_positions
 
     grid = sweep_positions(ds)
-    closed_pos = column(ents["/workspace/closure"], "Points2D:positions", False)
-    closed_col = column(ents["/workspace/closure"], "Points2D:colors", False)
-    open_pos = column(ents["/workspace/open"], "Points2D:positions", False)
+    closed_pos = by_index(ents["/workspace/closure"], "Points2D:positions")
+    closed_col = by_index(ents["/workspace/closure"], "Points2D:colors")
+    open_pos = by_index(ents["/workspace/open"], "Points2D:positions")
     assert len(closed_pos) == len(open_pos) == n_or
     for k in range(n_or):
         lab = expected_labels(ds, k)
@@ -106,7 +109,7 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     ]
     assert times == list(range(n_or))
     # the metric layer: exactly the valid, not closed poses
-    dist_pos = column(ents["/workspace/distance"], "Points2D:positions", False)
+    dist_pos = by_index(ents["/workspace/distance"], "Points2D:positions")
     assert [len(p) for p in dist_pos] == [
         int((expected_labels(ds, k) == LABEL_OPEN).sum()) for k in range(n_or)
     ]
@@ -118,7 +121,7 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     assert got.sum() == total.sum()
     np.testing.assert_allclose(np.asarray(red_pos)[got], grid[total], atol=1e-6)
     # scalars: the closed fraction per step
-    frac = column(ents["/stats/closed_fraction"], "Scalars:scalars", False)
+    frac = by_index(ents["/stats/closed_fraction"], "Scalars:scalars")
     want = [float(np.mean(expected_labels(ds, k) == LABEL_CLOSED)) for k in range(n_or)]
     np.testing.assert_allclose(np.ravel(frac), want)
     # recording properties name the robot, the sweep and the version
@@ -128,6 +131,36 @@ def test_planar_orientation_set_recording(planar_set, tmp_path):
     reader = rc.RrdReader(path)
     assert len(reader.blueprints()) == 1
     assert_y_up_2d(ents, "/world", "/workspace")
+
+
+def step_index(entries):
+    """The ``orientation_index`` (the set's order) of each step of the ``orientation`` timeline."""
+    pairs = [
+        (t, k)
+        for is_static, rb in entries
+        if not is_static
+        for t, k in zip(
+            rb.column("orientation").to_pylist(),
+            rb.column("orientation_index").to_pylist(),
+            strict=True,
+        )
+    ]
+    return [k for _, k in sorted(pairs)]
+
+
+def by_index(entries, name):
+    """The temporal rows of component ``name``, in the orientation set's order."""
+    rows = []
+    for is_static, rb in entries:
+        if not is_static and name in rb.schema.names:
+            rows.extend(
+                zip(
+                    rb.column("orientation_index").to_pylist(),
+                    rb.column(name).to_pylist(),
+                    strict=True,
+                )
+            )
+    return [v for _, v in sorted(rows, key=lambda r: r[0])]
 
 
 def assert_y_up_2d(ents, *paths):

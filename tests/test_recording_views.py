@@ -26,7 +26,7 @@ from cablespan.outputs.rerun import (
     write_trajectory_recording,
 )
 from cablespan.results.views import LABEL_COLORS, LABEL_OPEN
-from rrd_helpers import column, rc, read_rrd
+from rrd_helpers import column, rc, read_rrd, unpack_rgba
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 
@@ -171,13 +171,52 @@ def test_coincident_labels_are_combined(planar_rrd, spatial_rrd):
         assert [n for _, n in groups] == ["a, b", "c, d"]
 
 
-def test_orientation_of_each_step_is_shown(planar_rrd):
+def test_viewer_opens_at_the_reference_orientation(planar_rrd):
+    """The viewer opens paused at the first step of the time panel's timeline (rerun 0.41 has no
+    time cursor in the blueprint): that step is the reference orientation, θ = 0 here, the
+    middle of the set; the steps go round the set from it, and each step's label and the
+    orientation plot say which orientation it shows."""
     _, path = planar_rrd
     ents = read_rrd(path)
-    labels = column(ents["/workspace/orientation"], "Points2D:labels", False)
-    assert [lab[0].split(":")[0] for lab in labels] == ["θ = -20.0°", "θ = 0.0°", "θ = 20.0°"]
+    rows = []
+    for is_static, rb in ents["/workspace/orientation"]:
+        if not is_static:
+            rows += zip(
+                rb.column("orientation").to_pylist(),
+                rb.column("orientation_index").to_pylist(),
+                rb.column("Points2D:labels").to_pylist(),
+                strict=True,
+            )
+    rows.sort()
+    assert [(t, k) for t, k, _ in rows] == [(0, 1), (1, 2), (2, 0)]
+    assert [lab[0] for _, _, lab in rows] == [
+        "θ = 0.0° (reference) · step 0/3: closed",
+        "θ = 20.0° · step 1/3: closed",
+        "θ = -20.0° · step 2/3: closed",
+    ]
+    theta = []
+    for is_static, rb in ents["/stats/theta"]:
+        if not is_static:
+            theta += zip(
+                rb.column("orientation").to_pylist(),
+                rb.column("Scalars:scalars").to_pylist(),
+                strict=True,
+            )
+    np.testing.assert_allclose([np.ravel(v)[0] for _, v in sorted(theta)], np.radians([0, 20, -20]))
     (text,) = column(ents["/summary"], "TextDocument:text", True)
-    assert "reference orientation θ = 0.0° (step 1)" in str(np.ravel(text)[0])
+    assert "reference orientation θ = 0.0° (step 0; orientation 1 of the set)" in str(
+        np.ravel(text)[0]
+    )
+    # the time panel shows that timeline, paused
+    reader = rc.RrdReader(path)
+    (bp,) = reader.blueprints()
+    panel = {}
+    for chunk in reader.stream(store=bp):
+        if chunk.entity_path.strip("/") == "time_panel":
+            rb = chunk.to_record_batch()
+            panel.update({n: rb.column(n).to_pylist()[-1] for n in rb.schema.names})
+    timeline = [v for n, v in panel.items() if n.endswith(":timeline")]
+    assert timeline and np.ravel(timeline[0])[0] == "orientation"
 
 
 def test_colours_read_on_light_and_dark_themes():
@@ -238,3 +277,73 @@ def test_interrupt_leaves_no_partial_recording(tmp_path, monkeypatch, make_sweep
         write_sweep_recording(robot, ds, target)
     assert sorted(os.listdir(tmp_path)) == ["x.rrd"]
     assert target.read_bytes() == b"the previous recording"  # untouched, not half-replaced
+
+
+@pytest.fixture(scope="module")
+def metrics_sweep():
+    """A real in-memory sweep storing the quality metrics (``--metrics tension_factor,margin``)."""
+    from cablespan.poses import Orientations, PositionGrid
+    from cablespan.sweeps.driver import sweep
+
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    grid = PositionGrid.from_count([(0.0, 1.0), (0.0, 1.0)], [13, 11])
+    ds = sweep(
+        robot,
+        grid,
+        Orientations.theta_grid(np.radians(-20.0), np.radians(20.0), 3),
+        distances=True,
+        criterion="wrench_closure+tension_factor+margin",
+        progress=False,
+    )
+    return robot, ds
+
+
+def ramp_reference(values, top, anchors):
+    """Piecewise-linear interpolation of RGB anchors, channel by channel (np.interp)."""
+    t = np.clip(np.asarray(values, float) / top, 0, 1)
+    xs = np.linspace(0, 1, len(anchors))
+    return np.stack([np.interp(t, xs, anchors[:, c]) for c in range(3)], axis=-1)
+
+
+def test_closed_poses_coloured_by_each_stored_metric(metrics_sweep, tmp_path):
+    from cablespan.criteria.metrics import closure_metrics
+    from cablespan.results.views import sweep_positions
+
+    robot, ds = metrics_sweep
+    path = write_sweep_recording(robot, ds, tmp_path / "m.rrd")
+    ents = read_rrd(path)
+    grid = sweep_positions(ds)
+    thetas = np.asarray(ds["theta"].values)
+    for name in ("tension_factor", "margin"):
+        rows = {}
+        for is_static, rb in ents[f"/workspace/{name}"]:
+            if is_static or "Points2D:positions" not in rb.schema.names:
+                continue
+            for k, p, c, v in zip(
+                rb.column("orientation_index").to_pylist(),
+                rb.column("Points2D:positions").to_pylist(),
+                rb.column("Points2D:colors").to_pylist(),
+                rb.column(name).to_pylist(),
+                strict=True,
+            ):
+                rows[k] = (np.asarray(p), unpack_rgba(c)[:, :3], np.ravel(v))
+        assert sorted(rows) == [0, 1, 2]
+        for k, (p, _, v) in rows.items():
+            # exactly the closed positions of the step, with the metric recomputed independently
+            want = closure_metrics(robot, grid, np.full(len(grid), thetas[k]))
+            np.testing.assert_allclose(p, grid[want.closure], atol=1e-6)
+            np.testing.assert_allclose(v, getattr(want, name)[want.closure], rtol=1e-9)
+        # the scale runs from 0 to the largest value, and the legend says so
+        top = max(float(v.max()) for _, _, v in rows.values())
+        (labels,) = column(ents[f"/workspace/{name}/legend"], "Points2D:labels", True)
+        assert labels[0].endswith(": 0") and labels[-1] == f"{top:.3g}"
+        for _, c, v in rows.values():
+            np.testing.assert_allclose(c, ramp_reference(v, top, record.QUALITY_RAMP), atol=0.51)
+    # the first metric is shown, the second one click away (hidden with its legend)
+    view = saved_views(path)["workspace (per orientation)"]
+    assert view["hidden"] == {"/workspace/margin"}
+    assert {"+ /workspace/tension_factor", "+ /workspace/margin/legend/**"} <= set(view["exprs"])
+    assert_contents_match(path)
+    # the scales are also in the summary
+    (text,) = column(ents["/summary"], "TextDocument:text", True)
+    assert "tension factor 0 (workspace/tension_factor)" in str(np.ravel(text)[0])

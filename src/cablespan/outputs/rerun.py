@@ -17,7 +17,7 @@ robots (the viewer opens a 2-D view), ``3D`` for spatial ones::
     world/platform/attachments     [o]     Points   the attachments p + R_k b_i at the drawn pose
     world/platform/attachment_labels [o]   Points   one label per group of coincident attachments
     world/platform/body            [o]     Lines    the platform outline (planar) / bounding box
-    world/platform/origin          [o]     Points   p, labelled with the orientation of the step
+    world/platform/origin          [o]     Points   p, the platform origin at the drawn pose
     world/cables                   [o]     Lines    one strip a_i -> p + R_k b_i per cable, coloured
                                                     by the label of the drawn pose
     workspace/box                  static  Boxes    the swept box
@@ -27,10 +27,19 @@ robots (the viewer opens a 2-D view), ``3D`` for spatial ones::
                                                     default in 3-D: one click on its eye shows them)
     workspace/distance             [o]     Points   the open positions coloured by the criterion's
                                                     metric (with a metric only; hidden in 3-D)
+    workspace/<q>                  [o]     Points   the closed positions coloured by the quality
+                                                    metric q (``tension_factor``, ``margin``: a
+                                                    sweep run with ``--metrics``), its values in a
+                                                    component named q; the first one shown, the
+                                                    others one click away
+    workspace/<q>/legend           static  Points   q's colour scale, [0, its largest value]
+    workspace/orientation          [o]     Points   a label above the drawing: the orientation of
+                                                    the step, the reference's, the step number
     workspace/legend               static  Points   the label colours and the metric's colour scale
     workspace/<reduction>/closure  static  Points   the reduction over orientations, ``total`` or
-    workspace/<reduction>/open     static  Points   ``maximal`` (orientation sets only)
-    workspace/<reduction>/distance static  Points
+    workspace/<reduction>/open     static  Points   ``maximal`` (orientation sets only); its
+    workspace/<reduction>/distance static  Points   quality layers hold the worst value over the
+    workspace/<reduction>/<q>      static  Points   orientations (total) or the best (maximal)
     stats/closed_fraction          [o]     Scalars  share of the positions where the criterion holds
     stats/invalid_fraction         [o]     Scalars
     stats/mean_iterations          [o]     Scalars
@@ -38,11 +47,14 @@ robots (the viewer opens a 2-D view), ``3D`` for spatial ones::
     summary                        static  TextDocument  robot, sweep parameters, counts, scale
 
 ``[o]``: on the ``orientation`` sequence timeline (one step per orientation of the set; static for a
-sweep at a single orientation). The platform and the cables are drawn at the reference position (the
-closed position nearest to the closed region's centroid) at the orientation of each step. The
-viewer opens paused at the first step; the reference orientation (the one nearest the identity) is
-named in the summary and each step's orientation is the label of ``world/platform/origin`` and the
-``orientation`` plot.
+sweep at a single orientation), and on ``orientation_index``, the orientation's index in the set.
+The viewer opens paused at a timeline's first step (rerun 0.41's blueprint cannot place the time
+cursor), so step 0 is the *reference orientation* (the one nearest the identity) and the steps go
+round the set from it: θ = 0°, 10°, 20°, 30°, −30°, −20°, −10° for a set of −30…30°. The
+``orientation (rad)`` plot shows that order, each step's label (``workspace/orientation``) names
+its orientation, and the time panel's other timeline, ``orientation_index``, steps through the
+set in its own order. The platform and the cables are drawn at the reference position (the
+closed position nearest to the closed region's centroid) at the orientation of each step.
 
 Every layer is sent one orientation step at a time, read from the dataset (a lazily opened store is
 read step by step), so memory stays bounded by one step. A sweep with more than
@@ -56,8 +68,11 @@ Colours: the labels and their colours are the criterion's
 the dark viewer theme is replaced: wrench closure's light-grey "open" becomes orange). The metric
 (:attr:`cablespan.criteria.Criterion.metric`) is drawn on :data:`METRIC_RAMP`, vivid orange just
 outside the workspace fading to grey far from it, so that the closed region (green) and its
-neighbourhood stand out; its scale is in ``workspace/legend`` and in the summary. The sweep layout
-read here is the one of :mod:`cablespan.sweeps.layout`.
+neighbourhood stand out; its scale is in ``workspace/legend`` and in the summary. The quality
+metrics are drawn on :data:`QUALITY_RAMP` (yellow-green where barely closed, through green, to
+blue deep inside; no colour of the open ramp), each with its scale in its own legend entity and
+in the summary. Both ramps live in :mod:`cablespan.outputs.palette`, shared with the figures.
+The sweep layout read here is the one of :mod:`cablespan.sweeps.layout`.
 
 A trajectory recording (:func:`write_trajectory_recording`, ``cablespan record``) has the same
 ``world/...`` entities on the ``step`` sequence timeline (and a ``time`` duration timeline when the
@@ -108,6 +123,14 @@ from ..results.views import (
     sweep_positions,
     sweep_title,
 )
+from .palette import (
+    METRIC_RAMP,
+    QUALITY_RAMP,
+    QUALITY_TITLES,
+    metric_colors,
+    quality_colors,
+    stored_metrics,
+)
 from .registry import atomic_output, register_writer
 from .shape_rrd import log_stored_shape
 
@@ -115,6 +138,7 @@ __all__ = [
     "APPLICATION_ID",
     "BATCH_POINTS",
     "METRIC_RAMP",
+    "QUALITY_RAMP",
     "metric_colors",
     "readable_label_colors",
     "write_sweep_recording",
@@ -125,11 +149,6 @@ __all__ = [
 #: drawn decimated (every s-th grid point along each axis), and its summary says so.
 BATCH_POINTS = 1_000_000
 APPLICATION_ID = "cablespan"
-
-#: The metric's colour ramp (RGB anchors at 0, 0.5, 1 of the scale): vivid orange just outside
-#: the workspace, through mauve, to a neutral grey far from it. No green (the closed label), no
-#: bright end that would outshine the workspace, mid-luminance so it reads on both themes.
-METRIC_RAMP = np.array([[235, 90, 10], [196, 110, 150], [150, 150, 165]], dtype=float)
 
 #: Colours that replace a label colour unreadable on a light or a dark background, by label code.
 _FALLBACK = np.array([[214, 39, 40, 255], [240, 125, 0, 255], [44, 160, 44, 255]], np.uint8)
@@ -173,19 +192,6 @@ def readable_label_colors(palette: np.ndarray | None = None, minimum: float = 2.
         if min(float(contrast(pal[code], bg)) for bg in _BACKGROUNDS) < minimum:
             pal[code] = _FALLBACK[code]
     return pal
-
-
-def metric_colors(values: np.ndarray, vmax: float) -> np.ndarray:
-    """RGBA ``uint8`` colours of metric values on :data:`METRIC_RAMP` over ``[0, vmax]``."""
-    t = np.clip(np.asarray(values, dtype=float) / (vmax if vmax > 0 else 1.0), 0.0, 1.0)
-    t = np.nan_to_num(t) * (len(METRIC_RAMP) - 1)
-    i = np.minimum(t.astype(np.intp), len(METRIC_RAMP) - 2)
-    f = (t - i)[..., None]
-    rgb = METRIC_RAMP[i] * (1 - f) + METRIC_RAMP[i + 1] * f
-    out = np.empty((*rgb.shape[:-1], 4), dtype=np.uint8)
-    out[..., :3] = np.rint(rgb).astype(np.uint8)
-    out[..., 3] = 255
-    return out
 
 
 def _hex(rgba: Any) -> str:
@@ -591,8 +597,10 @@ def _sweep_blueprint(
     has_attachment_labels: bool,
     has_body: bool,
     eye: rrb.EyeControls3D | None,
+    quality: list[str] = (),
 ) -> rrb.Blueprint:
-    """The layout, with every view's contents listed entity by entity."""
+    """The layout, with every view's contents listed entity by entity. The first quality metric
+    (``quality``) is shown, the others are one click away (their eye in the blueprint tree)."""
     Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
     world = [
         "/world/frame/anchors",
@@ -614,10 +622,14 @@ def _sweep_blueprint(
     def space(name: str, base: str) -> Any:
         ents = [f"{base}/{e.rsplit('/', 1)[1]}" for e in layers]
         over = {} if planar else {e: rrb.EntityBehavior(visible=False) for e in ents[1:]}
+        metrics = [f"{base}/{q}" for q in quality]
+        for e in metrics[1:]:  # hidden with its legend (a child: the visibility propagates)
+            over[e] = rrb.EntityBehavior(visible=False)
+        shown = [*ents, *metrics, *(f"{e}/legend/**" for e in metrics)]
         return Space(
             name=name,
             origin="/",
-            contents=[f"+ {e}" for e in (*world, "/workspace/box", *ents, "/workspace/legend")],
+            contents=[f"+ {e}" for e in (*world, "/workspace/box", *shown, "/workspace/legend/**")],
             overrides=over,
             **extra,
         )
@@ -682,6 +694,7 @@ def _summary_markdown(
     n_pos: int,
     reference: str,
     scale: list[tuple[str, str]],
+    step_names: list[str],
 ) -> str:
     n_or = ds.sizes.get("orientation", 1)
     crit = criterion_of(ds)
@@ -700,6 +713,12 @@ def _summary_markdown(
     if reduced_share is not None:
         lines.append(f"- {reduction} workspace: {reduced_share:.1%} of the positions")
     lines.append(f"- platform drawn at {reference}")
+    if n_or > 1:
+        shown = ", ".join(step_names[:8]) + (", …" if n_or > 8 else "")
+        lines.append(
+            f"- steps of the `orientation` timeline, from the reference through the set and "
+            f"around: {shown} (the `orientation_index` timeline is the set's own order)"
+        )
     if stride > 1:
         lines.append(
             f"- decimated: one grid point in {stride} along each axis, {n_drawn} of "
@@ -713,6 +732,48 @@ def _summary_markdown(
     if sweep:
         lines += ["", "## Sweep parameters", "", "```json", json.dumps(sweep, indent=2), "```"]
     return "\n".join(lines)
+
+
+def legible(rgba: np.ndarray, minimum: float = 3.0) -> np.ndarray:
+    """Colours (uint8, shape (k, 3 or 4)) blended toward a neutral grey until their contrast
+    reaches ``minimum`` on both the light and the dark viewer theme: a legend's text takes its
+    swatch's colour, and wrench closure's light-grey "open" would not read on white. A colour
+    that reads is kept; the hue of one that does not is kept as far as it can be."""
+    out = np.array(rgba, dtype=np.uint8, ndmin=2).copy()
+    grey = np.array(_ANCHOR_COLOR, dtype=float)
+    for i, c in enumerate(out):
+        rgb = c[:3].astype(float)
+        for a in np.linspace(0.0, 1.0, 21):
+            mixed = np.rint(rgb * (1 - a) + grey * a).astype(np.uint8)
+            if min(float(contrast(mixed, bg)) for bg in _BACKGROUNDS) >= minimum:
+                break
+        out[i, :3] = mixed
+    return out
+
+
+def _log_legend(rec, path, spots, colors, texts, span, planar) -> None:
+    """A static legend at ``spots``: one swatch a row, labelled, in its colour made
+    :func:`legible`. A label is centred on its point, so a planar legend also gets a
+    transparent point (``path/pad``) half a label's width to its right, which keeps the text
+    inside the view's default framing."""
+    spots = np.asarray(spots, dtype=float)
+    P = _points(planar)
+    style = {"draw_order": 45.0} if planar else {}
+    rec.log(
+        path,
+        P(
+            spots,
+            colors=legible(np.asarray(colors, np.uint8)[:, :3]),
+            radii=0.02 * span,
+            labels=list(texts),
+            show_labels=True,
+            **style,
+        ),
+        static=True,
+    )
+    if planar:
+        pad = spots[:1] + np.array([0.3 * span, 0.0])
+        rec.log(f"{path}/pad", P(pad, colors=[0, 0, 0, 0], radii=0.0), static=True)
 
 
 def _label_radii(codes: np.ndarray, spacing: float, planar: bool) -> np.ndarray:
@@ -794,6 +855,18 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         static=True,
     )
 
+    # the reference orientation (the one nearest the identity) is step 0 of the ``orientation``
+    # timeline: the viewer opens paused at a timeline's first step and rerun 0.41's blueprint
+    # cannot place the time cursor, so the steps run from the reference through the set,
+    # wrapping around; the ``orientation_index`` timeline keeps the set's own order
+    rotations = np.stack([rotation_of(ds, k) for k in range(n_or)])
+    k_ref = int(np.argmax(np.trace(rotations, axis1=1, axis2=2)))
+    steps = (k_ref + np.arange(n_or)) % n_or  # step s shows orientation steps[s]
+    index = [rr.TimeColumn("orientation", sequence=np.arange(n_or))]
+    if n_or > 1:
+        index.append(rr.TimeColumn("orientation_index", sequence=steps))
+    timeline = index if n_or > 1 else None
+
     # the reduction first: the drawn pose is the closed position nearest the closed centroid
     red_codes = red_metric = None
     if reduction is not None:
@@ -807,11 +880,26 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
             far = float(distance_to_closure(step).where(labels(step) == LABEL_OPEN).max())
             vmax = max(vmax, far) if np.isfinite(far) else vmax
         vmax = vmax if vmax > 0 else 1.0
+    # the quality metrics of the closed poses (``--metrics``), each on its own scale [0, max]
+    quality = stored_metrics(ds)
+    qmax: dict[str, float] = {}
+    for name in quality:
+        top = 0.0
+        for k in range(n_or):
+            v = float(draw[name].isel(orientation=k).max())
+            top = max(top, v) if np.isfinite(v) else top
+        qmax[name] = top if top > 0 else 1.0
 
     P = _points(planar)
     order = {"closure": 3.0, "distance": 2.0, "open": 1.0}
 
-    def log_layers(base: str, codes: np.ndarray, dist: np.ndarray | None, static: bool) -> None:
+    def log_layers(
+        base: str,
+        codes: np.ndarray,
+        dist: np.ndarray | None,
+        qual: dict[str, np.ndarray],
+        static: bool,
+    ) -> None:
         held = codes != LABEL_OPEN
         opened = ~held
         layers = {
@@ -835,26 +923,49 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         for name, (p, c, r) in layers.items():
             kw = {"draw_order": order[name]} if planar else {}
             rec.log(f"{base}/{name}", P(p, colors=c, radii=r, **kw), static=static)
+        for name, values in qual.items():  # above the labels; the values ride along
+            keep = (codes == LABEL_CLOSED) & np.isfinite(values)
+            kw = {"draw_order": 3.5} if planar else {}
+            top = qmax[f"{base}/{name}".removeprefix("workspace/")]
+            rec.log(
+                f"{base}/{name}",
+                P(
+                    pos[keep],
+                    colors=quality_colors(values[keep], top),
+                    radii=np.full(int(keep.sum()), (0.5 if planar else 0.24) * spacing, np.float32),
+                    **kw,
+                ),
+                rr.AnyValues(**{name: values[keep]}),
+                static=static,
+            )
 
-    first_codes = None
-    for k in range(n_or):
-        step = draw.isel(orientation=k)
+    for s, k in enumerate(steps):
+        step = draw.isel(orientation=int(k))
         codes = flat(labels(step), dims)
         dist = None
         if has_metric:
             dist = flat(distance_to_closure(step), dims).astype(float)
+        qual = {name: flat(step[name], dims).astype(float) for name in quality}
         if n_or > 1:
-            rec.set_time("orientation", sequence=k)
-        log_layers("workspace", codes, dist, static=n_or == 1)
-        if k == 0:
-            first_codes = codes
-        del codes, dist
+            rec.set_time("orientation", sequence=s)
+            rec.set_time("orientation_index", sequence=int(k))
+        log_layers("workspace", codes, dist, qual, static=n_or == 1)
+        if s == 0:
+            ref_step_codes = codes
+        del codes, dist, qual
     if reduction is not None:
-        log_layers(f"workspace/{reduction}", red_codes, red_metric, static=True)
+        red_qual = {}
+        for name in quality:  # total: the worst over the orientations; maximal: the best
+            q = draw[name]
+            q = q.min("orientation") if reduction == "total" else q.max("orientation")
+            red_qual[name] = flat(q, dims).astype(float)
+            top = float(np.nanmax(red_qual[name], initial=0.0))  # its own scale
+            qmax[f"{reduction}/{name}"] = top if top > 0 else 1.0
+        log_layers(f"workspace/{reduction}", red_codes, red_metric, red_qual, static=True)
     rec.reset_time()
 
     # the platform: at the reference position, at every orientation of the set
-    closed = (red_codes if red_codes is not None else first_codes) == LABEL_CLOSED
+    closed = (red_codes if red_codes is not None else ref_step_codes) == LABEL_CLOSED
     if closed.any():
         c = pts[closed].mean(axis=0)
         i_ref = int(np.flatnonzero(closed)[np.argmin(np.linalg.norm(pts[closed] - c, axis=1))])
@@ -862,36 +973,37 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         i_ref = int(np.argmin(np.linalg.norm(pts - 0.5 * (lo + hi), axis=1)))
     p_ref = np.zeros(3)
     p_ref[: pts.shape[1]] = pts[i_ref]
-    rotations = np.stack([rotation_of(ds, k) for k in range(n_or)])
-    k_ref = int(np.argmax(np.trace(rotations, axis1=1, axis2=2)))
     if dims == ["pose"]:
         ref_index = {"pose": i_ref}
     else:
         where = np.unravel_index(i_ref, [draw.sizes[d] for d in dims])
         ref_index = dict(zip(dims, where, strict=True))
     ref_codes = np.asarray(labels(draw.isel({d: int(v) for d, v in ref_index.items()})).values)
-    ref_codes = ref_codes.reshape(n_or)
+    ref_codes = ref_codes.reshape(n_or)[steps]
     cable_colors = label_colors(ref_codes, readable_label_colors(palette))
     texts = [
-        f"{orientation_text(rotations[k], planar)}: {names[int(ref_codes[k])]}"
-        + (f" (step {k} of {n_or})" if n_or > 1 else "")
-        for k in range(n_or)
+        orientation_text(rotations[k], planar)
+        + (f"{' (reference)' if s == 0 else ''} · step {s}/{n_or}" if n_or > 1 else "")
+        + f": {names[int(ref_codes[s])]}"
+        for s, k in enumerate(steps)
     ]
-    timeline = [rr.TimeColumn("orientation", sequence=np.arange(n_or))] if n_or > 1 else None
     _log_platform(
         rec,
         robot,
         np.repeat(p_ref[None], n_or, axis=0),
-        rotations,
+        rotations[steps],
         planar,
         span,
         colors=cable_colors,
         timeline=timeline,
     )
-    # the orientation of the step, as a label above the drawing (top left)
+    # the orientation of the step, as a label centred above the drawing (a label is centred
+    # on its point: at a corner, half of it would leave the view)
     if planar:
-        top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
-        spot = np.array([lo[0], top + 0.08 * span])
+        a2 = _xy(np.asarray(robot.anchors, dtype=float).reshape(-1, 3), True)
+        top = max(hi[1], a2[:, 1].max())
+        spot = np.array([0.5 * (min(lo[0], a2[:, 0].min()) + max(hi[0], a2[:, 0].max())),
+                         top + 0.08 * span])  # fmt: skip
     else:
         a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
         spot = np.array([a[:, 0].min(), a[:, 1].max(), a[:, 2].max() + 0.1 * span])
@@ -910,12 +1022,14 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
     else:
         rec.log("workspace/orientation", P(spot[None], labels=texts), static=True)
     reference = f"p = {np.array2string(pts[i_ref], precision=4)}" + (
-        f", reference orientation {orientation_text(rotations[k_ref], planar)} (step {k_ref})"
+        f", reference orientation {orientation_text(rotations[k_ref], planar)} (step 0; "
+        f"orientation {k_ref} of the set)"
         if n_or > 1
         else f", {orientation_text(rotations[0], planar)}"
     )
 
-    # legend: the label colours, then the metric scale, in a column beside the drawing
+    # legend: the label colours, then the metric scale, then each quality metric's scale (one
+    # entity per metric, beside its layer), in a column beside the drawing
     scale: list[tuple[str, str]] = [
         (_hex(palette[LABEL_CLOSED]), f"{names[LABEL_CLOSED]} (workspace/closure)"),
         (_hex(palette[LABEL_INVALID]), f"{names[LABEL_INVALID]} (workspace/closure)"),
@@ -926,46 +1040,57 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
     if has_metric:
         for t in (0.0, 0.5, 1.0):
             col = metric_colors(np.array([t * vmax]), vmax)[0]
-            what = (  # a margin is drawn by its shortfall outside (views.distance_to_closure)
-                f"{crit.metric_name} {-t * vmax:.3g}"
-                if crit.metric_kind == "margin"
-                else f"{crit.metric_name} {t * vmax:.3g}"
-            )
-            scale.append((_hex(col), f"{what} (workspace/distance)"))
+            # a margin is drawn by its shortfall outside (views.distance_to_closure)
+            value = f"{(-t if crit.metric_kind == 'margin' else t) * vmax + 0.0:.3g}"
+            scale.append((_hex(col), f"{crit.metric_name} {value} (workspace/distance)"))
             legend_colors.append(col)
-            legend_labels.append(what)
+            legend_labels.append(f"{crit.metric_name}: {value}" if t == 0 else value)
+    quality_rows: dict[str, list] = {}
+    for key in qmax:  # "tension_factor", and "total/tension_factor" for the reduction
+        name = key.rsplit("/", 1)[-1]
+        rows = []
+        for t in (0.0, 0.5, 1.0):
+            col = quality_colors(np.array([t * qmax[key]]), qmax[key])[0]
+            scale.append(
+                (
+                    _hex(col),
+                    f"{QUALITY_TITLES.get(name, name)} {t * qmax[key]:.3g} (workspace/{key})",
+                )
+            )
+            rows.append((col, f"{t * qmax[key]:.3g}"))
+        rows[0] = (rows[0][0], f"{QUALITY_TITLES.get(name, name)}: {rows[0][1]}")
+        quality_rows[key] = rows
+    n_rows = len(legend_labels) + (3 if quality else 0)
     if not planar:
         a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
         a_lo, a_hi = a.min(axis=0), a.max(axis=0)
         x0 = a_hi[0] + 0.3 * span
-        zs = np.linspace(a_hi[2], a_lo[2], len(legend_labels)) if a_hi[2] > a_lo[2] else None
+        zs = np.linspace(a_hi[2], a_lo[2], n_rows) if a_hi[2] > a_lo[2] else None
         if zs is None:
-            zs = a_hi[2] - 0.08 * span * np.arange(len(legend_labels))
-        legend = np.column_stack([np.full(len(zs), x0), np.full(len(zs), a_hi[1]), zs])
+            zs = a_hi[2] - 0.08 * span * np.arange(n_rows)
+        legend = np.column_stack([np.full(n_rows, x0), np.full(n_rows, a_hi[1]), zs])
     else:
         top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
         right = max(hi[0], _xy(np.asarray(robot.anchors), True)[:, 0].max())
         legend = np.column_stack(
-            [
-                np.full(len(legend_labels), right + 0.35 * span),
-                top - 0.07 * span * np.arange(len(legend_labels)),
-            ]
+            [np.full(n_rows, right + 0.3 * span), top - 0.07 * span * np.arange(n_rows)]
         )
-    rec.log(
-        "workspace/legend",
-        P(
-            legend,
-            colors=np.asarray(legend_colors, np.uint8),
-            radii=0.02 * span,
-            labels=legend_labels,
-            show_labels=True,
-        ),
-        static=True,
-    )
+    n_lab = len(legend_labels)
+    _log_legend(rec, "workspace/legend", legend[:n_lab], legend_colors, legend_labels, span, planar)
+    for key, rows in quality_rows.items():  # below the labels' rows (one metric shown at a time)
+        _log_legend(
+            rec,
+            f"workspace/{key}/legend",
+            legend[n_lab:],
+            [c for c, _ in rows],
+            [w for _, w in rows],
+            span,
+            planar,
+        )
 
     log_stored_shape(rec, robot, ds)  # the refined boundary, once `cablespan shape` stored one
 
-    # statistics over the whole sweep (lazily, a store is read chunk by chunk)
+    # statistics over the whole sweep (lazily, a store is read chunk by chunk), in step order
     lab_all = labels(ds)
     counts = {name: int((lab_all == code).sum()) for code, name in enumerate(names)}
     series = {
@@ -975,11 +1100,12 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
     if "iterations" in ds:
         series["stats/mean_iterations"] = np.asarray(ds["iterations"].mean(dims).values, float)
     orient = _orientation_series(ds, n_or)
-    index = [rr.TimeColumn("orientation", sequence=np.arange(n_or))]
     for entity, values in {**series, **orient}.items():
         rec.log(entity, rr.SeriesLines(names=entity.split("/")[-1]), static=True)
         rec.send_columns(
-            entity, indexes=index, columns=rr.Scalars.columns(scalars=values.reshape(n_or))
+            entity,
+            indexes=index,
+            columns=rr.Scalars.columns(scalars=values.reshape(n_or)[steps]),
         )
     reduced_share = None
     if reduction is not None:
@@ -999,6 +1125,7 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
                 n_pos,
                 reference,
                 scale,
+                [orientation_text(rotations[k], planar) for k in steps],
             ),
             media_type="text/markdown",
         ),
@@ -1013,6 +1140,7 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         _attachment_label_groups(robot, planar) is not None,
         _has_body(robot, planar),
         None if planar else _eye(robot),
+        quality,
     )
 
 
