@@ -670,16 +670,28 @@ def _sweep_blueprint(
     )
 
 
+#: Where the 3-D camera sits, seen from the robot's centre.
+_EYE_DIRECTION = np.array([0.9, -1.6, 0.8])
+
+
+def _sky_corner(robot: Any) -> np.ndarray:
+    """The anchor farthest from the camera of :func:`_eye` (x-y), at the anchors' top: above it
+    the 3-D view has room for the legend and the orientation label."""
+    a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
+    corner = a[np.argmin(a[:, :2] @ _EYE_DIRECTION[:2])].copy()
+    corner[2] = a[:, 2].max()
+    return corner
+
+
 def _eye(robot: Any) -> rrb.EyeControls3D:
     """A 3-D camera framed on the robot (its anchors), looking down at it from a front corner."""
     a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
     lo, hi = a.min(axis=0), a.max(axis=0)
     centre = 0.5 * (lo + hi)
     size = float(max(np.linalg.norm(hi - lo), 1e-9))
-    direction = np.array([0.9, -1.6, 0.8])
-    direction /= np.linalg.norm(direction)
+    direction = _EYE_DIRECTION / np.linalg.norm(_EYE_DIRECTION)
     return rrb.EyeControls3D(
-        position=centre + 1.25 * size * direction, look_target=centre, eye_up=[0.0, 0.0, 1.0]
+        position=centre + 1.6 * size * direction, look_target=centre, eye_up=[0.0, 0.0, 1.0]
     )
 
 
@@ -751,7 +763,7 @@ def legible(rgba: np.ndarray, minimum: float = 3.0) -> np.ndarray:
     return out
 
 
-def _log_legend(rec, path, spots, colors, texts, span, planar) -> None:
+def _log_legend(rec, path, spots, colors, texts, span, planar, radius) -> None:
     """A static legend at ``spots``: one swatch a row, labelled, in its colour made
     :func:`legible`. A label is centred on its point, so a planar legend also gets a
     transparent point (``path/pad``) half a label's width to its right, which keeps the text
@@ -764,7 +776,7 @@ def _log_legend(rec, path, spots, colors, texts, span, planar) -> None:
         P(
             spots,
             colors=legible(np.asarray(colors, np.uint8)[:, :3]),
-            radii=0.02 * span,
+            radii=radius,
             labels=list(texts),
             show_labels=True,
             **style,
@@ -1004,9 +1016,10 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         top = max(hi[1], a2[:, 1].max())
         spot = np.array([0.5 * (min(lo[0], a2[:, 0].min()) + max(hi[0], a2[:, 0].max())),
                          top + 0.08 * span])  # fmt: skip
-    else:
+    else:  # the header of the legend's column (below)
         a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
-        spot = np.array([a[:, 0].min(), a[:, 1].max(), a[:, 2].max() + 0.1 * span])
+        spot = _sky_corner(robot).copy()
+        spot[2] += 0.72 * _robot_span(robot, False)
     style = {"draw_order": 50.0} if planar else {}
     rec.log(
         "workspace/orientation",
@@ -1063,12 +1076,13 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
     n_rows = len(legend_labels) + (3 if quality else 0)
     if not planar:
         a = np.asarray(robot.anchors, dtype=float).reshape(-1, 3)
-        a_lo, a_hi = a.min(axis=0), a.max(axis=0)
-        x0 = a_hi[0] + 0.3 * span
-        zs = np.linspace(a_hi[2], a_lo[2], n_rows) if a_hi[2] > a_lo[2] else None
-        if zs is None:
-            zs = a_hi[2] - 0.08 * span * np.arange(n_rows)
-        legend = np.column_stack([np.full(n_rows, x0), np.full(n_rows, a_hi[1]), zs])
+        a_hi = a.max(axis=0)
+        # a column above the anchor farthest from the camera of _eye: the sky above the robot
+        # is the free part of that view (a sweep box much larger than the robot would put a
+        # column beside the box out of it)
+        corner = _sky_corner(robot)
+        zs = a_hi[2] + _robot_span(robot, False) * np.linspace(0.6, 0.05, n_rows)
+        legend = np.column_stack([np.full(n_rows, corner[0]), np.full(n_rows, corner[1]), zs])
     else:
         top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
         right = max(hi[0], _xy(np.asarray(robot.anchors), True)[:, 0].max())
@@ -1076,7 +1090,10 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
             [np.full(n_rows, right + 0.3 * span), top - 0.07 * span * np.arange(n_rows)]
         )
     n_lab = len(legend_labels)
-    _log_legend(rec, "workspace/legend", legend[:n_lab], legend_colors, legend_labels, span, planar)
+    radius = 0.02 * span if planar else 0.012 * _robot_span(robot, False)
+    _log_legend(
+        rec, "workspace/legend", legend[:n_lab], legend_colors, legend_labels, span, planar, radius
+    )
     for key, rows in quality_rows.items():  # below the labels' rows (one metric shown at a time)
         _log_legend(
             rec,
@@ -1086,6 +1103,7 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
             [w for _, w in rows],
             span,
             planar,
+            radius,
         )
 
     log_stored_shape(rec, robot, ds)  # the refined boundary, once `cablespan shape` stored one
