@@ -201,3 +201,35 @@ def test_anchors_projecting_onto_one_point_share_a_label():
     assert len(labels) == len({tuple(p) for p in xy}) < robot.m
     named = sorted(n for label in labels for n in label.split(", "))
     assert named == sorted(robot.cable_names)  # every cable named exactly once
+
+
+def test_distance_map_separates_closed_from_open(planar_set):
+    """Closed cells in the closed label's green, open cells on the recording's distance ramp
+    (no green in it), read back from the drawn images; the colour bar is the ramp's."""
+    from cablespan.outputs.palette import METRIC_RAMP
+    from cablespan.results.views import distance_to_closure, labels
+
+    robot, ds = planar_set
+    ax = plot_distance(robot, ds, orientation=1)
+    labels_img, ramp_img = ax.images  # the label layer, then the distance on the ramp
+    codes = labels(ds.isel(orientation=1)).transpose("x", "y").values.T  # (y, x), as drawn
+    closed = codes == LABEL_CLOSED
+    assert closed.any() and (codes == LABEL_OPEN).any()
+    rgba = np.asarray(labels_img.get_array())
+    np.testing.assert_allclose(
+        rgba[closed][:, :3],
+        np.broadcast_to(LABEL_COLORS[LABEL_CLOSED, :3] / 255.0, (closed.sum(), 3)),
+    )
+    assert np.all(rgba[codes == LABEL_OPEN][:, 3] == 0.0)  # the ramp shows through
+    dist = np.ma.asarray(ramp_img.get_array())
+    assert dist.mask[closed].all() and not dist.mask[codes == LABEL_OPEN].any()
+    want = distance_to_closure(ds.isel(orientation=1)).transpose("x", "y").values.T
+    np.testing.assert_allclose(dist[codes == LABEL_OPEN], want[codes == LABEL_OPEN])
+    # the colour map is the ramp: its ends are the ramp's, and it has no green near closed's
+    cmap = ramp_img.get_cmap()
+    np.testing.assert_allclose(cmap(0.0)[:3], METRIC_RAMP[0] / 255.0, atol=1e-2)
+    np.testing.assert_allclose(cmap(1.0)[:3], METRIC_RAMP[-1] / 255.0, atol=1e-2)
+    samples = np.array([cmap(t)[:3] for t in np.linspace(0, 1, 21)]) * 255.0
+    green = LABEL_COLORS[LABEL_CLOSED, :3].astype(float)
+    assert np.min(np.linalg.norm(samples - green, axis=1)) > 100
+    assert ramp_img.colorbar is not None

@@ -17,7 +17,10 @@ are those of the rerun recording (:func:`cablespan.results.views.label_palette`)
 * orientation sets: ``NAME_orientations``, small multiples, one per orientation (at most
   :data:`MAX_PANELS`, evenly chosen);
 * with distances: ``NAME_distance``, a heat map of the distance to closure (the largest target
-  distance; over an orientation set the max for ``total``, the min for ``maximal``);
+  distance; over an orientation set the max for ``total``, the min for ``maximal``): the closed
+  cells in the closed label's green, the open ones on the recording's ramp
+  (:data:`cablespan.outputs.palette.METRIC_RAMP`: orange next to the workspace, grey far from it),
+  with its colour bar;
 * pose-list sweeps: ``NAME_poses``, the poses as points coloured by label;
 * orientation-workspace sweeps (kind ``orientation``, one position): ``NAME_orientation_workspace``,
   the label of each orientation (over θ, or in roll-pitch).
@@ -56,6 +59,7 @@ from ..results.views import (
     sweep_title,
     sweep_view,
 )
+from .palette import METRIC_RAMP
 from .registry import atomic_output, register_writer
 
 __all__ = [
@@ -538,7 +542,9 @@ def plot_distance(
     point: Any = None,
 ) -> Any:
     """Heat map of the distance to closure (largest target distance; reduced over an orientation
-    set: max for ``total``, min for ``maximal``), closed cells blank, with the boundary.
+    set: max for ``total``, min for ``maximal``): closed (and invalid) cells in their label
+    colours, open ones on :data:`~cablespan.outputs.palette.METRIC_RAMP` with a colour bar, and
+    the boundary.
     Spatial sweeps: the xy slice through ``point`` (default the closed region's centre)."""
     d = distance_to_closure(ds)
     if d is None:
@@ -552,22 +558,46 @@ def plot_distance(
         else:
             d = d.isel(orientation=0 if orientation is None else int(orientation))
     xv, yv, dv, cv, what = _map_cells(ds, d, codes, what, point)
-    masked = np.ma.masked_where(cv == LABEL_CLOSED, dv)
+    opened = cv == LABEL_OPEN
+    masked = np.ma.masked_where(~opened, dv)
     vmax = float(masked.max()) if masked.count() else 1.0
-    im = _field(ax, xv, yv, masked, cmap="viridis", vmin=0.0, vmax=vmax, zorder=1)
+    # the closed (and invalid) cells in their label colours, the open ones on the ramp
+    rgba = np.zeros((*cv.shape, 4))
+    rgba[..., :3] = _label_image(cv, ds)
+    rgba[..., 3] = np.where(opened, 0.0, 1.0)
+    _field(ax, xv, yv, rgba, zorder=1)
+    im = _field(ax, xv, yv, masked, cmap=_ramp_cmap(), vmin=0.0, vmax=vmax, zorder=1.5)
     drawn = _boundary(ax, xv, yv, cv == LABEL_CLOSED)
     cb = ax.figure.colorbar(im, ax=ax, shrink=0.85)
     cb.set_label(
-        "distance to closure (largest target distance, unit wrenches)"
+        "distance to closure of the open poses (largest target distance, unit wrenches)"
         if criterion_of(ds) is WRENCH_CLOSURE
         else _metric_name(ds)
     )
-    held = label_names(ds)[LABEL_CLOSED]
-    handles = [Patch(facecolor="white", edgecolor="0.4", label=f"{held} (distance 0)")]
+    rgb, names = _palette(ds), label_names(ds)
+    handles = [
+        Patch(
+            facecolor=rgb[LABEL_CLOSED],
+            edgecolor="0.4",
+            label=f"{names[LABEL_CLOSED]} (distance 0)",
+        )
+    ]
+    if np.any(cv == LABEL_INVALID):
+        handles.append(
+            Patch(facecolor=rgb[LABEL_INVALID], edgecolor="0.4", label=names[LABEL_INVALID])
+        )
     if drawn:
         handles.append(Line2D([], [], color=_BOUNDARY, lw=1.4, label="workspace boundary"))
     _finish_map(ax, robot, ds, xv, yv, handles, what, **_BELOW)
     return ax
+
+
+def _ramp_cmap(ramp: np.ndarray = METRIC_RAMP, name: str = "cablespan_distance"):
+    """The recording's colour ramp (:mod:`cablespan.outputs.palette`) as a matplotlib colormap:
+    the same anchors, interpolated linearly."""
+    from matplotlib.colors import LinearSegmentedColormap
+
+    return LinearSegmentedColormap.from_list(name, np.asarray(ramp, dtype=float) / 255.0)
 
 
 #: A heat map's legend goes below it, in one row: the anchors sit in the map's corners.

@@ -4,9 +4,10 @@ For each metric variable of :data:`cablespan.criteria.METRICS` in the dataset (a
 ``--metrics`` or ``--min-tension-factor``), one figure over the sweep's x–y plane. Other
 dimensions (z, orientation) are reduced by the best value (``nanmax``): the figure shows, at each
 (x, y), the largest tension factor (or margin) reached over z and the orientations; positions
-where no pose is closed are blank (NaN). The margin is in the normalised wrench space (moment
-rows divided by the store's ``moment_length``), as the store's attrs say. Registered as the
-writer ``"metric_maps"`` (a directory).
+where no pose is closed are blank (NaN). The colours are the recording's quality ramp
+(:data:`cablespan.outputs.palette.QUALITY_RAMP`, over [0, the largest value]). The margin is
+in the normalised wrench space (moment rows divided by the store's ``moment_length``), as the
+store's attrs say. Registered as the writer ``"metric_maps"`` (a directory).
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..criteria import METRICS
 from ..errors import OutputError
+from .palette import QUALITY_RAMP, stored_metrics
 from .registry import atomic_output, register_writer
 
 __all__ = ["plot_metric_map", "write_metric_maps"]
@@ -49,7 +50,11 @@ def plot_metric_map(ds: Any, name: str, ax=None):
         FigureCanvasAgg(fig)
         ax = fig.add_subplot()
     x, y = ds["x"].values, ds["y"].values
-    mesh = ax.pcolormesh(x, y, grid.T, shading="nearest", cmap="viridis")
+    from matplotlib.colors import LinearSegmentedColormap
+
+    cmap = LinearSegmentedColormap.from_list(name, QUALITY_RAMP / 255.0)  # the recording's
+    top = float(np.nanmax(grid)) if np.isfinite(grid).any() else 1.0
+    mesh = ax.pcolormesh(x, y, grid.T, shading="nearest", cmap=cmap, vmin=0.0, vmax=top)
     ax.figure.colorbar(mesh, ax=ax, label=_TITLES.get(name, name))
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
@@ -64,11 +69,7 @@ def write_metric_maps(robot, ds, directory, *, fmt: str = "png", prefix: str | N
     directory = Path(directory)
     # the quality metrics only: another criterion's variable of the same name (wrench
     # feasibility's capacity margin, drawn by the figures writer) is not one
-    names = [
-        n
-        for n in METRICS
-        if n in ds.data_vars and ds[n].attrs.get("long_name") == METRICS[n].attrs.get("long_name")
-    ]
+    names = stored_metrics(ds)
     if not names:
         return []
     try:
