@@ -1087,7 +1087,7 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
         top = max(hi[1], _xy(np.asarray(robot.anchors), True)[:, 1].max())
         right = max(hi[0], _xy(np.asarray(robot.anchors), True)[:, 0].max())
         legend = np.column_stack(
-            [np.full(n_rows, right + 0.3 * span), top - 0.07 * span * np.arange(n_rows)]
+            [np.full(n_rows, right + 0.3 * span), top - 0.09 * span * np.arange(n_rows)]
         )
     n_lab = len(legend_labels)
     radius = 0.02 * span if planar else 0.012 * _robot_span(robot, False)
