@@ -3,6 +3,7 @@ geometry config; the criterion, its combination with wrench closure, the CLI, sw
 
 from __future__ import annotations
 
+import hashlib
 import math
 from pathlib import Path
 
@@ -304,6 +305,33 @@ def test_box_mesh_file_and_hull_give_the_same_clearance(tmp_path):
         for a, b in zip(pairs["box"], pairs[other], strict=True):
             assert a.keys() == b.keys()
             assert np.allclose([a[k] for k in a], [b[k] for k in a], atol=1e-12)
+
+
+def test_mesh_file_content_enters_the_robot_hash_and_a_changed_mesh_is_not_resumed(
+    tmp_path, capsys
+):
+    mesh = tmp_path / "cube.obj"
+    mesh.write_text(CUBE_OBJ)
+    path = _write(tmp_path, '[geometry]\n[geometry.platform]\nshape = "mesh"\nfile = "cube.obj"')
+    config, first = path.read_bytes(), load_robot(path).source_hash
+    assert load_robot(path).source_hash == first  # the same bytes: the same robot
+    out = tmp_path / "m.zarr"
+    argv = ["sweep", str(path), "--criterion", "closure,interference", "--out", str(out)]
+    argv += ["--progress", "none", "--resolution", "0.25", "--no-plots", "--no-rrd"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    # the config's bytes unchanged, the mesh file's changed (a vertex moved by 1 mm)
+    mesh.write_text(CUBE_OBJ.replace("v 0.1 0.1 0.1", "v 0.101 0.1 0.1"))
+    assert path.read_bytes() == config
+    assert load_robot(path).source_hash != first
+    assert xr.open_zarr(out).attrs["robot_hash"] == first
+    assert main(argv) == 1
+    errors = [line for line in capsys.readouterr().err.splitlines() if "error" in line]
+    assert len(errors) == 1 and "another robot" in errors[0] and "--force" in errors[0]
+    assert xr.open_zarr(out).attrs["robot_hash"] == first  # refused: the store is untouched
+    # a robot without mesh files keeps the hash of its file's bytes
+    plain = ROBOTS / "ipanema_1_platform.toml"
+    assert load_robot(plain).source_hash == hashlib.sha256(plain.read_bytes()).hexdigest()
 
 
 # --------------------------------------------------------------------------------------------------

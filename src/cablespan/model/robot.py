@@ -112,6 +112,7 @@ __all__ = [
     "DefaultSweep",
     "PlatformInertia",
     "Requirements",
+    "identity_hash",
     "load_robot",
 ]
 
@@ -585,7 +586,8 @@ class CableRobot:
     path : Path or None
         The config file (None for :meth:`from_arrays`).
     source_hash : str
-        sha256 hex digest of the file's bytes; for :meth:`from_arrays`, of the motion and arrays.
+        sha256 hex digest of the file's bytes, and of the mesh files its ``[geometry]`` names
+        (:func:`identity_hash`); for :meth:`from_arrays`, of the motion and arrays.
     warnings : tuple of str
         Non-fatal findings (e.g. fewer than n + 1 cables).
     scale : float
@@ -882,6 +884,22 @@ def _gravity3(g: Any, d: int) -> tuple[float, float, float]:
     return (float(out[0]), float(out[1]), float(out[2]))
 
 
+def identity_hash(data: bytes, geometry: Any = None) -> str:
+    """The robot's identity: sha256 of the config file's bytes, and of every mesh file it names.
+
+    A store refuses to resume with another robot by this hash (``robot_hash``). A mesh platform or
+    obstacle is read from its own file, so that file's content enters too (its name and the sha256
+    of its bytes, :attr:`cablespan.model.shapes.Shape.digest`): editing the mesh changes the hash
+    although the config's bytes did not change. A robot without mesh files keeps the hash of its
+    file's bytes alone (stores written before still resume).
+    """
+    digest = hashlib.sha256(data)
+    for shape in getattr(geometry, "shapes", ()) if geometry is not None else ():
+        if shape.digest:
+            digest.update(f"\0mesh {shape.name} sha256 {shape.digest}".encode())
+    return digest.hexdigest()
+
+
 def load_robot(path: str | Path) -> CableRobot:
     """Load and validate a robot config (TOML); see the module docstring for the schema.
 
@@ -933,6 +951,7 @@ def load_robot(path: str | Path) -> CableRobot:
         source_hash=hashlib.sha256(data).hexdigest(),
     )
     robot.geometry = load_geometry(cfg.geometry, path, robot)
+    robot.source_hash = identity_hash(data, robot.geometry)
     for w in robot.warnings:
         warnings.warn(f"{path}: {w}", stacklevel=2)
     return robot

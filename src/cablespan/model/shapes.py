@@ -51,6 +51,8 @@ k = 64) outside it.
 
 from __future__ import annotations
 
+import hashlib
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -146,6 +148,9 @@ class Shape:
         The shape's placement in its parent frame (box and cylinder: its centre and axes).
     size : tuple of float
         Box ``(lx, ly, lz)``; cylinder ``(radius, length)``; else empty.
+    digest : str
+        A mesh: the sha256 hex digest of its file's bytes (what was read), which enters the
+        robot's identity hash (:attr:`cablespan.model.robot.CableRobot.source_hash`); else "".
     """
 
     name: str
@@ -156,6 +161,7 @@ class Shape:
     origin: np.ndarray
     rotation: np.ndarray
     size: tuple[float, ...] = ()
+    digest: str = ""
 
     @property
     def extent(self) -> float:
@@ -250,14 +256,21 @@ def _trimesh(path, where):
     return trimesh
 
 
-def _mesh_triangles(path, cfg: _Mesh, where: str) -> np.ndarray:
+def _mesh_triangles(path, cfg: _Mesh, where: str) -> tuple[np.ndarray, str]:
+    """The mesh's triangles (scaled) and the sha256 of the bytes they were read from."""
     trimesh = _trimesh(path, where)
     base = Path(path).parent if path is not None else Path.cwd()
     file = (base / cfg.file).resolve()
     if not file.is_file():
         _fail(path, f"{where}.file", f"expected a mesh file, {file} does not exist")
     try:
-        mesh = trimesh.load(str(file), force="mesh")
+        data = file.read_bytes()
+    except OSError as exc:
+        _fail(path, f"{where}.file", f"cannot read mesh {file}: {exc.strerror or exc}")
+    try:  # parsed from the bytes hashed: the identity is that of what was read
+        mesh = trimesh.load(
+            io.BytesIO(data), file_type=file.suffix.lstrip(".").lower(), force="mesh"
+        )
     except Exception as exc:  # the readers raise what their formats raise
         _fail(path, f"{where}.file", f"cannot read mesh {file}: {exc}")
     tris = np.asarray(getattr(mesh, "triangles", np.zeros((0, 3, 3))), dtype=float)
@@ -265,7 +278,7 @@ def _mesh_triangles(path, cfg: _Mesh, where: str) -> np.ndarray:
         _fail(path, f"{where}.file", f"expected a mesh with triangles, {file} has none")
     if not np.all(np.isfinite(tris)):
         _fail(path, f"{where}.file", f"expected finite vertices, {file} has NaN or infinity")
-    return tris * cfg.scale
+    return tris * cfg.scale, hashlib.sha256(data).hexdigest()
 
 
 def _shape(path, cfg, where: str, name: str) -> Shape:
@@ -278,7 +291,7 @@ def _shape(path, cfg, where: str, name: str) -> Shape:
     origin = _vector(path, cfg.origin, 3, f"{where}.origin")
     rpy = _vector(path, cfg.rpy_deg, 3, f"{where}.rpy_deg")
     R = from_rpy(*np.radians(rpy))
-    half, size = np.zeros(3), ()
+    half, size, digest = np.zeros(3), (), ""
     if isinstance(cfg, _Box):
         dims = _vector(path, cfg.size, 3, f"{where}.size", positive=True)
         half, size = dims / 2, tuple(float(x) for x in dims)
@@ -292,10 +305,10 @@ def _shape(path, cfg, where: str, name: str) -> Shape:
     else:
         if not cfg.scale > 0:
             _fail(path, f"{where}.scale", f"expected a number > 0, got {cfg.scale!r}")
-        local = _mesh_triangles(path, cfg, where)
+        local, digest = _mesh_triangles(path, cfg, where)
     tris = np.einsum("ij,tkj->tki", R, local) + origin
     frame = np.hstack([R.T, (-R.T @ origin)[:, None]])
-    return Shape(name, cfg.shape, half, frame, tris, origin, R, size)
+    return Shape(name, cfg.shape, half, frame, tris, origin, R, size, digest)
 
 
 def load_geometry(raw: Any, path: Path | None, robot: Any) -> Geometry:
