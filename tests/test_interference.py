@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from cablespan.cli import main
@@ -23,13 +23,19 @@ from cablespan.criteria import (
     swept_interference,
     wrench_closure,
 )
-from cablespan.criteria.interference import clearance_report, coal_clearance
-from cablespan.criteria.segments import seg_box_dist2, seg_seg_dist2, seg_tri_dist2
+from cablespan.criteria.interference import clearance_report, coal_clearance, element_names
+from cablespan.criteria.segments import (
+    seg_box_dist2,
+    seg_box_signed,
+    seg_hull_signed,
+    seg_seg_dist2,
+    seg_tri_dist2,
+)
 from cablespan.errors import ConfigError
 from cablespan.model import load_robot
 from cablespan.model.orientation import from_rpy
 from cablespan.model.robot import CableRobot
-from cablespan.model.shapes import Geometry
+from cablespan.model.shapes import Geometry, Shape, _box_triangles
 from cablespan.sweeps import make_spec, run
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
@@ -190,10 +196,128 @@ def test_coal_reference_agrees_pair_by_pair(position, rpy):
     theirs = coal_clearance(robot, position, R)
     assert set(ours["pairs"]) == set(theirs)
     assert len(theirs) == 28 + 2 * 8  # cable pairs, cables × (platform, table)
-    for key, value in theirs.items():
-        if value > 1e-6:  # penetrating pairs: coal gives a depth, the closed forms distance 0
-            assert ours["pairs"][key] == pytest.approx(value, abs=1e-6), key
+    for key, value in theirs.items():  # penetrating pairs too: coal's depth, the closed forms'
+        assert ours["pairs"][key] == pytest.approx(value, abs=1e-6), key
     assert ours["clearance"] == pytest.approx(min(ours["pairs"].values()), abs=1e-12)
+
+
+# --------------------------------------------------------------------------------------------------
+# signed clearance: the penetration depth into convex shapes
+
+
+def _box_shape(half) -> Shape:
+    half = np.asarray(half, dtype=float)
+    return Shape("box", "hull", np.zeros(3), np.zeros((3, 4)), _box_triangles(half), np.zeros(3),
+                 np.eye(3))  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("p0", "p1", "half", "expected"),
+    [
+        ([0, 0, -3], [0, 0, 3], [1, 1, 1], -1.0),  # through the centre: out sideways by 1
+        ([0, 0, 0.5], [0, 0, 5], [1, 1, 1], -0.5),  # ends inside: pushed up by 0.5
+        ([-3, -3, 0], [3, 3, 0], [1, 1, 5], -math.sqrt(2.0)),  # a diagonal: along w × e_z
+        ([-3, 0, 0.9], [3, 0, 0.9], [1, 1, 1], -0.1),  # just under the top face
+        ([-0.5, 0, 0], [0.5, 0, 0], [1, 1, 1], -1.0),  # wholly inside, meets no face
+        ([-3, 0, 1], [3, 0, 1], [1, 1, 1], 0.0),  # lying on the top face: touching
+        ([-3, 0, 1.25], [3, 0, 1.25], [1, 1, 1], 0.25),  # above it
+    ],
+)
+def test_penetration_depth_analytic(p0, p1, half, expected):
+    p0, p1, half = (np.asarray(v, dtype=float) for v in (p0, p1, half))
+    shape = _box_shape(half)
+    assert seg_box_signed(p0, p1, half) == pytest.approx(expected, abs=1e-12)
+    hull = seg_hull_signed(p0, p1, shape.triangles, *shape.hull_data)
+    assert hull == pytest.approx(expected, abs=1e-12)
+
+
+def _coal_signed(g1, T1, g2, T2) -> float:
+    import coal
+
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    req.enable_signed_distance = True
+    return float(coal.distance(g1, T1, g2, T2, req, res))
+
+
+@settings(derandomize=True, max_examples=80, deadline=None)
+@given(
+    p0=st.tuples(*[st.floats(-0.7, 0.7)] * 3).map(np.array),
+    p1=point,
+    half=st.tuples(*[st.floats(0.05, 0.6)] * 3).map(np.array),
+    seed=st.integers(0, 2**16),
+)
+def test_signed_distance_to_boxes_and_hulls_matches_coal(p0, p1, half, seed):
+    """coal's signed distance (GJK, and EPA for a penetration) of a thin capsule against a box
+    and against the convex hull of random points, with their penetration depth where the
+    segment enters: the closed forms, apart and penetrating alike."""
+    import coal
+
+    assume(np.linalg.norm(p1 - p0) > 1e-3)
+    g, T = _coal_segment(p0, p1)
+    ident = coal.Transform3s(np.eye(3), np.zeros(3))
+    theirs = _coal_signed(g, T, coal.Box(*(2 * half)), ident) + 1e-9
+    assert seg_box_signed(p0, p1, half) == pytest.approx(theirs, abs=1e-6)
+    pts = np.random.default_rng(seed).normal(scale=0.4, size=(12, 3))
+    shape = _hull_shape(pts)
+    verts = coal.StdVec_Vec3s()
+    for v in pts:
+        verts.append(v)
+    theirs = _coal_signed(g, T, coal.Convex.convexHull(verts, False, ""), ident) + 1e-9
+    ours = seg_hull_signed(p0, p1, shape.triangles, *shape.hull_data)
+    assert ours == pytest.approx(theirs, abs=1e-6)
+
+
+def _hull_shape(pts) -> Shape:
+    from cablespan.model.shapes import _hull_triangles
+
+    tris = _hull_triangles(None, pts, "points")
+    return Shape("hull", "hull", np.zeros(3), np.zeros((3, 4)), tris, np.zeros(3), np.eye(3))
+
+
+def test_kernel_matches_coal_at_random_poses_colliding_or_not():
+    """The compiled kernel's minimum signed clearance and its pair against coal, pair by pair,
+    at random poses of IPAnema 1 with its plate and table: many poses have cables through the
+    table (a negative clearance, minus the depth) and near-parallel cable pairs."""
+    robot = load_robot(ROBOTS / "ipanema_1_platform.toml")
+    rng = np.random.default_rng(5)
+    n = 120
+    P = rng.uniform([-1.8, -1.3, 0.2], [1.8, 1.3, 1.8], size=(n, 3))
+    R = np.array([from_rpy(*a) for a in rng.uniform(-0.6, 0.6, size=(n, 3))])
+    res = interference(robot, P, R)
+    names = element_names(robot)
+    negative = 0
+    for k in range(n):
+        theirs = coal_clearance(robot, P[k], R[k])
+        ranked = sorted(theirs.items(), key=lambda kv: kv[1])
+        assert res.clearance[k] == pytest.approx(ranked[0][1], abs=1e-6)
+        if ranked[1][1] - ranked[0][1] > 1e-6:
+            a, b = (names[e] for e in res.closest[k])
+            assert ranked[0][0] == f"{a}–{b}"
+        negative += res.clearance[k] < -robot.geometry.radii.max()
+    assert negative > 10  # penetrations deeper than a cable radius were compared
+
+
+def test_non_convex_mesh_reports_zero_inside_and_its_distance_outside():
+    """A ring (not convex: no penetration depth): a segment inside its material or crossing it
+    is at 0, one along its axis through the hole at the inner polygon's apothem."""
+    import trimesh
+
+    from cablespan.criteria.segments import _tri_signed
+
+    ring = trimesh.creation.annulus(r_min=0.2, r_max=0.5, height=0.2, sections=32)
+    assert not ring.is_convex
+    tris = np.asarray(ring.triangles, dtype=float)
+    empty = np.zeros((0, 3))
+
+    def signed(p0, p1):
+        p0, u = np.asarray(p0, dtype=float), np.subtract(p1, p0, dtype=float)
+        return _tri_signed(*p0, *u, tris, 0, len(tris), False, empty, empty, empty)
+
+    assert signed([0.35, -0.01, 0.0], [0.35, 0.01, 0.0]) == 0.0  # wholly inside the material
+    assert signed([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]) == 0.0  # crossing it
+    apothem = 0.2 * math.cos(math.pi / 32)
+    assert signed([0.0, 0.0, -1.0], [0.0, 0.0, 1.0]) == pytest.approx(apothem, abs=1e-12)
+    assert signed([1.0, 0.0, 0.0], [2.0, 0.0, 0.0]) == pytest.approx(0.5, abs=1e-12)
 
 
 # --------------------------------------------------------------------------------------------------

@@ -15,7 +15,16 @@ a collision, as the boundary of the closure workspace is not closed: a pose is f
 clearance exceeds ``CLEARANCE_REL · robot.scale`` (:data:`CLEARANCE_REL`: the distances are
 differences of coordinates of the robot's size, exact to a few units of rounding of that size,
 so two cables that cross exactly on a symmetric grid pose never come out free by a rounding
-error). A pair that penetrates reports distance 0 (clearance ``−r_i − r_j``), not a depth.
+error).
+
+**The clearance is signed**: negative, it says how deep the collision is. Two cables: distance
+minus ``r_i + r_j`` (minus the depth by which the two capsules overlap; ``−r_i − r_j`` for two
+cables whose axes cross). A cable and a convex shape (a box, a cylinder's prism, a hull, a mesh
+that trimesh finds convex): when the cable's axis enters the shape, minus its exact penetration
+depth (the shortest translation that carries the segment out of the shape,
+:mod:`cablespan.criteria.segments`) minus ``r_i``, which is coal's signed distance of the capsule
+and the shape. A non-convex mesh has no such depth: a cable that meets it or runs inside it has
+clearance ``−r_i`` (distance 0).
 A zero-length cable makes the pose invalid, by the same rule as wrench closure
 (:data:`cablespan.model.structure.CABLE_LENGTH_REL`).
 
@@ -42,7 +51,7 @@ from ..model.structure import CABLE_LENGTH_REL
 from ..model.structure import pose_positions as _positions
 from ..model.structure import pose_rotations as _rotations
 from .base import Criterion, Label, Variable, register
-from .segments import clearance_kernel, rotation_errors
+from .segments import clearance_kernel
 
 __all__ = [
     "CLEARANCE_REL",
@@ -81,17 +90,20 @@ def _kernel_arguments(robot: Any) -> tuple:
             ta.append(geo.exclusion if share_b else 0.0)
             tn.append(geo.exclusion if share_a else 0.0)
     shapes = geo.shapes
-    tris, t0, t1 = [], [], []
-    count = 0
+    tris, pts, ranges = [], [], []
+    n_tris = n_pts = 0
     for s in shapes:
-        if s.kind == "box":
-            t0.append(0)
-            t1.append(0)
-        else:
+        row = [0] * 8
+        if s.kind != "box":
             tris.append(s.triangles)
-            t0.append(count)
-            count += len(s.triangles)
-            t1.append(count)
+            row[0:2] = n_tris, n_tris + len(s.triangles)
+            n_tris += len(s.triangles)
+            if s.convex:  # vertices, facet normals, edge directions: the penetration depth
+                for k, block in enumerate(s.hull_data):
+                    pts.append(block)
+                    row[2 + 2 * k : 4 + 2 * k] = n_pts, n_pts + len(block)
+                    n_pts += len(block)
+        ranges.append(row)
     return (
         np.ascontiguousarray(A, dtype=float),
         np.ascontiguousarray(B, dtype=float),
@@ -101,14 +113,14 @@ def _kernel_arguments(robot: Any) -> tuple:
         np.asarray(ta, dtype=float),
         np.asarray(tn, dtype=float),
         np.full(m, geo.exclusion, dtype=float),
-        np.asarray([0 if s.kind == "box" else 1 for s in shapes], dtype=np.int64),
+        np.asarray([0 if s.kind == "box" else 1 if s.convex else 2 for s in shapes], np.int64),
         np.asarray([s is geo.platform for s in shapes], dtype=np.bool_),
         np.asarray([s.half for s in shapes], dtype=float).reshape(-1, 3),
         np.asarray([s.frame for s in shapes], dtype=float).reshape(-1, 3, 4),
-        np.asarray(t0, dtype=np.int64),
-        np.asarray(t1, dtype=np.int64),
+        np.asarray(ranges, dtype=np.int64).reshape(-1, 8),
         np.asarray([_ball(s) for s in shapes], dtype=float).reshape(-1, 4),
         np.concatenate(tris) if tris else np.zeros((0, 3, 3)),
+        np.concatenate(pts) if pts else np.zeros((0, 3)),
         CABLE_LENGTH_REL * robot.scale,
     )
 
@@ -130,7 +142,8 @@ class Interference:
         True where the clearance is > ``CLEARANCE_REL · robot.scale`` (and the pose valid).
     valid : ndarray of bool, shape (N,)
     clearance : ndarray, shape (N,)
-        Minimum distance minus radii over the pairs checked, m; ``+inf`` if none is checked.
+        Minimum signed distance minus radii over the pairs checked, m (negative: minus the
+        penetration depth, module docstring); ``+inf`` if none is checked.
     closest : ndarray of int16, shape (N, 2)
         Elements of the pair attaining it (:func:`element_names`), ``-1`` if none.
     """
@@ -152,12 +165,18 @@ def interference(robot: Any, positions: Any, orientations: Any = None) -> Interf
     """
     P = _positions(robot, positions)
     N = P.shape[0]
-    R = _checked_rotations(robot, N, orientations)
+    R, check = _rotations_of(robot, N, orientations)
     clearance = np.empty(N)
     ea = np.empty(N, dtype=np.int16)
     eb = np.empty(N, dtype=np.int16)
     valid = np.empty(N, dtype=np.bool_)
-    clearance_kernel(P, R, *_kernel_arguments(robot), clearance, ea, eb, valid)
+    err = np.empty(N)
+    clearance_kernel(P, R, *_kernel_arguments(robot), clearance, ea, eb, valid, err)
+    if check:
+        bad = np.flatnonzero(~(err <= 1e-9))
+        if bad.size:
+            _rotations(robot, 1, R[bad[0]][None])  # its message names what is wrong
+            raise ValueError(f"orientations: expected rotation matrices, pose {bad[0]} is not one")
     return Interference(
         free=valid & (clearance > CLEARANCE_REL * robot.scale),
         valid=valid,
@@ -166,22 +185,18 @@ def interference(robot: Any, positions: Any, orientations: Any = None) -> Interf
     )
 
 
-def _checked_rotations(robot: Any, N: int, orientations: Any) -> np.ndarray:
-    """Rotations (N, 3, 3), checked as :func:`cablespan.model.structure.pose_rotations` checks
-    them, a batch of matrices by the compiled :func:`rotation_errors` (numpy's check of 10⁶
-    matrices costs as much as the clearance kernel itself)."""
+def _rotations_of(robot: Any, N: int, orientations: Any) -> tuple[np.ndarray, bool]:
+    """Rotations (N, 3, 3), and whether the kernel's per-pose rotation errors must still be
+    checked: a batch of N matrices is checked there, as
+    :func:`cablespan.model.structure.pose_rotations` checks them (numpy's check of 10⁶ matrices
+    costs as much as the clearance kernel itself), everything else by ``pose_rotations``."""
     ori = None if orientations is None else np.asarray(orientations, dtype=float)
     if robot.motion.startswith("planar") or ori is None or ori.shape != (N, 3, 3) or N == 1:
         if ori is not None and ori.shape == (3, 3) and not robot.motion.startswith("planar"):
-            return np.ascontiguousarray(np.broadcast_to(_rotations(robot, 1, ori)[0], (N, 3, 3)))
-        return np.ascontiguousarray(_rotations(robot, N, orientations), dtype=float)
-    R = np.ascontiguousarray(ori)
-    err = rotation_errors(R)
-    bad = np.flatnonzero(~(err <= 1e-9))
-    if bad.size:
-        _rotations(robot, 1, R[bad[0]][None])  # its message names what is wrong
-        raise ValueError(f"orientations: expected rotation matrices, pose {bad[0]} is not one")
-    return R
+            R = np.broadcast_to(_rotations(robot, 1, ori)[0], (N, 3, 3))
+            return np.ascontiguousarray(R), False
+        return np.ascontiguousarray(_rotations(robot, N, orientations), dtype=float), False
+    return np.ascontiguousarray(ori), True
 
 
 def evaluate(robot: Any, positions: Any, orientations: Any, metric: bool = False) -> dict:
@@ -215,8 +230,9 @@ INTERFERENCE = register(
                 "clearance",
                 "float64",
                 {
-                    "long_name": "minimum distance minus radii over the pairs of elements "
-                    "checked (+inf: none checked)",
+                    "long_name": "minimum signed distance minus radii over the pairs of elements "
+                    "checked (< 0: minus the penetration depth of a cable into a cable or a "
+                    "convex shape; +inf: none checked)",
                     "units": "m",
                 },
             ),
@@ -259,7 +275,7 @@ def clearance_report(robot: Any, position: Any, orientation: Any = None) -> dict
 
 
 def _pair_clearances(robot: Any, position: Any, orientation: Any) -> dict[str, float]:
-    from .segments import seg_box_dist2, seg_seg_dist2, seg_tri_dist2
+    from .segments import seg_box_signed, seg_hull_signed, seg_seg_dist2, seg_tri_dist2
 
     geo = geometry_of(robot)
     args = _kernel_arguments(robot)
@@ -293,10 +309,12 @@ def _pair_clearances(robot: Any, position: Any, orientation: Any) -> dict[str, f
                 q0, q1 = X[i], robot.anchors[i] - eps * U[i]
             if s.kind == "box":
                 y0, y1 = s.frame[:, :3] @ q0 + s.frame[:, 3], s.frame[:, :3] @ q1 + s.frame[:, 3]
-                d2 = seg_box_dist2(y0, y1, s.half)
-            else:
-                d2 = min(seg_tri_dist2(q0, q1, t) for t in s.triangles)
-            out[f"{names[i]}–{s.name}"] = math.sqrt(d2) - geo.radii[i]
+                d = seg_box_signed(y0, y1, s.half)
+            elif s.convex:
+                d = seg_hull_signed(q0, q1, s.triangles, *s.hull_data)
+            else:  # a non-convex mesh: distance, 0 when the cable meets it
+                d = math.sqrt(min(seg_tri_dist2(q0, q1, t) for t in s.triangles))
+            out[f"{names[i]}–{s.name}"] = d - geo.radii[i]
     return out
 
 

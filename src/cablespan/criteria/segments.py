@@ -50,9 +50,20 @@ crossing or a parallel configuration, whose minimum an end point or an edge atta
 :func:`seg_tri_dist2` is the minimum over these cases: exact for any triangle mesh (a convex hull
 or a closed mesh file).
 
+**Penetration depth.** Where a segment meets a convex shape, the depth is the length of the
+shortest translation that carries it out of the shape's interior: the distance from the origin
+to the boundary of the Minkowski difference ``shape ⊕ (−segment)``, whose facet normals are the
+shape's facet normals and the cross products of the segment with the shape's edge directions; the
+smallest support gap over those normals is that distance (:func:`_box_depth`, :func:`_hull_gap`;
+exact, and a negative gap proves the two apart, which also tells a segment wholly inside).
+:func:`seg_box_signed` and :func:`seg_hull_signed` return the signed distance: the distance when
+apart, minus the depth when they meet. coal's signed distance (EPA) is the reference in the tests.
+
 :func:`clearance_kernel` evaluates, per pose in parallel (``prange``), every cable pair and every
 cable against the platform (in the platform frame) and the obstacles (in the world frame), and
-returns the minimum clearance (distance minus the radii) and the pair of elements attaining it.
+returns the minimum signed clearance (distance minus the radii; minus the depth minus the radius
+where a cable enters a convex shape) and the pair of elements attaining it; the cases one closed
+form decides run in SIMD lanes over a block of poses (its docstring).
 """
 
 from __future__ import annotations
@@ -65,8 +76,9 @@ from numba import njit, prange
 __all__ = [
     "clearance_kernel",
     "point_seg_dist2",
-    "rotation_errors",
     "seg_box_dist2",
+    "seg_box_signed",
+    "seg_hull_signed",
     "seg_seg_dist2",
     "seg_tri_dist2",
 ]
@@ -339,23 +351,203 @@ def seg_tri_dist2(p0, p1, tri):
 
 
 @njit(**_JIT)
-def _shape_dist2(p0x, p0y, p0z, ux, uy, uz, kind, box_half, box_T, tris, t0, t1, cuts):
-    """Squared distance from a segment to one shape: a box (kind 0; ``box_T`` (3, 4) maps the
-    segment's frame to the box's: y = R x + t) or the triangles ``tris[t0:t1]`` (kind 1)."""
-    if kind == 0:
-        q0 = box_T[0, 0] * p0x + box_T[0, 1] * p0y + box_T[0, 2] * p0z + box_T[0, 3]
-        q1 = box_T[1, 0] * p0x + box_T[1, 1] * p0y + box_T[1, 2] * p0z + box_T[1, 3]
-        q2 = box_T[2, 0] * p0x + box_T[2, 1] * p0y + box_T[2, 2] * p0z + box_T[2, 3]
-        w0 = box_T[0, 0] * ux + box_T[0, 1] * uy + box_T[0, 2] * uz
-        w1 = box_T[1, 0] * ux + box_T[1, 1] * uy + box_T[1, 2] * uz
-        w2 = box_T[2, 0] * ux + box_T[2, 1] * uy + box_T[2, 2] * uz
-        return _seg_box(q0, q1, q2, w0, w1, w2, box_half[0], box_half[1], box_half[2], cuts)
+def _support_gap(nx, ny, nz, hmax, hmin, y0, y1, y2, w0, w1, w2):
+    """For a unit normal n and a convex body with ``hmax = max n·x`` and ``hmin = min n·x`` over
+    it: the smaller of the two translation lengths along ±n that carry the segment y + s w clear
+    of the body (the support of the Minkowski difference in the directions ±n)."""
+    a = nx * y0 + ny * y1 + nz * y2
+    b = a + nx * w0 + ny * w1 + nz * w2
+    return min(hmax - min(a, b), max(a, b) - hmin)
+
+
+@njit(**_JIT)
+def _box_depth(y0, y1, y2, w0, w1, w2, h0, h1, h2):
+    """Penetration depth of the segment y + s w into the box |y_k| ≤ h_k (box frame).
+
+    The depth is the length of the shortest translation that carries the segment out of the
+    box's interior: the distance from the origin to the boundary of the Minkowski difference
+    ``box ⊕ (−segment)``. That is a zonotope (generators: the three box edges and the segment),
+    whose facet normals are the pairwise cross products of its generators: the box axes ``e_k``
+    and ``w × e_k``. For any unit n, the support ``h(n)`` of a convex body containing the origin
+    bounds the distance to its boundary from above (the point ``h(n) n`` is not interior), and it
+    equals it for the nearest facet's normal, so the depth is the smallest of the ``h(±n)`` over
+    these at most 6 normals (:func:`_support_gap`): exact. 0 when the segment only touches.
+    """
+    depth = np.inf
+    h = (h0, h1, h2)
+    for k in range(3):
+        nx = 1.0 if k == 0 else 0.0
+        ny = 1.0 if k == 1 else 0.0
+        nz = 1.0 if k == 2 else 0.0
+        depth = min(depth, _support_gap(nx, ny, nz, h[k], -h[k], y0, y1, y2, w0, w1, w2))
+        # w × e_k
+        cx = ny * w2 - nz * w1
+        cy = nz * w0 - nx * w2
+        cz = nx * w1 - ny * w0
+        cn = math.sqrt(cx * cx + cy * cy + cz * cz)
+        if cn > 0.0:
+            cx, cy, cz = cx / cn, cy / cn, cz / cn
+            hb = h0 * abs(cx) + h1 * abs(cy) + h2 * abs(cz)
+            depth = min(depth, _support_gap(cx, cy, cz, hb, -hb, y0, y1, y2, w0, w1, w2))
+    return max(depth, 0.0)
+
+
+@njit(**_JIT)
+def _hull_gap(y0, y1, y2, w0, w1, w2, verts, normals, edges):
+    """Penetration depth of the segment y + s w into the convex hull of ``verts`` where they
+    meet (≥ 0), a negative number where they are apart.
+
+    As :func:`_box_depth`: the facets of ``hull ⊕ (−segment)`` have the hull's facet normals
+    (``normals``, unit) or normals ``w × e`` for an edge direction e of the hull (``edges``,
+    unit); a superset of the facet normals (every triangle's normal, every triangle edge) keeps
+    the minimum exact. The support of the hull is the largest ``n·v`` over its vertices. The
+    smallest support gap is the distance from the origin to that body's boundary when the origin
+    is inside (the segment meets the hull), and negative when it is outside (a facet separates):
+    so it also tells a segment wholly inside the hull, which meets none of its triangles.
+    """
+    depth = np.inf
+    for k in range(normals.shape[0] + edges.shape[0]):
+        if k < normals.shape[0]:
+            nx, ny, nz = normals[k, 0], normals[k, 1], normals[k, 2]
+        else:
+            e = k - normals.shape[0]
+            ex, ey, ez = edges[e, 0], edges[e, 1], edges[e, 2]
+            nx = w1 * ez - w2 * ey
+            ny = w2 * ex - w0 * ez
+            nz = w0 * ey - w1 * ex
+            cn = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if not cn > 0.0:
+                continue
+            nx, ny, nz = nx / cn, ny / cn, nz / cn
+        hmax = -np.inf
+        hmin = np.inf
+        for v in range(verts.shape[0]):
+            d = nx * verts[v, 0] + ny * verts[v, 1] + nz * verts[v, 2]
+            hmax = max(hmax, d)
+            hmin = min(hmin, d)
+        depth = min(depth, _support_gap(nx, ny, nz, hmax, hmin, y0, y1, y2, w0, w1, w2))
+    return depth
+
+
+@njit(**_JIT)
+def _inside_mesh(px, py, pz, tris, t0, t1):
+    """Whether point p is inside the closed surface ``tris[t0:t1]``: the parity of the crossings
+    of a ray from p (Möller–Trumbore); the ray's direction is fixed and irrational, so that it
+    meets an edge or a vertex only for a set of points of measure zero."""
+    dx, dy, dz = 0.5773502691896258, 0.5810052723584545, 0.5736812839398234
+    inside = False
+    for k in range(t0, t1):
+        ax, ay, az = tris[k, 0, 0], tris[k, 0, 1], tris[k, 0, 2]
+        e1x, e1y, e1z = tris[k, 1, 0] - ax, tris[k, 1, 1] - ay, tris[k, 1, 2] - az
+        e2x, e2y, e2z = tris[k, 2, 0] - ax, tris[k, 2, 1] - ay, tris[k, 2, 2] - az
+        hx, hy, hz = dy * e2z - dz * e2y, dz * e2x - dx * e2z, dx * e2y - dy * e2x
+        det = e1x * hx + e1y * hy + e1z * hz
+        if det == 0.0:
+            continue
+        sx, sy, sz = px - ax, py - ay, pz - az
+        u = (sx * hx + sy * hy + sz * hz) / det
+        if u < 0.0 or u > 1.0:
+            continue
+        qx, qy, qz = sy * e1z - sz * e1y, sz * e1x - sx * e1z, sx * e1y - sy * e1x
+        v = (dx * qx + dy * qy + dz * qz) / det
+        if v < 0.0 or u + v > 1.0:
+            continue
+        if (e2x * qx + e2y * qy + e2z * qz) / det > 0.0:
+            inside = not inside
+    return inside
+
+
+@njit(**_JIT)
+def seg_box_signed(p0, p1, half):
+    """Signed distance from segment ``[p0, p1]`` to the box ``|y_k| ≤ half_k`` (box frame): the
+    distance when they are apart, minus the penetration depth (:func:`_box_depth`) when the
+    segment meets the box."""
+    u0, u1, u2 = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    d2 = _seg_box(p0[0], p0[1], p0[2], u0, u1, u2, half[0], half[1], half[2], np.empty(8))
+    if d2 > 0.0:
+        return math.sqrt(d2)
+    return -_box_depth(p0[0], p0[1], p0[2], u0, u1, u2, half[0], half[1], half[2])
+
+
+@njit(**_JIT)
+def seg_hull_signed(p0, p1, tris, verts, normals, edges):
+    """Signed distance from segment ``[p0, p1]`` to a convex polytope given by its surface
+    triangles ``tris`` (T, 3, 3), its vertices, unit facet normals and unit edge directions
+    (:func:`_hull_gap`): the distance when apart, minus the penetration depth when they meet
+    (a segment wholly inside included)."""
+    u0, u1, u2 = p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]
+    return _tri_signed(p0[0], p0[1], p0[2], u0, u1, u2, tris, 0, tris.shape[0], True, verts,
+                       normals, edges)  # fmt: skip
+
+
+@njit(inline="always", **_JIT)
+def _seg_seg_clamped(wx, wy, wz, ux, uy, uz, vx, vy, vz):
+    """The clamping candidate of :func:`_seg_seg` (``w = p0 − q0``) where it is the minimum (the
+    segments far from parallel), else NaN; without branches, so that the pair loop of
+    :func:`clearance_kernel` runs it over a block of poses in SIMD lanes."""
+    a = ux * ux + uy * uy + uz * uz
+    c = vx * vx + vy * vy + vz * vz
+    b = ux * vx + uy * vy + uz * vz
+    d = ux * wx + uy * wy + uz * wz
+    e = vx * wx + vy * wy + vz * wz
+    den = a * c - b * b
+    s0 = min(1.0, max(0.0, (b * e - c * d) / den))
+    t0 = (b * s0 + e) / c
+    s_lo = min(1.0, max(0.0, -d / a))
+    s_hi = min(1.0, max(0.0, (b - d) / a))
+    s = s_lo if t0 < 0.0 else (s_hi if t0 > 1.0 else s0)
+    t = min(1.0, max(0.0, t0))
+    ex = wx + s * ux - t * vx
+    ey = wy + s * uy - t * vy
+    ez = wz + s * uz - t * vz
+    v = ex * ex + ey * ey + ez * ez
+    return v if den > _WELL_CONDITIONED * a * c else np.nan
+
+
+@njit(inline="always", **_JIT)
+def _excess_bf(y, h):
+    """:func:`_excess` without branches: the signed excess of y over the slab |y| ≤ h."""
+    return max(0.0, y - h) + min(0.0, y + h)
+
+
+@njit(inline="always", **_JIT)
+def _seg_box_ends(y0, y1, y2, w0, w1, w2, h0, h1, h2):
+    """The end-point cases of :func:`_seg_box`, branch-free: the distance when an end point is
+    the nearest point of the segment to the box (g does not decrease from it: the module
+    docstring), else NaN: the segment may enter the box, or the minimum lies inside it."""
+    e0 = _excess_bf(y0, h0)
+    e1 = _excess_bf(y1, h1)
+    e2 = _excess_bf(y2, h2)
+    g0 = e0 * e0 + e1 * e1 + e2 * e2
+    f0 = _excess_bf(y0 + w0, h0)
+    f1 = _excess_bf(y1 + w1, h1)
+    f2 = _excess_bf(y2 + w2, h2)
+    g1 = f0 * f0 + f1 * f1 + f2 * f2
+    start = (g0 > 0.0) & (e0 * w0 + e1 * w1 + e2 * w2 >= 0.0)  # g'(0) ≥ 0
+    end = (g1 > 0.0) & (f0 * w0 + f1 * w1 + f2 * w2 <= 0.0)  # g'(1) ≤ 0
+    return math.sqrt(g0) if start else (math.sqrt(g1) if end else np.nan)
+
+
+@njit(**_JIT)
+def _tri_signed(q0, q1, q2, w0, w1, w2, tris, t0, t1, convex, verts, normals, edges):
+    """Signed distance from a segment to the solid bounded by the triangles ``tris[t0:t1]``.
+
+    Convex: minus the depth where the segment meets the solid (:func:`_hull_gap` ≥ 0), else the
+    distance to its triangles. Not convex: the distance to the triangles, 0 where the segment
+    meets one or lies inside (:func:`_inside_mesh` of an end point): no depth is defined.
+    """
+    if convex:
+        gap = _hull_gap(q0, q1, q2, w0, w1, w2, verts, normals, edges)
+        if gap >= 0.0:
+            return -gap
     best = np.inf
     for k in range(t0, t1):
-        best = min(best, _seg_tri(p0x, p0y, p0z, ux, uy, uz, tris[k]))
+        best = min(best, _seg_tri(q0, q1, q2, w0, w1, w2, tris[k]))
         if best == 0.0:
-            break
-    return best
+            return 0.0
+    if not convex and _inside_mesh(q0, q1, q2, tris, t0, t1):
+        return 0.0
+    return math.sqrt(best)
 
 
 @njit(parallel=True, **_JIT)
@@ -374,17 +566,35 @@ def clearance_kernel(
     shape_in_platform,
     shape_half,
     shape_T,
-    shape_t0,
-    shape_t1,
+    shape_ranges,
     shape_ball,
     tris,
+    hull_pts,
     tiny,
     clearance,
     elem_a,
     elem_b,
     valid,
+    rot_err,
 ):
-    """Minimum clearance per pose (distance − radii) and the pair of elements attaining it.
+    """Minimum signed clearance per pose and the pair of elements attaining it.
+
+    **Signed clearance.** Of two cables: their segments' distance minus ``r_i + r_j`` (negative:
+    minus the depth by which the two capsules overlap, coal's signed distance of two capsules).
+    Of a cable and a convex shape (box, cylinder prism, hull, a convex mesh): the segment's
+    distance to it minus ``r_i`` when apart, and when the segment meets it, minus its exact
+    penetration depth (:func:`_box_depth`, :func:`_hull_gap`) minus ``r_i``: minus the depth of
+    the capsule in the shape, coal's signed distance. A non-convex mesh has no such depth: a
+    cable that meets it or lies inside it has clearance ``−r_i``.
+
+    **Speed.** The poses are taken in blocks of ``_BLOCK`` (in parallel, ``prange``), their cables
+    built once as structure-of-arrays (``x_i = p + R b_i`` and ``a_i − x_i``); each cable pair,
+    then each cable–box, runs over the block in one branch-free loop (SIMD lanes) for the cases
+    one closed form decides — segments far from parallel, a segment whose nearest point to the
+    box is an end point — and the few other poses take the exact general routine
+    (:func:`_seg_seg`, :func:`_seg_box`) after it: the same values as pose by pose. An obstacle
+    is skipped for a cable whose distance to a ball holding the obstacle, less the ball's radius
+    and the cable's, is no smaller than the best clearance so far (it cannot be the minimum).
 
     Parameters
     ----------
@@ -402,7 +612,7 @@ def clearance_kernel(
         Length of cable i next to its attachment (against the platform) or its anchor
         (against an obstacle) that is not checked against that shape.
     shape_kind : ndarray of int64, shape (S,)
-        0 a box, 1 triangles.
+        0 a box, 1 convex triangles, 2 non-convex triangles.
     shape_in_platform : ndarray of bool, shape (S,)
         True for the platform (given in P; cables checked beyond the attachment neighbourhood),
         False for an obstacle (in W; beyond the anchor neighbourhood).
@@ -410,13 +620,13 @@ def clearance_kernel(
         Box half extents.
     shape_T : ndarray, shape (S, 3, 4)
         Box: its frame from the shape's frame (P or W), ``y = R x + t``.
-    shape_t0, shape_t1 : ndarray of int64, shape (S,)
-        Triangle range of a mesh in ``tris``.
+    shape_ranges : ndarray of int64, shape (S, 8)
+        Triangle range of a mesh in ``tris``, then its vertices', facet normals' and edge
+        directions' ranges in ``hull_pts`` (the depth of a convex shape).
     shape_ball : ndarray, shape (S, 4)
-        A ball holding an obstacle (centre in W, radius): a cable whose distance to the ball,
-        less its radius, is no smaller than the best clearance so far cannot attain the minimum
-        and is skipped (the clearance and the closest pair are those of the full check).
+        A ball holding an obstacle (centre in W, radius).
     tris : ndarray, shape (T, 3, 3)
+    hull_pts : ndarray, shape (H, 3)
     tiny : float
         A cable not longer than this is zero-length: the pose is invalid.
     clearance : ndarray, shape (N,), out
@@ -424,143 +634,255 @@ def clearance_kernel(
     elem_a, elem_b : ndarray of int16, shape (N,), out
         Elements of the closest pair: cable i is i, shape k is m + k; -1 when none.
     valid : ndarray of bool, shape (N,), out
+    rot_err : ndarray, shape (N,), out
+        ``max(max|RᵀR − I|, |det R − 1|)`` of each rotation (:func:`rotation_errors`): the caller
+        refuses a batch that holds a matrix that is no rotation.
     """
     N = positions.shape[0]
-    m = anchors.shape[0]
-    K = pair_i.shape[0]
-    S = shape_kind.shape[0]
     n_blocks = (N + _BLOCK - 1) // _BLOCK
     for blk in prange(n_blocks):
-        # scratch once per block of poses: attachment points x_i = p + R b_i, unit directions
-        # x_i → a_i and lengths, in W
-        X = np.empty((m, 3))
-        U = np.empty((m, 3))
-        D = np.empty((m, 3))
-        Lc = np.empty(m)
-        cuts = np.empty(8)
-        for n in range(blk * _BLOCK, min(N, (blk + 1) * _BLOCK)):
-            _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair_j,
-                      trim_attach, trim_anchor, exclusion, shape_kind, shape_in_platform,
-                      shape_half, shape_T, shape_t0, shape_t1, shape_ball, tris, tiny,
-                      clearance, elem_a, elem_b, valid, X, U, D, Lc, cuts, m, K, S)  # fmt: skip
+        _block(blk * _BLOCK, min(N, (blk + 1) * _BLOCK), positions, rotations, anchors,
+               attachments, radii, pair_i, pair_j, trim_attach, trim_anchor, exclusion,
+               shape_kind, shape_in_platform, shape_half, shape_T, shape_ranges, shape_ball,
+               tris, hull_pts, tiny, clearance, elem_a, elem_b, valid, rot_err)  # fmt: skip
 
 
 @njit(**_JIT)
-def _one_pose(n, positions, rotations, anchors, attachments, radii, pair_i, pair_j, trim_attach,
-              trim_anchor, exclusion, shape_kind, shape_in_platform, shape_half, shape_T,
-              shape_t0, shape_t1, shape_ball, tris, tiny, clearance, elem_a, elem_b, valid, X, U,
-              D, Lc, cuts, m, K, S):  # fmt: skip
-    """One pose of :func:`clearance_kernel` (scratch X, U, D, Lc, cuts from the caller)."""
-    R = rotations[n]
-    px, py, pz = positions[n, 0], positions[n, 1], positions[n, 2]
-    ok = True
+def _block(n0, n1, positions, rotations, anchors, attachments, radii, pair_i, pair_j,
+           trim_attach, trim_anchor, exclusion, shape_kind, shape_in_platform, shape_half,
+           shape_T, shape_ranges, shape_ball, tris, hull_pts, tiny, clearance, elem_a, elem_b,
+           valid, rot_err):  # fmt: skip
+    """Poses ``n0 … n1 − 1`` of :func:`clearance_kernel`.
+
+    Scratch, structure-of-arrays over the block's poses q: ``PR[0:3, q]`` the position,
+    ``PR[3 + 3 r + c, q] = R[r, c]``; ``C[i, 0:3, q]`` the attachment point ``x_i = p + R b_i``,
+    ``C[i, 3:6, q]`` the cable ``a_i − x_i``, ``C[i, 6, q]`` its length. ``val[q]``: a pair's or
+    a shape's value at pose q from the branch-free loop, NaN where the general routine decides.
+    """
+    m = anchors.shape[0]
+    nb = n1 - n0
+    PR = np.empty((12, nb))
+    for q in range(nb):
+        for k in range(3):
+            PR[k, q] = positions[n0 + q, k]
+        for r in range(3):
+            for c in range(3):
+                PR[3 + 3 * r + c, q] = rotations[n0 + q, r, c]
+    C = np.empty((m, 7, nb))
     for i in range(m):
-        b0, b1, b2 = attachments[i, 0], attachments[i, 1], attachments[i, 2]
-        X[i, 0] = px + R[0, 0] * b0 + R[0, 1] * b1 + R[0, 2] * b2
-        X[i, 1] = py + R[1, 0] * b0 + R[1, 1] * b1 + R[1, 2] * b2
-        X[i, 2] = pz + R[2, 0] * b0 + R[2, 1] * b1 + R[2, 2] * b2
-        lx, ly, lz = anchors[i, 0] - X[i, 0], anchors[i, 1] - X[i, 1], anchors[i, 2] - X[i, 2]
-        D[i, 0], D[i, 1], D[i, 2] = lx, ly, lz
-        L = math.sqrt(lx * lx + ly * ly + lz * lz)
-        Lc[i] = L
-        if not L > tiny:
-            ok = False
-            U[i, 0] = U[i, 1] = U[i, 2] = 0.0
-        else:
-            U[i, 0], U[i, 1], U[i, 2] = lx / L, ly / L, lz / L
-    best = np.inf
-    ea = -1
-    eb = -1
-    for k in range(K):
+        _cable(PR, C, i, attachments[i, 0], attachments[i, 1], attachments[i, 2], anchors[i, 0],
+               anchors[i, 1], anchors[i, 2], nb)  # fmt: skip
+    for q in range(nb):
+        ok = True
+        for i in range(m):
+            ok = ok and C[i, 6, q] > tiny
+        valid[n0 + q] = ok
+        rot_err[n0 + q] = _rotation_error(PR, q)
+    best = np.full(nb, np.inf)
+    ea = np.full(nb, -1, dtype=np.int64)
+    eb = np.full(nb, -1, dtype=np.int64)
+    val = np.empty(nb)
+    # ---- cable pairs
+    for k in range(pair_i.shape[0]):
         i, j = pair_i[k], pair_j[k]
         ti, ta = trim_attach[k], trim_anchor[k]
-        if ti == 0.0 and ta == 0.0:  # no shared end: the whole cables
-            d2 = _seg_seg(
-                X[i, 0], X[i, 1], X[i, 2], D[i, 0], D[i, 1], D[i, 2],
-                X[j, 0], X[j, 1], X[j, 2], D[j, 0], D[j, 1], D[j, 2],
-            )  # fmt: skip
+        trimmed = ti != 0.0 or ta != 0.0
+        if trimmed:
+            _pairs_trimmed(C, i, j, ti, ta, val, nb)
         else:
-            li = Lc[i] - ti - ta
-            lj = Lc[j] - ti - ta
-            if li < 0.0 or lj < 0.0:
-                continue  # a cable inside the excluded neighbourhoods of both its ends
-            d2 = _seg_seg(
-                X[i, 0] + ti * U[i, 0], X[i, 1] + ti * U[i, 1], X[i, 2] + ti * U[i, 2],
-                li * U[i, 0], li * U[i, 1], li * U[i, 2],
-                X[j, 0] + ti * U[j, 0], X[j, 1] + ti * U[j, 1], X[j, 2] + ti * U[j, 2],
-                lj * U[j, 0], lj * U[j, 1], lj * U[j, 2],
-            )  # fmt: skip
-        reach = best + radii[i] + radii[j]  # a smaller clearance: sqrt(d2) < reach
-        if reach > 0.0 and d2 < reach * reach:
-            best, ea, eb = math.sqrt(d2) - radii[i] - radii[j], i, j
-    for s in range(S):
+            _pairs_whole(C, i, j, val, nb)
+        for q in range(nb):
+            if val[q] != val[q]:  # near-parallel or degenerate: the exact general routine
+                si = ti / C[i, 6, q] if trimmed else 0.0
+                sj = ti / C[j, 6, q] if trimmed else 0.0
+                fi = (C[i, 6, q] - ti - ta) / C[i, 6, q] if trimmed else 1.0
+                fj = (C[j, 6, q] - ti - ta) / C[j, 6, q] if trimmed else 1.0
+                val[q] = _seg_seg(
+                    C[i, 0, q] + si * C[i, 3, q], C[i, 1, q] + si * C[i, 4, q],
+                    C[i, 2, q] + si * C[i, 5, q], fi * C[i, 3, q], fi * C[i, 4, q],
+                    fi * C[i, 5, q],
+                    C[j, 0, q] + sj * C[j, 3, q], C[j, 1, q] + sj * C[j, 4, q],
+                    C[j, 2, q] + sj * C[j, 5, q], fj * C[j, 3, q], fj * C[j, 4, q],
+                    fj * C[j, 5, q],
+                )  # fmt: skip
+        _keep_best(val, radii[i] + radii[j], i, j, best, ea, eb, nb, True)
+    # ---- cables against the platform and the obstacles
+    cuts = np.empty(8)
+    seg = np.empty(6)
+    for s in range(shape_kind.shape[0]):
+        in_p = shape_in_platform[s]
+        T = shape_T[s]
+        half = shape_half[s]
+        kind = shape_kind[s]
+        rg = shape_ranges[s]
+        ball = shape_ball[s]
         for i in range(m):
-            keep = Lc[i] - exclusion[i]
-            if keep <= 0.0:
-                continue
-            if shape_in_platform[s]:
-                # the cable beyond its attachment neighbourhood, in P: y = Rᵀ(x − p)
-                sx = X[i, 0] + exclusion[i] * U[i, 0] - px
-                sy = X[i, 1] + exclusion[i] * U[i, 1] - py
-                sz = X[i, 2] + exclusion[i] * U[i, 2] - pz
-                q0 = R[0, 0] * sx + R[1, 0] * sy + R[2, 0] * sz
-                q1 = R[0, 1] * sx + R[1, 1] * sy + R[2, 1] * sz
-                q2 = R[0, 2] * sx + R[1, 2] * sy + R[2, 2] * sz
-                wx, wy, wz = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
-                w0 = R[0, 0] * wx + R[1, 0] * wy + R[2, 0] * wz
-                w1 = R[0, 1] * wx + R[1, 1] * wy + R[2, 1] * wz
-                w2 = R[0, 2] * wx + R[1, 2] * wy + R[2, 2] * wz
-            else:  # in W, from the attachment to the anchor's neighbourhood
-                q0, q1, q2 = X[i, 0], X[i, 1], X[i, 2]
-                w0, w1, w2 = keep * U[i, 0], keep * U[i, 1], keep * U[i, 2]
-            if not shape_in_platform[s]:  # a cable starts at the platform: no use there
-                ball = shape_ball[s]
-                reach = best + radii[i] + ball[3]  # skip when |c, segment| ≥ reach
-                if reach <= 0.0:
+            eps = exclusion[i]
+            ri = radii[i]
+            if kind == 0:
+                _box_ends(PR, C, i, attachments[i], eps, in_p, T, half, val, nb)
+            else:
+                for q in range(nb):
+                    val[q] = np.nan if C[i, 6, q] > eps else np.inf
+            for q in range(nb):
+                if val[q] == val[q]:
                     continue
-                c2 = _pt_seg(ball[0], ball[1], ball[2], q0, q1, q2, w0, w1, w2,
-                             w0 * w0 + w1 * w1 + w2 * w2)  # fmt: skip
-                if c2 >= reach * reach:
-                    continue
-            d2 = _shape_dist2(
-                q0,
-                q1,
-                q2,
-                w0,
-                w1,
-                w2,
-                shape_kind[s],
-                shape_half[s],
-                shape_T[s],
-                tris,
-                shape_t0[s],
-                shape_t1[s],
-                cuts,
+                _checked_part(PR, C, i, q, attachments[i], eps, in_p, seg)
+                if not in_p:  # the ball: |c, segment| − its radius bounds the distance below
+                    reach = best[q] + ri + ball[3]
+                    if reach <= 0.0:
+                        val[q] = np.inf
+                        continue
+                    c2 = _pt_seg(ball[0], ball[1], ball[2], seg[0], seg[1], seg[2], seg[3],
+                                 seg[4], seg[5], seg[3] * seg[3] + seg[4] * seg[4] +
+                                 seg[5] * seg[5])  # fmt: skip
+                    if c2 >= reach * reach:
+                        val[q] = np.inf
+                        continue
+                if kind == 0:
+                    y = _affine(T, seg[0], seg[1], seg[2], 1.0)
+                    v = _affine(T, seg[3], seg[4], seg[5], 0.0)
+                    gg = _seg_box(y[0], y[1], y[2], v[0], v[1], v[2], half[0], half[1], half[2],
+                                  cuts)  # fmt: skip
+                    if gg > 0.0:
+                        val[q] = math.sqrt(gg)
+                    else:
+                        val[q] = -_box_depth(y[0], y[1], y[2], v[0], v[1], v[2], half[0],
+                                             half[1], half[2])  # fmt: skip
+                else:
+                    verts, normals = hull_pts[rg[2] : rg[3]], hull_pts[rg[4] : rg[5]]
+                    edges = hull_pts[rg[6] : rg[7]]
+                    val[q] = _tri_signed(
+                        seg[0], seg[1], seg[2], seg[3], seg[4], seg[5], tris, rg[0], rg[1],
+                        kind == 1, verts, normals, edges,
+                    )  # fmt: skip
+            _keep_best(val, ri, i, m + s, best, ea, eb, nb, False)
+    for q in range(nb):
+        clearance[n0 + q] = best[q]
+        elem_a[n0 + q] = ea[q]
+        elem_b[n0 + q] = eb[q]
+
+
+@njit(**_JIT)
+def _cable(PR, C, i, b0, b1, b2, a0, a1, a2, nb):
+    for q in range(nb):
+        x0 = PR[0, q] + PR[3, q] * b0 + PR[4, q] * b1 + PR[5, q] * b2
+        x1 = PR[1, q] + PR[6, q] * b0 + PR[7, q] * b1 + PR[8, q] * b2
+        x2 = PR[2, q] + PR[9, q] * b0 + PR[10, q] * b1 + PR[11, q] * b2
+        l0, l1, l2 = a0 - x0, a1 - x1, a2 - x2
+        C[i, 0, q] = x0
+        C[i, 1, q] = x1
+        C[i, 2, q] = x2
+        C[i, 3, q] = l0
+        C[i, 4, q] = l1
+        C[i, 5, q] = l2
+        C[i, 6, q] = math.sqrt(l0 * l0 + l1 * l1 + l2 * l2)
+
+
+@njit(**_JIT)
+def _rotation_error(PR, q):
+    """``max(max|RᵀR − I|, |det R − 1|)`` of pose q's rotation (NaN propagates)."""
+    worst = 0.0
+    for i in range(3):
+        for k in range(3):
+            dot = (
+                PR[3 + i, q] * PR[3 + k, q]
+                + PR[6 + i, q] * PR[6 + k, q]
+                + PR[9 + i, q] * PR[9 + k, q]
             )
-            c = math.sqrt(d2) - radii[i]
-            if c < best:
-                best, ea, eb = c, i, m + s
-    clearance[n] = best
-    elem_a[n] = ea
-    elem_b[n] = eb
-    valid[n] = ok
+            e = abs(dot - (1.0 if i == k else 0.0))
+            worst = e if not e <= worst else worst
+    det = (
+        PR[3, q] * (PR[7, q] * PR[11, q] - PR[8, q] * PR[10, q])
+        - PR[4, q] * (PR[6, q] * PR[11, q] - PR[8, q] * PR[9, q])
+        + PR[5, q] * (PR[6, q] * PR[10, q] - PR[7, q] * PR[9, q])
+    )
+    e = abs(det - 1.0)
+    return e if not e <= worst else worst
 
 
-@njit(parallel=True, **_JIT)
-def rotation_errors(R):
-    """Per matrix of ``R`` (N, 3, 3): ``max(max|RᵀR − I|, |det R − 1|)`` (0 for a rotation)."""
-    N = R.shape[0]
-    out = np.empty(N)
-    for n in prange(N):
-        worst = 0.0
-        for i in range(3):
-            for k in range(3):
-                dot = R[n, 0, i] * R[n, 0, k] + R[n, 1, i] * R[n, 1, k] + R[n, 2, i] * R[n, 2, k]
-                worst = max(worst, abs(dot - (1.0 if i == k else 0.0)))
-        det = (
-            R[n, 0, 0] * (R[n, 1, 1] * R[n, 2, 2] - R[n, 1, 2] * R[n, 2, 1])
-            - R[n, 0, 1] * (R[n, 1, 0] * R[n, 2, 2] - R[n, 1, 2] * R[n, 2, 0])
-            + R[n, 0, 2] * (R[n, 1, 0] * R[n, 2, 1] - R[n, 1, 1] * R[n, 2, 0])
-        )
-        out[n] = max(worst, abs(det - 1.0))  # NaN propagates: not a rotation
-    return out
+@njit(**_JIT)
+def _pairs_whole(C, i, j, val, nb):
+    """Squared distance of cables i and j over the block (NaN: not decided here)."""
+    for q in range(nb):
+        val[q] = _seg_seg_clamped(
+            C[i, 0, q] - C[j, 0, q], C[i, 1, q] - C[j, 1, q], C[i, 2, q] - C[j, 2, q],
+            C[i, 3, q], C[i, 4, q], C[i, 5, q], C[j, 3, q], C[j, 4, q], C[j, 5, q],
+        )  # fmt: skip
+
+
+@njit(**_JIT)
+def _pairs_trimmed(C, i, j, ti, ta, val, nb):
+    """As :func:`_pairs_whole`, both cables without ``ti`` at the attachment end and ``ta`` at
+    the anchor end (+inf when one is shorter than that: nothing is checked)."""
+    for q in range(nb):
+        si = ti / C[i, 6, q]
+        sj = ti / C[j, 6, q]
+        fi = (C[i, 6, q] - ti - ta) / C[i, 6, q]
+        fj = (C[j, 6, q] - ti - ta) / C[j, 6, q]
+        v = _seg_seg_clamped(
+            C[i, 0, q] + si * C[i, 3, q] - C[j, 0, q] - sj * C[j, 3, q],
+            C[i, 1, q] + si * C[i, 4, q] - C[j, 1, q] - sj * C[j, 4, q],
+            C[i, 2, q] + si * C[i, 5, q] - C[j, 2, q] - sj * C[j, 5, q],
+            fi * C[i, 3, q], fi * C[i, 4, q], fi * C[i, 5, q],
+            fj * C[j, 3, q], fj * C[j, 4, q], fj * C[j, 5, q],
+        )  # fmt: skip
+        val[q] = np.inf if (fi < 0.0) | (fj < 0.0) else v
+
+
+@njit(**_JIT)
+def _keep_best(val, radius, a, b, best, ea, eb, nb, squared):
+    """Per pose, keep ``value − radius`` (``sqrt(value) − radius`` if ``squared``) and the pair
+    (a, b) where it is smaller than the best so far."""
+    for q in range(nb):
+        c = (math.sqrt(val[q]) if squared else val[q]) - radius
+        better = c < best[q]
+        best[q] = c if better else best[q]
+        ea[q] = a if better else ea[q]
+        eb[q] = b if better else eb[q]
+
+
+@njit(inline="always", **_JIT)
+def _affine(T, x0, x1, x2, w):
+    """``T[:, :3] x + w T[:, 3]`` (w = 1 a point, 0 a direction)."""
+    return (
+        T[0, 0] * x0 + T[0, 1] * x1 + T[0, 2] * x2 + w * T[0, 3],
+        T[1, 0] * x0 + T[1, 1] * x1 + T[1, 2] * x2 + w * T[1, 3],
+        T[2, 0] * x0 + T[2, 1] * x1 + T[2, 2] * x2 + w * T[2, 3],
+    )
+
+
+@njit(inline="always", **_JIT)
+def _part(PR, C, i, q, b, eps, in_p):
+    """The part of cable i checked against a shape at pose q: its start and its vector, in P for
+    the platform (beyond ε from the attachment: ``y = Rᵀ(x − p)`` of ``x_i + ε u_i``, so
+    ``b_i + ε Rᵀu_i``), in W for an obstacle (from the attachment to ε short of the anchor)."""
+    L = C[i, 6, q]
+    f = eps / L
+    g = (L - eps) / L
+    if in_p:
+        w0 = PR[3, q] * C[i, 3, q] + PR[6, q] * C[i, 4, q] + PR[9, q] * C[i, 5, q]
+        w1 = PR[4, q] * C[i, 3, q] + PR[7, q] * C[i, 4, q] + PR[10, q] * C[i, 5, q]
+        w2 = PR[5, q] * C[i, 3, q] + PR[8, q] * C[i, 4, q] + PR[11, q] * C[i, 5, q]
+        return b[0] + f * w0, b[1] + f * w1, b[2] + f * w2, g * w0, g * w1, g * w2, g
+    return C[i, 0, q], C[i, 1, q], C[i, 2, q], g * C[i, 3, q], g * C[i, 4, q], g * C[i, 5, q], g
+
+
+@njit(**_JIT)
+def _checked_part(PR, C, i, q, b, eps, in_p, seg):
+    s0, s1, s2, w0, w1, w2, _ = _part(PR, C, i, q, b, eps, in_p)
+    seg[0], seg[1], seg[2], seg[3], seg[4], seg[5] = s0, s1, s2, w0, w1, w2
+
+
+@njit(**_JIT)
+def _box_ends(PR, C, i, b, eps, in_p, T, half, val, nb):
+    """Distance of cable i's checked part to a box over the block, where an end point is the
+    nearest point (:func:`_seg_box_ends`); NaN where the general routine decides; +inf where the
+    cable is within its exclusion."""
+    h0, h1, h2 = half[0], half[1], half[2]
+    for q in range(nb):
+        s0, s1, s2, w0, w1, w2, g = _part(PR, C, i, q, b, eps, in_p)
+        y = _affine(T, s0, s1, s2, 1.0)
+        v = _affine(T, w0, w1, w2, 0.0)
+        gg = _seg_box_ends(y[0], y[1], y[2], v[0], v[1], v[2], h0, h1, h2)
+        val[q] = np.inf if not g > 0.0 else gg

@@ -55,6 +55,7 @@ import hashlib
 import io
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
@@ -148,6 +149,9 @@ class Shape:
         The shape's placement in its parent frame (box and cylinder: its centre and axes).
     size : tuple of float
         Box ``(lx, ly, lz)``; cylinder ``(radius, length)``; else empty.
+    convex : bool
+        The shape is convex (box, cylinder, hull; a mesh when trimesh finds it convex): a cable
+        that enters it has a penetration depth (:mod:`cablespan.criteria.segments`).
     digest : str
         A mesh: the sha256 hex digest of its file's bytes (what was read), which enters the
         robot's identity hash (:attr:`cablespan.model.robot.CableRobot.source_hash`); else "".
@@ -161,12 +165,28 @@ class Shape:
     origin: np.ndarray
     rotation: np.ndarray
     size: tuple[float, ...] = ()
+    convex: bool = True
     digest: str = ""
 
     @property
     def extent(self) -> float:
         """Diagonal of the bounding box of the surface."""
         return float(np.linalg.norm(np.ptp(self.triangles.reshape(-1, 3), axis=0)))
+
+    @cached_property
+    def hull_data(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(vertices, normals, edges)`` of the surface: its distinct vertices, the distinct unit
+        normals of its triangles and unit directions of their edges (each up to sign), what the
+        penetration depth of a convex shape needs (:func:`cablespan.criteria.segments.
+        seg_hull_signed`). Duplicates are dropped when they agree to 10⁻¹² (a superset of the
+        facet normals and edge directions keeps the depth exact)."""
+        tri = self.triangles
+        verts = _distinct(tri.reshape(-1, 3), signed=True)
+        normals = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        edges = np.concatenate(
+            [tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 1], tri[:, 0] - tri[:, 2]]
+        )
+        return verts, _distinct(_unit(normals)), _distinct(_unit(edges))
 
 
 @dataclass(frozen=True)
@@ -182,6 +202,22 @@ class Geometry:
     def shapes(self) -> tuple[Shape, ...]:
         """The platform (if any) then the obstacles: elements m, m + 1, … of the kernel."""
         return ((self.platform,) if self.platform is not None else ()) + self.obstacles
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=1)
+    keep = n > 0
+    return v[keep] / n[keep, None]
+
+
+def _distinct(v: np.ndarray, signed: bool = False) -> np.ndarray:
+    """Rows of v without repeats (and, unless ``signed``, without a row's negative)."""
+    if not signed and len(v):  # one sign: the first non-zero coordinate positive
+        lead = np.take_along_axis(v, np.argmax(np.abs(v) > 1e-12, axis=1)[:, None], axis=1)
+        v = v * np.where(lead < 0, -1.0, 1.0)
+    scale = max(float(np.abs(v).max(initial=0.0)), 1e-300)
+    _, first = np.unique(np.round(v / scale, 12), axis=0, return_index=True)
+    return np.ascontiguousarray(v[np.sort(first)])
 
 
 def _fail(path, location, message):
@@ -256,8 +292,9 @@ def _trimesh(path, where):
     return trimesh
 
 
-def _mesh_triangles(path, cfg: _Mesh, where: str) -> tuple[np.ndarray, str]:
-    """The mesh's triangles (scaled) and the sha256 of the bytes they were read from."""
+def _mesh_triangles(path, cfg: _Mesh, where: str) -> tuple[np.ndarray, str, bool]:
+    """The mesh's triangles (scaled), the sha256 of the bytes they were read from, and whether
+    trimesh finds it convex (a closed surface that is its own convex hull)."""
     trimesh = _trimesh(path, where)
     base = Path(path).parent if path is not None else Path.cwd()
     file = (base / cfg.file).resolve()
@@ -278,7 +315,8 @@ def _mesh_triangles(path, cfg: _Mesh, where: str) -> tuple[np.ndarray, str]:
         _fail(path, f"{where}.file", f"expected a mesh with triangles, {file} has none")
     if not np.all(np.isfinite(tris)):
         _fail(path, f"{where}.file", f"expected finite vertices, {file} has NaN or infinity")
-    return tris * cfg.scale, hashlib.sha256(data).hexdigest()
+    convex = bool(getattr(mesh, "is_convex", False))
+    return tris * cfg.scale, hashlib.sha256(data).hexdigest(), convex
 
 
 def _shape(path, cfg, where: str, name: str) -> Shape:
@@ -291,7 +329,7 @@ def _shape(path, cfg, where: str, name: str) -> Shape:
     origin = _vector(path, cfg.origin, 3, f"{where}.origin")
     rpy = _vector(path, cfg.rpy_deg, 3, f"{where}.rpy_deg")
     R = from_rpy(*np.radians(rpy))
-    half, size, digest = np.zeros(3), (), ""
+    half, size, digest, convex = np.zeros(3), (), "", True
     if isinstance(cfg, _Box):
         dims = _vector(path, cfg.size, 3, f"{where}.size", positive=True)
         half, size = dims / 2, tuple(float(x) for x in dims)
@@ -305,10 +343,10 @@ def _shape(path, cfg, where: str, name: str) -> Shape:
     else:
         if not cfg.scale > 0:
             _fail(path, f"{where}.scale", f"expected a number > 0, got {cfg.scale!r}")
-        local, digest = _mesh_triangles(path, cfg, where)
+        local, digest, convex = _mesh_triangles(path, cfg, where)
     tris = np.einsum("ij,tkj->tki", R, local) + origin
     frame = np.hstack([R.T, (-R.T @ origin)[:, None]])
-    return Shape(name, cfg.shape, half, frame, tris, origin, R, size, digest)
+    return Shape(name, cfg.shape, half, frame, tris, origin, R, size, convex, digest)
 
 
 def load_geometry(raw: Any, path: Path | None, robot: Any) -> Geometry:
