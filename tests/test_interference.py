@@ -545,6 +545,21 @@ def test_cli_sweep_writes_store_figures_and_breakdown(tmp_path, capsys):
     assert "already in the store" in capsys.readouterr().err
 
 
+def test_cli_sweep_of_a_spatial_robot_with_a_platform_box_draws_the_breakdown(tmp_path, capsys):
+    """IPAnema 1 with its plate and table, coarse: the store, the .rrd and the figures, the
+    breakdown in z slices; the table makes closed poses collide."""
+    out = tmp_path / "ip.zarr"
+    argv = ["sweep", str(ROBOTS / "ipanema_1_platform.toml"), "--criterion", "closure,interference"]
+    argv += ["--out", str(out), "--progress", "none", "--resolution", "0.5"]
+    assert main(argv) == 0
+    for name in ("ip.rrd", "ip_breakdown.rrd", "ip_breakdown.png"):
+        assert (tmp_path / name).is_file(), name
+    ds = xr.open_zarr(out)
+    codes = get(ds.attrs["criterion"]).breakdown(ds)
+    assert int((codes == 2).sum()) > 0 and int((codes == 3).sum()) > 0  # closed but colliding
+    assert float(ds["clearance"].min()) < 0  # through the table: minus the depth
+
+
 def test_cli_check_prints_the_clearance_and_the_closest_pair(capsys):
     argv = ["check", str(ROBOTS / "planar_crossing.toml"), "--position", "0.5", "0.8"]
     assert main(argv) == 0

@@ -76,8 +76,8 @@ def plot_breakdown(robot: Any, ds: Any) -> Any:
         level = np.searchsorted(zs, P[:, 2]).clip(0, len(zs) - 1)
         # the z levels where the first criterion holds somewhere (else every level)
         busy = np.unique(level[codes >= 2]) if np.any(codes >= 2) else np.arange(len(zs))
-        pick = busy[np.unique(np.linspace(0, len(busy) - 1, min(PANELS, len(busy))).round())]
-        pick = pick.astype(int)
+        spread = np.linspace(0, len(busy) - 1, min(PANELS, len(busy))).round().astype(int)
+        pick = busy[np.unique(spread)]
         fig = Figure(figsize=(4.2 * len(pick), 4.4))
         axs = fig.subplots(1, len(pick), squeeze=False)
         axes = list(axs[0])
