@@ -590,11 +590,14 @@ def clearance_kernel(
     **Speed.** The poses are taken in blocks of ``_BLOCK`` (in parallel, ``prange``), their cables
     built once as structure-of-arrays (``x_i = p + R b_i`` and ``a_i − x_i``); each cable pair,
     then each cable–box, runs over the block in one branch-free loop (SIMD lanes) for the cases
-    one closed form decides — segments far from parallel, a segment whose nearest point to the
-    box is an end point — and the few other poses take the exact general routine
-    (:func:`_seg_seg`, :func:`_seg_box`) after it: the same values as pose by pose. An obstacle
-    is skipped for a cable whose distance to a ball holding the obstacle, less the ball's radius
-    and the cable's, is no smaller than the best clearance so far (it cannot be the minimum).
+    its closed form decides — segments far from parallel (:func:`_seg_seg_clamped`), a cable
+    whose nearest point to a box is an end point (:func:`_seg_box_ends`) — and the other poses
+    take the exact general routine after it (:func:`_seg_seg`; :func:`_seg_box`,
+    :func:`_box_depth`; the triangles): the same values as pose by pose. There, an obstacle is
+    skipped for a cable whose distance to a ball holding the obstacle, less the ball's radius and
+    the cable's, is no smaller than the best clearance so far (it cannot be the minimum). A
+    branch-free form of the general segment–box case (the root of g' between breakpoints) was
+    measured slower than this general routine on IPAnema 1's table, and is not used.
 
     Parameters
     ----------
@@ -876,9 +879,9 @@ def _checked_part(PR, C, i, q, b, eps, in_p, seg):
 
 @njit(**_JIT)
 def _box_ends(PR, C, i, b, eps, in_p, T, half, val, nb):
-    """Distance of cable i's checked part to a box over the block, where an end point is the
-    nearest point (:func:`_seg_box_ends`); NaN where the general routine decides; +inf where the
-    cable is within its exclusion."""
+    """Distance of cable i's checked part to a box over the block where an end point is its
+    nearest point (:func:`_seg_box_ends`: cables that leave the box, the common case for the
+    platform); NaN where not decided; +inf where the cable is within its exclusion."""
     h0, h1, h2 = half[0], half[1], half[2]
     for q in range(nb):
         s0, s1, s2, w0, w1, w2, g = _part(PR, C, i, q, b, eps, in_p)
