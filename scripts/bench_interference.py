@@ -3,15 +3,15 @@
 1. **Cable–cable clearance, 8 cables (28 pairs)**: the compiled kernel
    (:func:`cablespan.criteria.interference`) on IPAnema 1 without shapes, N random poses inside
    the frame at random orientations (within 30° of level), with all threads and with one. Printed:
-   wall-clock poses/s (best of ``--repeat``), and poses per CPU-second of the process
+   wall-clock poses/s (best and median of ``--repeat``), and poses per CPU-second of the process
    (``time.process_time``), which a machine shared with other jobs does not dilute; twice that is
    what 2 idle cores would give, if the kernel scales (it has no shared state).
 2. **Combined sweep against closure alone** on IPAnema 1's default sweep (73 × 57 × 29 = 120669
    poses): ``sweeps.run`` in memory with ``wrench_closure`` and with
    ``wrench_closure,interference``, on ``robots/ipanema_1.toml`` (cable–cable only) and on
    ``robots/ipanema_1_platform.toml`` (plus a box platform and a box obstacle). The two runs
-   alternate (A B A B ...) so that both see the same load; the ratios are of the best wall times
-   and of the best CPU times (the process's, all threads).
+   alternate (A B A B ...) so that both see the same load; the ratios are of the best and of the
+   median wall times and CPU times (the process's, all threads).
 
 The load average before and after is printed: on a shared machine, read the CPU-second figures.
 Usage::
@@ -38,15 +38,15 @@ from cablespan.sweeps import make_spec, run
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def timed(fn, repeat: int) -> tuple[float, float]:
-    """Best wall time and the CPU time of that run."""
-    best = (np.inf, np.inf)
+def timed(fn, repeat: int) -> tuple[float, float, float]:
+    """Best wall time, median wall time and median CPU time over ``repeat`` runs."""
+    walls, cpus = [], []
     for _ in range(repeat):
         w, c = time.perf_counter(), time.process_time()
         fn()
-        w, c = time.perf_counter() - w, time.process_time() - c
-        best = min(best, (w, c))
-    return best
+        walls.append(time.perf_counter() - w)
+        cpus.append(time.process_time() - c)
+    return min(walls), float(np.median(walls)), float(np.median(cpus))
 
 
 def cable_cable(n: int, repeat: int) -> None:
@@ -61,11 +61,11 @@ def cable_cable(n: int, repeat: int) -> None:
           f"{n} poses")  # fmt: skip
     for k in sorted({threads, 1}, reverse=True):
         numba.set_num_threads(k)
-        wall, cpu = timed(lambda: interference(robot, P, R), repeat)
+        best, wall, cpu = timed(lambda: interference(robot, P, R), repeat)
         print(
-            f"  {k} thread(s): {n / wall / 1e6:6.2f} M poses/s wall   "
-            f"{n / cpu / 1e6:6.2f} M poses per CPU-s   (2 idle cores: ≈ "
-            f"{2 * n / cpu / 1e6:.2f} M poses/s)"
+            f"  {k} thread(s): {n / best / 1e6:6.2f} M poses/s wall (best), "
+            f"{n / wall / 1e6:6.2f} (median)   {n / cpu / 1e6:6.2f} M poses per CPU-s (median; "
+            f"2 idle cores: ≈ {2 * n / cpu / 1e6:.2f} M poses/s)"
         )
     numba.set_num_threads(threads)
     res = interference(robot, P, R)
@@ -83,21 +83,25 @@ def combined(file: str, repeat: int) -> None:
             w, c = time.perf_counter(), time.process_time()
             out = run(robot, spec)
             times[key].append((time.perf_counter() - w, time.process_time() - c))
-    a, b = min(t[0] for t in times["alone"]), min(t[0] for t in times["both"])
-    ca, cb = min(t[1] for t in times["alone"]), min(t[1] for t in times["both"])
     ds = out.dataset
     print(
         f"{file}: default sweep {alone.size} poses (closed {float(ds.closure.mean()):.4f}, "
-        f"closed and interference-free {float(ds.workspace.mean()):.4f})\n"
-        f"  wall: closure alone {a:.3f} s, closure + interference {b:.3f} s, ratio {b / a:.2f}×\n"
-        f"  CPU:  closure alone {ca:.3f} s, closure + interference {cb:.3f} s, ratio {cb / ca:.2f}×"
+        f"closed and interference-free {float(ds.workspace.mean()):.4f})"
     )
+    for what, k in (("wall", 0), ("CPU ", 1)):
+        for how, pick in (("best", min), ("median", np.median)):
+            a = float(pick([t[k] for t in times["alone"]]))
+            b = float(pick([t[k] for t in times["both"]]))
+            print(
+                f"  {what} {how:6s}: closure alone {a:.3f} s, closure + interference {b:.3f} s, "
+                f"ratio {b / a:.2f}×"
+            )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="2·10^5 poses instead of 10^6")
-    parser.add_argument("--repeat", type=int, default=5, help="best of N (default 5)")
+    parser.add_argument("--repeat", type=int, default=7, help="runs of each (default 7)")
     args = parser.parse_args()
     print(f"load average before: {' '.join(f'{x:.1f}' for x in os.getloadavg())} "
           f"on {os.cpu_count()} cores, numba threads {numba.get_num_threads()}")  # fmt: skip
