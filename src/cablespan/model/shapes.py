@@ -19,7 +19,8 @@ Schema
     # shape = "cylinder": radius, length (> 0); its axis is the shape frame's z, centred at origin
     # shape = "hull":     points = [[x, y, z], ...] (≥ 4, spanning a volume): their convex hull
     # shape = "mesh":     file = "meshes/platform.stl" (STL/OBJ/PLY..., relative to this file,
-    #                     read by trimesh), scale = 1.0 (optional, > 0)
+    #                     read by trimesh; its bytes enter the robot's identity hash),
+    #                     scale = 1.0 (optional, > 0)
 
     [[geometry.obstacles]]                   # optional static obstacles, in W; the same shapes
     name = "beam"                            #   optional, unique (default "obstacle[k]")
