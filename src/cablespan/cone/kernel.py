@@ -666,14 +666,14 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
     warm_ok = flags[_WARM_POSES] and have_prev
     if flags[_CERTIFICATES] and rho > 0.0 and 1 <= mz - n <= 2:
         # a null space of dimension 1 or 2: one null basis decides either way (_certify); after
-        # an open pose, the cheap separating direction −Σ w_j (a few steps) is tried first
+        # an open pose, the cheap separating direction −Σ w_j (checked as it is) is tried first
         if last[0] == 0 and not want_dist:
             for d in range(n):
                 s = 0.0
                 for jj in range(mz):
                     s += U[nzi[jj], d]
                 yv[d] = -s
-            if _certify_open(U, nzi, mz, n, yv, prm, 2):
+            if _certify_open(U, nzi, mz, n, yv, prm, 0):
                 return False, 0
         verdict = _certify(
             U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, warm_ok and last[0] == 1, yv, not want_dist
