@@ -28,15 +28,16 @@ and whose marker is absent; the next run recomputes it. The directory ``_chunks_
 ``zarr.json`` and is invisible to Zarr and xarray. When every marker exists ``complete`` is set
 and the metadata is consolidated again.
 
-A new store is built in a temporary directory beside the target and renamed into place, so a
+A new local store is built in a temporary directory beside the target and renamed into place, so a
 failure before the store exists leaves nothing behind; the rename never replaces a directory that
 is not empty (one that appeared meanwhile is someone else's: the run then starts over and finds it).
 
 One writer at a time, checked data
 ----------------------------------
-A local store has one writer at a time: :mod:`cablespan.results.lock` (``flock`` on the store's
-``.lock`` file, held from before the store is created or resumed until the run ends, dropped by
-the kernel when its process dies). A second writer fails with one line naming the first. Leftover
+A local store has one writer at a time (a store at a URL: see below):
+:mod:`cablespan.results.lock` (``flock`` on the store's ``.lock`` file, held from before the
+store is created or resumed until the run ends, dropped by the kernel when its process dies). A
+second writer fails with one line naming the first. Leftover
 temporary directories of killed creations (``.NAME.zarr.tmp-*``, ``.NAME.zarr.old-*``) are removed
 once their lock is free.
 
@@ -45,20 +46,52 @@ Each marker holds the sha256 of the chunk files it vouches for
 not match, and refuses, in one line naming the fault and ``--force``, a store whose metadata,
 arrays or markers do not fit the sweep.
 
-fsspec URLs
------------
+Stores at fsspec URLs (object stores)
+-------------------------------------
 ``path`` may also be an fsspec URL (``s3://bucket/run.zarr``, ``gs://…``, ``file:///abs/run.zarr``;
-anything with ``://``), for stores that the workers of a cluster reach over the network. The data
-and the markers then go through fsspec (Zarr's ``FsspecStore``; markers are empty objects
-``_chunks_done/<index>``, listed afresh each time) with the same rule: a chunk is done iff its
-marker exists, and the marker is written only after all of the chunk's data. Object stores have
-no rename, so a URL store is created *in place*: the root's identity attributes (``robot_hash``,
-``sweep``) are written last, after every array exists, and a store interrupted while being created
-has none of them — it is then refused as "not a cablespan results store" (delete it by hand).
-``force`` deletes the old store and then writes the new one (not atomic, unlike a local path).
-The protocol's fsspec implementation must be installed wherever the store is written (``s3fs``
-for ``s3://``, ``gcsfs`` for ``gs://``); credentials come from that library's usual environment
-or config files. ``file://`` URLs create missing parent directories (``auto_mkdir``).
+anything with ``://``), for stores that the workers of a cluster reach over the network. The
+bytes are those of a local store (its ``.lock`` aside): the same objects under the same keys, so
+``xarray.open_zarr(url, storage_options=…)`` gives the same Dataset. An object store has no
+rename, a write is a whole object, and nothing dies with a process, so the rules differ:
+
+* **One writer: a lease.** Before it reads anything it decides on, a writer takes the store's
+  lease, the object ``.lock``, by a conditional put (``If-None-Match: *``): see
+  :mod:`cablespan.results.lock`, which also states its limits. A second writer fails in one
+  line naming the holder; the lease of a dead writer is taken over (at once on the same host,
+  else once it expires).
+* **Creation in place, committed last.** A new store is written where it stands: first the root
+  ``zarr.json`` carrying :data:`CREATING_ATTR` (the writer's run token, also in its lease), then
+  the coordinates and the empty arrays, and last the *commit*: the root ``zarr.json`` rewritten
+  with the identity attributes (``robot_hash``, ``sweep``, …, without the token), then
+  consolidated. A store whose root has the token and no identity is a creation cut short: the next
+  writer (holding the lease, so its creator is gone) deletes its objects and builds it again; it
+  is never resumed. A failed creation deletes its objects itself where it can.
+* **Markers after their chunk.** ``write_chunk`` puts the chunk's Zarr objects, reads them back
+  for their sha256, then puts the marker ``_chunks_done/<index>``: a chunk is done iff its
+  marker exists, as on a filesystem. An object appears whole or not at all (a put is atomic), so
+  there are no partial files to clean up. Resume checks every marker's checksums and recomputes
+  a chunk whose objects do not match.
+* **Listings.** Markers are counted with a fresh listing (caches dropped). S3 (since 2020) and
+  moto are strongly consistent for reads after writes and for listings; a store that is only
+  eventually consistent could show a finished chunk as not done, which costs a recomputation
+  (the same bytes), never a wrong result.
+* **force** deletes the old store's objects (keeping the lease), then builds the new one: not
+  atomic, unlike a local path, but the store carries the token until its commit, so a writer
+  killed meanwhile leaves a store that is rebuilt, not trusted.
+* **Errors.** The first contact (:func:`has_metadata`, and the start of
+  :meth:`ResultsStore.create_or_resume`) is made with one attempt and a 3 s connect timeout,
+  so an unreachable endpoint, wrong credentials, a missing bucket or a missing permission is
+  one :class:`~cablespan.errors.OutputError` line within seconds, before anything is written
+  (:func:`describe_remote` words it). The run itself keeps the library's retries.
+
+The protocol's fsspec implementation must be installed wherever the store is written (``s3fs``,
+the ``s3`` extra, for ``s3://``; ``gcsfs`` for ``gs://``). Credentials and the endpoint come from
+that library's usual environment (for S3: ``AWS_ACCESS_KEY_ID``, ``AWS_SECRET_ACCESS_KEY``,
+``AWS_SESSION_TOKEN``, ``AWS_PROFILE``, ``AWS_DEFAULT_REGION``, ``AWS_ENDPOINT_URL`` for an
+S3-compatible server) or config files, or from fsspec's configuration (``FSSPEC_S3_*``
+variables, ``~/.config/fsspec/*.json``); never from cablespan's code. ``file://`` URLs create
+missing parent directories (``auto_mkdir``). Tested against AWS's API as moto's server mode
+implements it (``tests/test_store_s3.py``), not against AWS itself.
 """
 
 from __future__ import annotations
@@ -81,13 +114,16 @@ import zarr
 from ..criteria import DEFAULT
 from ..errors import OutputError
 from . import integrity
-from .lock import LOCK_NAME, StoreLock, is_stale
+from .lock import LOCK_NAME, StoreLock, acquire_lease, is_stale
 from .lock import acquire as acquire_lock
 
 __all__ = [
+    "CREATING_ATTR",
     "DONE_DIR",
     "IDENTITY_ATTRS",
     "ResultsStore",
+    "describe_remote",
+    "has_metadata",
     "is_url",
     "open_results",
     "url_filesystem",
@@ -101,6 +137,13 @@ DONE_DIR = "_chunks_done"
 #: Attributes that must match for a store to be reused (resumed) by a sweep.
 IDENTITY_ATTRS = ("robot_hash", "sweep")
 
+#: Root attribute of a store at a URL while it is being created: its creator's run token.
+CREATING_ATTR = "cablespan_creating"
+
+#: First contact with an S3 store fails fast: one attempt, short timeouts (the run itself keeps
+#: the library's retries).
+_PROBE_S3 = {"connect_timeout": 3, "read_timeout": 10, "retries": {"total_max_attempts": 1}}
+
 
 def is_url(path: str | Path) -> bool:
     """Whether ``path`` is an fsspec URL (``protocol://…``) rather than a local path."""
@@ -108,8 +151,19 @@ def is_url(path: str | Path) -> bool:
 
 
 def _storage_options(url: str) -> dict[str, Any]:
+    """cablespan's defaults for the fsspec filesystem of a store URL (never credentials or an
+    endpoint: those come from the environment or fsspec's config, which win over these)."""
     protocol = url.split("://", 1)[0]
-    return {"auto_mkdir": True} if protocol in ("file", "local") else {}
+    if protocol in ("file", "local"):
+        return {"auto_mkdir": True}
+    if protocol in ("s3", "s3a"):
+        import fsspec
+
+        # store objects are small (one Zarr chunk each): read each in one GET, without the HEAD
+        # that s3fs sends first to split large objects into concurrent ranged reads
+        if "max_concurrency" not in fsspec.config.conf.get("s3", {}):
+            return {"max_concurrency": 1}
+    return {}
 
 
 def url_filesystem(url: str):
@@ -117,6 +171,42 @@ def url_filesystem(url: str):
     import fsspec
 
     return fsspec.core.url_to_fs(url, **_storage_options(url))
+
+
+def _probe(url: str) -> bytes | None:
+    """The root ``zarr.json`` of the store at ``url`` (None if there is none), read with a
+    filesystem that fails within seconds (an unreachable endpoint is not retried for a minute)."""
+    import fsspec
+
+    options = dict(_storage_options(url))
+    fs, root = fsspec.core.url_to_fs(url, **options)
+    if "s3" in (fs.protocol if isinstance(fs.protocol, tuple | list) else (fs.protocol,)):
+        user = fsspec.config.conf.get("s3", {})
+        config = {**user.get("config_kwargs", {}), **_PROBE_S3}
+        fs, root = fsspec.core.url_to_fs(url, **options, config_kwargs=config)
+        fs.retries = 1  # s3fs' own retries of a failed request (5 by default); this instance
+        # (cached by fsspec for these options) serves only first contacts
+    try:
+        return fs.cat_file(f"{root}/zarr.json")
+    except FileNotFoundError as exc:
+        if "bucket" in str(exc).lower():  # s3fs: "The specified bucket does not exist"
+            raise
+        return None
+
+
+def describe_remote(exc: BaseException) -> str:
+    """One line on why an fsspec operation failed (the library's own words, and what to check)."""
+    msg = " ".join(str(exc).split())
+    if isinstance(exc, PermissionError):
+        return (
+            f"access denied: {msg or 'forbidden'}; check the credentials (AWS_ACCESS_KEY_ID, "
+            "AWS_SECRET_ACCESS_KEY or AWS_PROFILE for s3://) and the bucket's permissions"
+        )
+    if isinstance(exc, FileNotFoundError):
+        return f"not found: {msg}"
+    if isinstance(exc, OSError) and exc.strerror and not msg:
+        return exc.strerror
+    return f"{exc.__class__.__name__}: {msg}" if msg else exc.__class__.__name__
 
 
 def zarr_store(path: str | Path):
@@ -138,14 +228,29 @@ def _consolidate(path: str | Path) -> None:
 def open_results(path: str | Path) -> xr.Dataset:
     """Open a results store lazily (``xarray.open_zarr``), checking it is one."""
     if is_url(path):
-        fs, root = url_filesystem(str(path))
-        if not fs.isfile(f"{root}/zarr.json"):
+        if not has_metadata(path):
             raise OutputError(f"{path}: not a results store (no zarr.json)")
-        return xr.open_zarr(zarr_store(path))
+        try:
+            return xr.open_zarr(zarr_store(path))
+        except Exception as exc:
+            raise OutputError(f"{path}: cannot be read ({describe_remote(exc)})") from None
     path = Path(path)
     if not (path / "zarr.json").is_file():
         raise OutputError(f"{path}: not a results store (no zarr.json)")
     return xr.open_zarr(path)
+
+
+def has_metadata(path: str | Path) -> bool:
+    """Whether ``path`` (local or URL) has a root ``zarr.json``; a remote failure (unreachable
+    endpoint, credentials, missing bucket) is one :class:`OutputError` line within seconds."""
+    if not is_url(path):
+        return (Path(path) / "zarr.json").is_file()
+    try:
+        return _probe(str(path)) is not None
+    except (ImportError, ValueError) as exc:
+        raise OutputError(f"{path}: cannot be opened ({exc})") from None
+    except Exception as exc:
+        raise OutputError(f"{path}: cannot be read ({describe_remote(exc)})") from None
 
 
 class ResultsStore:
@@ -172,6 +277,7 @@ class ResultsStore:
         #: chunks found damaged when the store was resumed (their markers were dropped)
         self.damaged: dict[int, str] = {}
         self._fs = None
+        self._group = None
 
     @property
     def url(self) -> bool:
@@ -185,9 +291,20 @@ class ResultsStore:
 
     def __getstate__(self):  # the fsspec filesystem is rebuilt where the store is unpickled
         state = dict(self.__dict__)
-        state["_fs"] = None
+        state["_fs"] = state["_group"] = None
         state["lock"] = None  # the lock stays with the writer (a Dask client), never travels
         return state
+
+    def _writable(self):
+        """The root group opened for writing chunks, kept for this object's life: the arrays'
+        metadata never change during a run, and each read of it is a request to an object store
+        (a chunk write would read the root and every array's ``zarr.json`` again)."""
+        if self._group is None:
+            group = zarr.open_group(
+                zarr_store(self.path), mode="r+", use_consolidated=False, zarr_format=3
+            )
+            self._group = _ArrayCache(group)
+        return self._group
 
     def release(self) -> None:
         """Drop the writer's lock (the end of a run)."""
@@ -271,8 +388,7 @@ class ResultsStore:
                     mismatch = mismatch or _mismatch(existing, template.attrs)
                     if not mismatch:
                         store = cls(path, n_chunks, lock=lock)
-                        store._check_resumable(template, chunk_shapes, force)
-                        if store.lock is lock:  # not replaced by force
+                        if not store._check_resumable(template, chunk_shapes, force):
                             store._cleanup_partials()
                             return store, True
                         return store, False
@@ -295,8 +411,10 @@ class ResultsStore:
         created, lock = made
         return cls(path, n_chunks, created, lock=lock), False
 
-    def _check_resumable(self, template, chunk_shapes, force: bool) -> None:
+    def _check_resumable(self, template, chunk_shapes, force: bool) -> bool:
         """Under the lock, before resuming: arrays, markers and checksums fit the sweep.
+
+        Returns whether the store was replaced (``force`` on damaged metadata).
 
         A damaged chunk loses its marker (it is recomputed; :attr:`damaged` says which); damaged
         metadata or a stray marker is refused in one line (``--force`` replaces the store).
@@ -318,11 +436,14 @@ class ResultsStore:
                     f"(0 … {self.n_chunks - 1})"
                 )
         except integrity.DamagedStoreError as exc:
+            if force and self.url:
+                self._build_url(template, chunk_shapes)
+                return True
             if force:
                 made = self._create(self.path, template, chunk_shapes, replace=True)
                 old, (self.created_parents, self.lock) = self.lock, made
                 old.release()
-                return
+                return True
             raise integrity.DamagedStoreError(
                 f"{self.path}: damaged results store: {exc}; {integrity.RECOVER}"
             ) from None
@@ -333,62 +454,93 @@ class ResultsStore:
         if self.damaged:
             for i in self.damaged:
                 with contextlib.suppress(FileNotFoundError):
-                    (Path(self.path) / DONE_DIR / str(i)).unlink()
+                    if self.url:
+                        fs, root = self._remote()
+                        fs.rm_file(f"{root}/{DONE_DIR}/{i}")
+                    else:
+                        (Path(self.path) / DONE_DIR / str(i)).unlink()
             group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
             group.attrs["complete"] = False
             _consolidate(self.path)
+        return False
 
     @classmethod
     def _create_or_resume_url(
         cls, url: str, template: xr.Dataset, chunk_shapes: dict, n_chunks: int, force: bool
     ) -> tuple[ResultsStore, bool]:
+        """:meth:`create_or_resume` for a store at a URL: under its lease, in place (no rename).
+
+        See "Stores at fsspec URLs" in the module docstring.
+        """
         url = url.rstrip("/")
-        fs = root = existing = None
         try:
             fs, root = url_filesystem(url)
         except (ImportError, ValueError) as exc:  # unknown protocol, or its library missing
             raise OutputError(f"{url}: cannot be opened ({exc})") from None
+        store, building = None, False
         try:
-            if fs.isfile(root):
-                raise OutputError(f"{url}: exists and is not a directory; choose another --out")
-            existing = None
-            try:
-                existing = _parse_root_attrs(fs.cat_file(f"{root}/zarr.json"))
-            except FileNotFoundError:
-                pass
-            if existing is None:
-                if fs.isdir(root) and fs.ls(root, detail=False):
-                    raise OutputError(
-                        f"{url}: exists and is not a cablespan results store; "
-                        "choose another --out (it is never overwritten)"
-                    )
-            else:
-                mismatch = _mismatch(existing, template.attrs)
+            raw = _probe(url)  # fails within seconds: endpoint, credentials, bucket
+            if raw is None:
+                if fs.isfile(root):
+                    raise OutputError(f"{url}: exists and is not a directory; choose another --out")
+                found = _entries(fs, root)
+                if found and not found & {LOCK_NAME, DONE_DIR}:
+                    raise _not_ours(url)  # someone else's objects: never locked, never touched
+            store = cls(url, n_chunks, lock=acquire_lease(fs, root, url))
+            raw = store.read_key("zarr.json")  # again, now that nobody else writes
+            attrs = None if raw is None else _parse_attrs(raw)
+            entries = _entries(fs, root) - {LOCK_NAME}
+            if attrs is not None and all(k in attrs for k in IDENTITY_ATTRS):
+                mismatch = _mismatch(attrs, template.attrs)
                 if not mismatch:
-                    return cls(url, n_chunks), True
+                    return store, not store._check_resumable(template, chunk_shapes, force)
                 if not force:
                     raise OutputError(
                         f"{url}: holds a sweep of {mismatch}; "
                         "use --force to replace it, or choose another --out"
                     )
-                fs.rm(root, recursive=True)
-            bare = template.copy()
-            bare.attrs = {k: v for k, v in template.attrs.items() if k not in IDENTITY_ATTRS}
-            _write_template(url, bare, chunk_shapes)
-            # the identity last: a store cut short while being created is never resumed
-            group = zarr.open_group(zarr_store(url), mode="r+", use_consolidated=False)
-            attrs = dict(template.attrs)  # in the template's order: the bytes of a local store
-            attrs.update({k: v for k, v in group.attrs.asdict().items() if k not in attrs})
-            group.attrs.put(attrs)
-            _consolidate(url)
-        except OSError as exc:
-            if isinstance(exc, OutputError):
+            elif attrs is not None and CREATING_ATTR in attrs:
+                pass  # a creation cut short (its writer's lease had lapsed): built again
+            elif DONE_DIR in entries or (raw is not None and attrs is None):
+                if not force:
+                    raise integrity.DamagedStoreError(
+                        f"{url}: damaged results store: its zarr.json is missing or "
+                        f"unreadable; {integrity.RECOVER}"
+                    )
+            elif entries:
+                raise _not_ours(url)
+            building = True
+            store._build_url(template, chunk_shapes)
+            return store, False
+        except BaseException as exc:
+            if store is not None:
+                if building:  # a partial creation: its objects carry no identity, but go
+                    with contextlib.suppress(Exception):
+                        _clear(fs, root, keep=f"{root}/{LOCK_NAME}")
+                store.release()
+            if isinstance(exc, OutputError) or not isinstance(exc, Exception):
                 raise
-            with contextlib.suppress(Exception):
-                if existing is None or force:
-                    fs.rm(root, recursive=True)
-            raise OutputError(f"{url}: cannot be written ({_reason(exc)})") from None
-        return cls(url, n_chunks), False
+            raise OutputError(f"{url}: cannot be written ({describe_remote(exc)})") from None
+
+    def _build_url(self, template: xr.Dataset, chunk_shapes: dict) -> None:
+        """Write a new store at a URL in place, under this writer's lease: its arrays first, with
+        the run token in the root attributes; the identity last (the commit)."""
+        fs, root = self._remote()
+        _clear(fs, root, keep=f"{root}/{LOCK_NAME}")
+        token = self.lock.token
+        bare = template.copy()
+        bare.attrs = {k: v for k, v in template.attrs.items() if k not in IDENTITY_ATTRS}
+        bare.attrs[CREATING_ATTR] = token
+        _write_template(self.path, bare, chunk_shapes)
+        group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
+        if group.attrs.get(CREATING_ATTR) != token or self.lock.lost:
+            raise OutputError(f"{self.path}: another writer took it over while it was created")
+        attrs = dict(template.attrs)  # in the template's order: the bytes of a local store
+        attrs.update(
+            {k: v for k, v in group.attrs.asdict().items() if k not in attrs and k != CREATING_ATTR}
+        )
+        group.attrs.put(attrs)  # the commit: from now on the store is resumable
+        _consolidate(self.path)
 
     @classmethod
     def _create(cls, path: Path, template: xr.Dataset, chunk_shapes: dict, *, replace: bool):
@@ -457,8 +609,9 @@ class ResultsStore:
         directories created for it."""
         if self.url:
             fs, root = self._remote()
-            with contextlib.suppress(OSError):
-                fs.rm(root, recursive=True)
+            with contextlib.suppress(Exception):
+                _clear(fs, root, keep=f"{root}/{LOCK_NAME}")
+            self.release()  # the lease last: nobody builds on a half-removed store
             return
         shutil.rmtree(self.path, ignore_errors=True)
         self.release()
@@ -509,7 +662,7 @@ class ResultsStore:
         (:mod:`cablespan.results.integrity`), and appears whole (written aside, then renamed).
         """
         try:
-            group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
+            group = self._writable()
             for name, values in arrays.items():
                 group[name][region[name]] = np.asarray(values)
             digest = integrity.chunk_digest(group, list(arrays), region, self.read_key)
@@ -524,7 +677,14 @@ class ResultsStore:
             tmp.write_bytes(marker)
             os.replace(tmp, marks / str(int(index)))
         except OSError as exc:
-            raise OutputError(f"{self.path}: cannot write chunk {index} ({_reason(exc)})") from None
+            why = describe_remote(exc) if self.url else _reason(exc)
+            raise OutputError(f"{self.path}: cannot write chunk {index} ({why})") from None
+        except Exception as exc:
+            if not self.url:
+                raise
+            raise OutputError(
+                f"{self.path}: cannot write chunk {index} ({describe_remote(exc)})"
+            ) from None
 
     def read_key(self, key: str) -> bytes | None:
         """The bytes stored under ``key`` (relative to the root), or None if there are none."""
@@ -575,6 +735,11 @@ class ResultsStore:
 
     def finalize(self) -> bool:
         """Mark the store complete if every chunk is done; returns whether it is."""
+        if getattr(self.lock, "lost", False):
+            raise OutputError(
+                f"{self.path}: another writer took over its lease during this run (not renewed "
+                "for too long); its chunks are kept: run the same command again to finish it"
+            )
         complete = self.is_complete()
         group = zarr.open_group(zarr_store(self.path), mode="r+", use_consolidated=False)
         if bool(group.attrs.get("complete", False)) != complete:
@@ -594,6 +759,18 @@ class ResultsStore:
                 if f.endswith(".partial") or aside:
                     with contextlib.suppress(OSError):
                         os.unlink(os.path.join(root, f))
+
+
+class _ArrayCache:
+    """A Zarr group whose arrays, once opened, are kept (``group[name]``)."""
+
+    def __init__(self, group):
+        self.group, self._arrays = group, {}
+
+    def __getitem__(self, name: str):
+        if name not in self._arrays:
+            self._arrays[name] = self.group[name]
+        return self._arrays[name]
 
 
 def verify_store(path, variables: Iterable[str]) -> None:
@@ -735,6 +912,41 @@ def _write_template(path: str | Path, template: xr.Dataset, chunk_shapes: dict) 
     _consolidate(path)
 
 
+def _entries(fs, root: str) -> set[str]:
+    """Names of the entries directly under ``root`` of a remote store (none if it is missing)."""
+    try:
+        names = fs.ls(root, detail=False, refresh=True)
+    except FileNotFoundError:
+        return set()
+    return {n.rstrip("/").rsplit("/", 1)[-1] for n in names}
+
+
+def _clear(fs, root: str, keep: str) -> None:
+    """Delete every object of a remote store but ``keep`` (its lease)."""
+    fs.invalidate_cache()
+    try:
+        paths = [p for p in fs.find(root) if p.rstrip("/") != keep]
+    except FileNotFoundError:
+        return
+    if paths:
+        fs.rm(paths)
+
+
+def _not_ours(url: str) -> OutputError:
+    return OutputError(
+        f"{url}: exists and is not a cablespan results store; "
+        "choose another --out (it is never overwritten)"
+    )
+
+
+def _parse_attrs(raw: bytes) -> dict | None:
+    try:
+        attrs = json.loads(raw).get("attributes", {})
+    except (ValueError, AttributeError):
+        return None
+    return attrs if isinstance(attrs, dict) else None
+
+
 def _read_root_attrs(path: Path) -> dict | None:
     meta = path / "zarr.json"
     if not meta.is_file():
@@ -746,12 +958,9 @@ def _read_root_attrs(path: Path) -> dict | None:
 
 
 def _parse_root_attrs(raw: bytes) -> dict | None:
-    try:
-        attrs = json.loads(raw).get("attributes", {})
-    except (ValueError, AttributeError):
-        return None
+    attrs = _parse_attrs(raw)
     # a cablespan store is a Zarr group carrying the identity attributes
-    return attrs if isinstance(attrs, dict) and all(k in attrs for k in IDENTITY_ATTRS) else None
+    return attrs if attrs is not None and all(k in attrs for k in IDENTITY_ATTRS) else None
 
 
 def _mismatch(existing: dict, wanted: dict) -> str | None:
