@@ -5,7 +5,11 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import signal
 import sys
+import threading
+import time
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from cablespan.cli import main
@@ -49,3 +53,46 @@ def run_cli(argv: list[str], cwd: Path) -> tuple[int, str]:
     finally:
         os.chdir(here)
     return code, err.getvalue()
+
+
+@contextlib.contextmanager
+def local_cluster(**worker_kwargs) -> Iterator[tuple]:
+    """A real Dask LocalCluster of two single-threaded worker processes (under nannies, which
+    restart a killed worker), and a client of it: ``(cluster, client)``."""
+    import distributed
+
+    with (
+        distributed.LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            memory_limit=0,
+            dashboard_address=None,
+            **worker_kwargs,
+        ) as cl,
+        distributed.Client(cl) as client,
+    ):
+        yield cl, client
+
+
+def ready(client, n: int = 2) -> dict[str, int]:
+    """Wait for ``n`` workers; their pids by address."""
+    client.wait_for_workers(n, timeout=60)
+    return client.run(os.getpid)
+
+
+def kill_when(done: Callable[[], int], at_least: int, pid: int) -> tuple[threading.Thread, list]:
+    """A started thread that SIGKILLs ``pid`` once ``done()`` (chunks marked done) reaches
+    ``at_least``; the list it returns receives ``done()`` at the kill."""
+    at_kill: list[int] = []
+
+    def killer():
+        t0 = time.monotonic()
+        while done() < at_least and time.monotonic() - t0 < 120:
+            time.sleep(0.002)
+        at_kill.append(done())
+        os.kill(pid, signal.SIGKILL)
+
+    thread = threading.Thread(target=killer)
+    thread.start()
+    return thread, at_kill

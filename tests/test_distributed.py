@@ -8,11 +8,9 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
-import distributed  # the distributed extra, which `make test` installs: never skipped
 import pytest
 import xarray as xr
 
@@ -22,7 +20,7 @@ from cablespan.model import load_robot
 from cablespan.poses import Orientations, PositionGrid
 from cablespan.results import DONE_DIR
 from cablespan.sweeps import make_spec, run, sweep
-from store_helpers import CLI, markers, run_cli, tree
+from store_helpers import CLI, kill_when, local_cluster, markers, ready, run_cli, tree
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
@@ -33,16 +31,7 @@ ARGS += ["--no-rrd", "--no-plots"]
 
 @pytest.fixture(scope="module")
 def cluster():
-    with (
-        distributed.LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            memory_limit=0,
-            dashboard_address=None,
-        ) as cl,
-        distributed.Client(cl) as client,
-    ):
+    with local_cluster() as (cl, client):
         yield cl, client
 
 
@@ -56,16 +45,11 @@ def reference(tmp_path_factory):
     return out, robot, spec
 
 
-def _ready(client, n: int = 2) -> dict[str, int]:
-    client.wait_for_workers(n, timeout=60)
-    return client.run(os.getpid)
-
-
 # ---- same result as a local run ----
 def test_cluster_sweep_equals_local_sweep(cluster, reference, tmp_path):
     cl, client = cluster
     ref, robot, spec = reference
-    _ready(client)
+    ready(client)
     out = tmp_path / "d.zarr"
     outcome = run(robot, spec, out=out, scheduler=client)
     assert outcome.computed_chunks == spec.n_chunks and outcome.reused_chunks == 0
@@ -87,7 +71,7 @@ def test_cluster_sweep_equals_local_sweep(cluster, reference, tmp_path):
 
 def test_api_orientation_set_with_distances(cluster, tmp_path):
     _, client = cluster
-    _ready(client)
+    ready(client)
     robot = load_robot(KNTU)
     grid = PositionGrid.from_count(robot.default_sweep.bounds, 7)
     o = Orientations.theta_grid(-0.3, 0.3, 3)
@@ -101,7 +85,7 @@ def test_api_orientation_set_with_distances(cluster, tmp_path):
 def test_cli_on_the_cluster(cluster, reference, tmp_path, capsys):
     cl, client = cluster
     ref, _, spec = reference
-    _ready(client)
+    ready(client)
     out = tmp_path / "c.zarr"
     code = main([*ARGS, "--out", str(out), "--scheduler", cl.scheduler_address, "--retries", "1"])
     captured = capsys.readouterr()
@@ -116,27 +100,17 @@ def test_cli_on_the_cluster(cluster, reference, tmp_path, capsys):
 def test_worker_killed_mid_sweep(cluster, reference, tmp_path):
     _, client = cluster
     ref, robot, spec = reference
-    pids = _ready(client)
+    pids = ready(client)
     victim = sorted(pids.values())[0]
     out = tmp_path / "k.zarr"
-    at_kill: list[int] = []
-
-    def killer():
-        t0 = time.monotonic()
-        while markers(out) < 5 and time.monotonic() - t0 < 120:
-            time.sleep(0.002)
-        at_kill.append(markers(out))
-        os.kill(victim, signal.SIGKILL)
-
-    thread = threading.Thread(target=killer)
-    thread.start()
+    thread, at_kill = kill_when(lambda: markers(out), 5, victim)
     outcome = run(robot, spec, out=out, scheduler=client)
     thread.join()
     assert 5 <= at_kill[0] < spec.n_chunks  # the kill landed mid-sweep
     assert outcome.computed_chunks == spec.n_chunks
     assert sorted(os.listdir(out / DONE_DIR), key=int) == [str(i) for i in range(spec.n_chunks)]
     assert tree(out) == tree(ref)  # nothing lost, nothing duplicated or torn
-    after = _ready(client)  # the nanny restarted the killed worker
+    after = ready(client)  # the nanny restarted the killed worker
     assert victim not in after.values()
 
 
@@ -152,7 +126,7 @@ def _start(out: Path, address: str) -> subprocess.Popen:
 def test_client_killed_then_resumed(cluster, reference, tmp_path):
     cl, client = cluster
     ref, _, spec = reference
-    _ready(client)
+    ready(client)
     out = tmp_path / "c.zarr"
     proc = _start(out, cl.scheduler_address)
     t0 = time.monotonic()
