@@ -18,7 +18,7 @@ from ..errors import CablespanError, OutputError
 from ..outputs import FORMATS, write
 from ..results import open_results
 from ..results.integrity import RECOVER, open_group
-from ..results.store import verify_store, zarr_store
+from ..results.store import has_metadata, is_url, verify_store, zarr_store
 from .info import load_quietly
 from .paths import Output, check_outputs, figure_files
 
@@ -27,7 +27,12 @@ HELP = "Redraw the figures of a saved sweep (results store) without recomputing.
 
 def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("store", metavar="STORE", help="results store written by cablespan sweep")
-    parser.add_argument("--out", metavar="DIR", help="output directory (default: beside STORE)")
+    parser.add_argument(
+        "--out",
+        metavar="DIR",
+        help="output directory (default: beside STORE; for a STORE at a URL, such as "
+        "s3://bucket/run.zarr, the current directory)",
+    )
     parser.add_argument("--format", choices=FORMATS, default="png", help="file format (png)")
     parser.add_argument(
         "--robot", metavar="FILE", help="robot config (default: the store's robot_file)"
@@ -42,7 +47,7 @@ def store_stem(store: str | Path) -> str:
 
 def open_store(path: str | Path):
     """The sweep Dataset of a results store (lazy, ``xarray.open_zarr``)."""
-    return open_results(Path(path))
+    return open_results(path if is_url(path) else Path(path))
 
 
 def load_store_robot(ds, store: str | Path, robot_file: str | None = None):
@@ -76,15 +81,16 @@ def load_store_robot(ds, store: str | Path, robot_file: str | None = None):
 
 
 def run(args: argparse.Namespace) -> int:
-    store = Path(args.store)
-    if not store.exists():
+    url = is_url(args.store)
+    store = args.store.rstrip("/") if url else Path(args.store)
+    if not url and not store.exists():
         raise CablespanError(f"{store}: no such results store")
-    out_dir = Path(args.out) if args.out else store.parent
+    out_dir = Path(args.out) if args.out else (Path(".") if url else store.parent)
     check_outputs(  # the robot file is checked once known, below
         {"STORE": store, "--robot file": args.robot},
         [Output("--out", f) for f in figure_files(out_dir, store_stem(store), args.format)],
     )
-    if not (store / "zarr.json").is_file():
+    if not has_metadata(store):  # at a URL: one line within seconds if it cannot be reached
         raise CablespanError(f"{store}: not a results store (no zarr.json)")
     try:
         group = open_group(zarr_store(store))  # its own metadata, not a consolidated copy
