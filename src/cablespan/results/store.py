@@ -110,6 +110,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 import zarr
+from zarr.storage import WrapperStore
 
 from ..criteria import DEFAULT
 from ..errors import OutputError
@@ -300,10 +301,15 @@ class ResultsStore:
         metadata never change during a run, and each read of it is a request to an object store
         (a chunk write would read the root and every array's ``zarr.json`` again)."""
         if self._group is None:
+            target = zarr_store(self.path)
+            recording = _Recording(target) if self.url else None
             group = zarr.open_group(
-                zarr_store(self.path), mode="r+", use_consolidated=False, zarr_format=3
+                target if recording is None else recording,
+                mode="r+",
+                use_consolidated=False,
+                zarr_format=3,
             )
-            self._group = _ArrayCache(group)
+            self._group = _ArrayCache(group, recording)
         return self._group
 
     def release(self) -> None:
@@ -665,7 +671,9 @@ class ResultsStore:
             group = self._writable()
             for name, values in arrays.items():
                 group[name][region[name]] = np.asarray(values)
-            digest = integrity.chunk_digest(group, list(arrays), region, self.read_key)
+            digest = integrity.chunk_digest(
+                group, list(arrays), region, lambda key: group.written(key, self.read_key)
+            )
             marker = integrity.encode_marker(digest)
             if self.url:
                 fs, root = self._remote()
@@ -764,13 +772,37 @@ class ResultsStore:
 class _ArrayCache:
     """A Zarr group whose arrays, once opened, are kept (``group[name]``)."""
 
-    def __init__(self, group):
-        self.group, self._arrays = group, {}
+    def __init__(self, group, recording: _Recording | None):
+        self.group, self._arrays, self._recording = group, {}, recording
 
     def __getitem__(self, name: str):
         if name not in self._arrays:
             self._arrays[name] = self.group[name]
         return self._arrays[name]
+
+    def written(self, key: str, read) -> bytes | None:
+        """The bytes just written under ``key`` (None: deleted, an all-fill chunk). For a store at
+        a URL, as they were sent (a put is atomic and whole: they are the object's bytes, and
+        hashing them saves a GET per chunk object); else ``read(key)``, read back."""
+        if self._recording is not None and key in self._recording.sent:
+            return self._recording.sent.pop(key)
+        return read(key)
+
+
+class _Recording(WrapperStore):
+    """A Zarr store that remembers what was put (bytes) or deleted (None) through it, by key."""
+
+    def __init__(self, store):
+        super().__init__(store)
+        self.sent: dict[str, bytes | None] = {}
+
+    async def set(self, key: str, value) -> None:
+        await self._store.set(key, value)
+        self.sent[key] = value.to_bytes()
+
+    async def delete(self, key: str) -> None:
+        await self._store.delete(key)
+        self.sent[key] = None
 
 
 def verify_store(path, variables: Iterable[str]) -> None:
