@@ -99,7 +99,22 @@ def connect(scheduler, timeout: float = 20.0):
 # on the workers
 
 
-def _chunk_task(payload, target, n_chunks: int, index: int, workers: int | None):
+#: This worker process's stores, by (run, target, chunks): opened once a run, not once a task (on
+#: an object store every read of the arrays' metadata is a request).
+_STORES: dict[tuple, ResultsStore] = {}
+
+
+def _worker_store(run: str, target: str, n_chunks: int) -> ResultsStore:
+    key = (run, target, n_chunks)
+    store = _STORES.get(key)
+    if store is None:
+        if len(_STORES) >= 4:  # earlier runs' (a run's name is unique)
+            _STORES.clear()
+        store = _STORES[key] = ResultsStore(target, n_chunks)
+    return store
+
+
+def _chunk_task(payload, target, n_chunks: int, index: int, workers: int | None, run: str = ""):
     """One chunk on a worker: compute it and write it into the store (or return its arrays).
 
     Returns ``(index, arrays or None)``; arrays only without a store.
@@ -107,7 +122,7 @@ def _chunk_task(payload, target, n_chunks: int, index: int, workers: int | None)
     robot, spec = payload
     store = None
     if target is not None:
-        store = ResultsStore(target, n_chunks)
+        store = _worker_store(run, target, n_chunks)
         if store.is_done(index):  # an earlier attempt wrote it all, then its worker died
             return index, None
     with kernel_threads(1 if workers is None else workers):
@@ -222,6 +237,7 @@ class DaskExecutor:
                 spec.n_chunks,
                 i,
                 self.workers,
+                name,
                 key=(name, i),
                 retries=self.retries,
                 pure=False,
