@@ -62,6 +62,29 @@ def make_sweep(robot, axes, orientations=None, *, distances=True, kind=None):
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+@pytest.fixture(scope="session")
+def s3_server():
+    """A real S3-compatible server on localhost (moto's server mode), for the whole session:
+    see tests/s3_server.py."""
+    import s3_server as server_module
+
+    srv = server_module.start()
+    yield srv
+    srv.stop()
+
+
+@pytest.fixture(scope="session")
+def dask_cluster(s3_server):
+    """One real LocalCluster (two worker processes) for the session: ``(cluster, client)``.
+
+    Its workers' environment points at :func:`s3_server` (for tests/test_store_s3.py); starting
+    one cluster, not one a module, saves the workers' start-up (cablespan's imports, ~10 s)."""
+    from store_helpers import local_cluster
+
+    with local_cluster(env=s3_server.env("writer")) as (cl, client):
+        yield cl, client
+
+
 @pytest.fixture(scope="session", name="make_sweep")
 def make_sweep_fixture():
     """:func:`make_sweep`: a sweep Dataset built directly with ``wrench_closure``."""

@@ -20,7 +20,7 @@ from cablespan.model import load_robot
 from cablespan.poses import Orientations, PositionGrid
 from cablespan.results import DONE_DIR
 from cablespan.sweeps import make_spec, run, sweep
-from store_helpers import CLI, kill_when, local_cluster, markers, ready, run_cli, tree
+from store_helpers import CLI, kill_when, markers, ready, run_cli, tree
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
@@ -29,10 +29,10 @@ ARGS = ["sweep", KNTU, "--count", "30", "--chunk-size", "10", "--progress", "log
 ARGS += ["--no-rrd", "--no-plots"]
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    with local_cluster() as (cl, client):
-        yield cl, client
+@pytest.fixture
+def cluster(dask_cluster):
+    """The session's LocalCluster (tests/conftest.py)."""
+    return dask_cluster
 
 
 @pytest.fixture(scope="module")

@@ -20,7 +20,6 @@ import pytest
 import s3fs  # the s3 extra, which `make test` installs (through dev): never skipped
 import xarray as xr
 
-import s3_server
 from cablespan.model import load_robot
 from cablespan.poses import PositionGrid
 from cablespan.results import DONE_DIR, ResultsStore
@@ -29,7 +28,8 @@ from cablespan.results import store as store_module
 from cablespan.results.lock import LOCK_NAME, StoreLockedError, acquire_lease
 from cablespan.results.store import CREATING_ATTR, url_filesystem
 from cablespan.sweeps import make_spec, run
-from store_helpers import CLI, kill_when, local_cluster, ready, run_cli, tree
+from s3_server import free_port
+from store_helpers import CLI, kill_when, ready, run_cli, tree
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 KNTU = str(ROBOTS / "kntu_planar.toml")
@@ -41,13 +41,6 @@ def _args(out: str, count: int = COUNT) -> list[str]:
             "--no-rrd", "--no-plots", "--out", out]  # fmt: skip
 
 
-@pytest.fixture(scope="session")
-def server():
-    srv = s3_server.start()
-    yield srv
-    srv.stop()
-
-
 def _point_at(mp: pytest.MonkeyPatch, env: dict[str, str]) -> None:
     for k, v in env.items():
         mp.setenv(k, v)
@@ -55,11 +48,11 @@ def _point_at(mp: pytest.MonkeyPatch, env: dict[str, str]) -> None:
 
 
 @pytest.fixture(scope="module")
-def s3_env(server):
+def s3_env(s3_server):
     """This module's environment points at the server as its ``writer`` (as a user's would)."""
     with pytest.MonkeyPatch.context() as mp:
-        _point_at(mp, server.env("writer"))
-        yield server
+        _point_at(mp, s3_server.env("writer"))
+        yield s3_server
     s3fs.S3FileSystem.clear_instance_cache()
 
 
@@ -255,7 +248,7 @@ def test_remote_faults_are_one_line_and_leave_nothing(fault, s3_env, tmp_path, r
     target = f"s3://{bucket}/{request.node.name.replace(' ', '_')}/run.zarr"
     env = s3_env.env({"wrong credentials": "stranger", "read-only": "reader"}.get(fault, "writer"))
     if fault == "unreachable":
-        env["AWS_ENDPOINT_URL"] = f"http://127.0.0.1:{s3_server.free_port()}"  # nobody listens
+        env["AWS_ENDPOINT_URL"] = f"http://127.0.0.1:{free_port()}"  # nobody listens
     expected = {
         "unreachable": "Could not connect to the endpoint URL",
         "wrong credentials": "access denied: The AWS Access Key Id you provided does not exist",
@@ -284,14 +277,8 @@ def test_remote_faults_are_one_line_and_leave_nothing(fault, s3_env, tmp_path, r
 
 
 # ---- Dask: two worker processes write into the server, one killed mid-run ----
-@pytest.fixture(scope="module")
-def cluster(s3_env):
-    with local_cluster(env=s3_env.env("writer")) as (cl, client):  # the workers' environment
-        yield cl, client
-
-
-def test_dask_cluster_with_a_worker_killed_writes_the_same_store(cluster, reference, url):
-    _, client = cluster
+def test_dask_cluster_with_a_worker_killed_writes_the_same_store(dask_cluster, reference, url):
+    _, client = dask_cluster  # tests/conftest.py: its workers' environment points at the server
     ref, robot, spec = reference
     victim = sorted(ready(client).values())[0]
     thread, at_kill = kill_when(lambda: s3_markers(url), 4, victim)
