@@ -196,6 +196,17 @@ def test_a_held_lease_refuses_a_second_writer(url, tmp_path):
     assert s3_tree(url) == {}
 
 
+def test_someone_elses_objects_are_never_touched(url, tmp_path):
+    fs, root = url_filesystem(url)
+    fs.pipe_file(f"{root}/keep.txt", b"precious")
+    xr.Dataset({"a": ("x", [1, 2])}).to_zarr(f"{url}/theirs.zarr", zarr_format=3)
+    for target in (url, f"{url}/theirs.zarr"):  # their objects; their own Zarr group
+        before = s3_tree(url)
+        code, err = run_cli([*_args(target), "--force"], tmp_path)
+        assert code == 1 and "exists and is not a cablespan results store" in err, err
+        assert s3_tree(url) == before  # not even a lease was put among them
+
+
 def test_racing_writers_get_the_lease_exactly_once(url):
     """Conditional puts (If-None-Match: *) against the real server: of eight writers taking
     the lease at the same instant, one holds it and seven are refused."""

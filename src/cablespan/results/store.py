@@ -486,9 +486,10 @@ class ResultsStore:
         store, building = None, False
         try:
             raw = _probe(url)  # fails within seconds: endpoint, credentials, bucket
-            if raw is None:
-                if fs.isfile(root):
-                    raise OutputError(f"{url}: exists and is not a directory; choose another --out")
+            if raw is None and fs.isfile(root):
+                raise OutputError(f"{url}: exists and is not a directory; choose another --out")
+            first = None if raw is None else _parse_attrs(raw)
+            if first is None or not (CREATING_ATTR in first or "robot_hash" in first):
                 found = _entries(fs, root)
                 if found and not found & {LOCK_NAME, DONE_DIR}:
                     raise _not_ours(url)  # someone else's objects: never locked, never touched
