@@ -199,7 +199,9 @@ def test_a_held_lease_refuses_a_second_writer(url, tmp_path):
 def test_someone_elses_objects_are_never_touched(url, tmp_path):
     fs, root = url_filesystem(url)
     fs.pipe_file(f"{root}/keep.txt", b"precious")
-    xr.Dataset({"a": ("x", [1, 2])}).to_zarr(f"{url}/theirs.zarr", zarr_format=3)
+    xr.Dataset({"a": ("x", [1, 2])}).to_zarr(
+        f"{url}/theirs.zarr", zarr_format=3, consolidated=False
+    )
     for target in (url, f"{url}/theirs.zarr"):  # their objects; their own Zarr group
         before = s3_tree(url)
         code, err = run_cli([*_args(target), "--force"], tmp_path)
