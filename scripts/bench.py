@@ -181,7 +181,7 @@ def _stage_kernel():
             m = A.shape[0]
             U = np.zeros((m, n))
             nzi = np.zeros(m, dtype=np.int64)
-            S = np.zeros((n, n))
+            S = np.zeros((n + 1, n))
             zb = np.zeros(n)
             Nb = np.zeros((m, 2))
             t0 = np.zeros(m)

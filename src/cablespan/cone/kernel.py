@@ -803,7 +803,7 @@ def _scratch(m, n, k_t):
         np.zeros(n),  # qv: the query point / a column of R⁻¹
         np.zeros(n + 1, dtype=np.int64),  # seed: a warm-start active set
         np.zeros((n + 1, n + 1)),  # G: Cholesky factor of a carried set's Gram matrix
-        np.zeros((n, n)),  # S: Cholesky factor of W Wᵀ
+        np.zeros((n + 1, n)),  # S: Cholesky factor of W Wᵀ (row n: 1 / its diagonal)
         np.zeros((m, 2)),  # Nb: a null basis (k ≤ 2)
         np.zeros(m),  # t0
         np.zeros(m),  # tt: a candidate null vector
@@ -1286,8 +1286,9 @@ def closure_poses(
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _gram_cholesky(U, nzi, mz, n, S, zb):
-    """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S) and ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if
-    ``W Wᵀ`` is not positive definite at working precision."""
+    """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S[:n], ``1/C_dd`` in S[n]) and
+    ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if ``W Wᵀ`` is not positive definite at working
+    precision."""
     for d in range(n):
         for e in range(d + 1):
             s = 0.0
@@ -1304,15 +1305,16 @@ def _gram_cholesky(U, nzi, mz, n, S, zb):
                 if not s > 0.0:
                     return 0.0
                 S[d, d] = math.sqrt(s)
+                S[n, d] = 1.0 / S[d, d]  # row n: the reciprocals, so solves multiply
             else:
-                S[d, e] = s / S[e, e]
+                S[d, e] = s * S[n, e]
     fro = 0.0
     for col in range(n):
         for d in range(col, n):
             s = 1.0 if d == col else 0.0
             for f in range(col, d):
                 s -= S[d, f] * zb[f]
-            zb[d] = s / S[d, d]
+            zb[d] = s * S[n, d]
             fro += zb[d] * zb[d]
     return 1.0 / math.sqrt(fro)
 
@@ -1330,12 +1332,12 @@ def _project_null(U, nzi, mz, n, S, zb, t0, t):
         s = zb[d]
         for f in range(d):
             s -= S[d, f] * zb[f]
-        zb[d] = s / S[d, d]
+        zb[d] = s * S[n, d]
     for d in range(n - 1, -1, -1):
         s = zb[d]
         for f in range(d + 1, n):
             s -= S[f, d] * zb[f]
-        zb[d] = s / S[d, d]
+        zb[d] = s * S[n, d]
     for jj in range(mz):
         j = nzi[jj]
         s = 0.0
@@ -1352,12 +1354,12 @@ def _project_unit(U, nzi, mz, n, S, zb, j0, t):
         s = U[j0, d]
         for f in range(d):
             s -= S[d, f] * zb[f]
-        zb[d] = s / S[d, d]
+        zb[d] = s * S[n, d]
     for d in range(n - 1, -1, -1):
         s = zb[d]
         for f in range(d + 1, n):
             s -= S[f, d] * zb[f]
-        zb[d] = s / S[d, d]
+        zb[d] = s * S[n, d]
     for jj in range(mz):
         j = nzi[jj]
         s = 0.0
@@ -1594,12 +1596,12 @@ def _open_from_null(U, nzi, mz, n, S, Nb, k, s, yv, prm):
         acc = yv[d]
         for f in range(d):
             acc -= S[d, f] * yv[f]
-        yv[d] = acc / S[d, d]
+        yv[d] = acc * S[n, d]
     for d in range(n - 1, -1, -1):  # back: Cᵀ y = z
         acc = yv[d]
         for f in range(d + 1, n):
             acc -= S[f, d] * yv[f]
-        yv[d] = acc / S[d, d]
+        yv[d] = acc * S[n, d]
     for d in range(n):
         yv[d] = -yv[d]
     return 0 if _certify_open(U, nzi, mz, n, yv, prm, 0) else -1
