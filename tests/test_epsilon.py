@@ -1,5 +1,7 @@
-"""The grasp ε-quality (issue 18) against qhull: exactly on polytopes (frictionless contacts),
-and inside the bracket of inscribed / circumscribed linearised cones for friction cones."""
+"""The grasp ε-quality (issue 18) against independent solvers: qhull (L1) and the zonotope's
+facets by hyperplane shifting (Linf) exactly on polytopes (frictionless contacts), and the
+bracket of qhull on inscribed / circumscribed linearised cones for friction cones and soft
+fingers. The 10^4-grasp run is scripts/epsilon_crosscheck.py."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ import numpy as np
 import pytest
 from scipy.spatial import ConvexHull
 
+from cablespan.feasible.zonotope import capacity_margin
 from cablespan.grasp import Contact, epsilon_quality, load_grasp
 from cablespan.grasp.contacts import moment_length
 
@@ -32,8 +35,12 @@ def _wrenches(contacts):
     return G
 
 
-def _qhull_eps(points):
-    return float(np.min(-ConvexHull(points).equations[:, -1]))
+def _qhull_eps(points, joggle=False):
+    # joggle: for the symmetric linearisations of the seed's grasp, whose exactly coplanar
+    # points qhull cannot triangulate otherwise; it moves them by ~1e-11, far below the
+    # bracket's width (~1e-3 of ε at 64 sides)
+    hull = ConvexHull(points, qhull_options="QJ" if joggle else None)
+    return float(np.min(-hull.equations[:, -1]))
 
 
 @pytest.mark.parametrize("seed", [0])
@@ -46,9 +53,15 @@ def test_epsilon_of_frictionless_grasp_is_qhulls(seed):
     assert e1.lower <= e1.value
     # the direction attains the value: h(u) = max_i u·w_i
     assert np.max(W @ e1.direction) == pytest.approx(e1.value, rel=1e-12)
-    einf = epsilon_quality(contacts, "Linf", max_steps=3)
-    assert einf.closed and einf.lower <= einf.value
-    assert einf.lower >= e1.value * (1 - 1e-9)  # the Minkowski sum contains the hull
+    assert e1.value - e1.lower <= 1e-9 * e1.value
+    # Linf: the zonotope Σ [0, w_i], its inradius by hyperplane shifting (tensions in [0, 1])
+    m = len(W)
+    ref = capacity_margin(W.T, np.zeros(m), np.ones(m), np.zeros((1, 6)))
+    einf = epsilon_quality(contacts, "Linf")
+    assert einf.closed and einf.converged
+    assert einf.value == pytest.approx(ref, rel=1e-9)
+    assert einf.lower <= einf.value <= einf.lower * (1 + 1e-9) + 1e-10
+    assert einf.value >= e1.value  # the Minkowski sum contains the hull
 
 
 def test_not_force_closure_is_zero_with_a_separating_direction():
@@ -78,7 +91,7 @@ def test_friction_cone_inside_the_linearised_bracket():
     linearisations (qhull)."""
     from cablespan.grasp import force_closure
 
-    rng = np.random.default_rng(11)
+    rng = np.random.default_rng(1)
     contacts = _random_pcwf(rng)
     while not force_closure(contacts).closed:
         contacts = _random_pcwf(rng)
@@ -97,7 +110,46 @@ def test_friction_cone_inside_the_linearised_bracket():
         return np.vstack(pts)
 
     lo, hi = _qhull_eps(linearised(False)), _qhull_eps(linearised(True))
-    e = epsilon_quality(contacts, "L1")
-    assert e.closed and 0 < lo < hi
-    assert lo <= e.value * (1 + 1e-9) and e.value <= hi * (1 + 1e-9)
-    assert e.lower <= e.value
+    e = epsilon_quality(contacts, "L1", rtol=1e-6)
+    assert e.closed and e.converged and 0 < lo < hi
+    assert lo <= e.lower <= e.value <= hi  # the proven bracket inside the linearised one
+    assert e.value - e.lower <= 1e-6 * e.value
+
+
+def _linearised_grasp(grasp, k, outer):
+    """Inscribed / circumscribed k-gons for every friction circle, spin vertices kept."""
+    cs = grasp.contacts
+    L = moment_length([c.position for c in cs], [c.mu_spin or 0 for c in cs])
+    ang = 2 * np.pi * np.arange(k) / k
+    pts = []
+    for c in grasp.contacts:
+        G = c.grasp_matrix.copy()
+        G[3:] /= L
+        if c.kind == "FPC":
+            pts.append(G.T)
+            continue
+        r = c.mu / (np.cos(np.pi / k) if outer else 1.0)
+        U = np.stack([np.ones(k), r * np.cos(ang), r * np.sin(ang), np.zeros(k)], axis=1)
+        U = np.vstack([U, [[1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]]])
+        pts.append(U @ G.T)
+    return np.vstack(pts)
+
+
+def test_gold_ingot_b_inside_the_linearised_bracket():
+    """The seed's grasp (b), two linear soft fingers and two frictionless contacts: the proven
+    bracket lies inside qhull's on 64-gon linearisations from both sides."""
+    g = load_grasp("robots/gold_ingot_b.toml")
+    lo = _qhull_eps(_linearised_grasp(g, 64, False), joggle=True)
+    hi = _qhull_eps(_linearised_grasp(g, 64, True), joggle=True)
+    e = epsilon_quality(g, "L1", rtol=1e-6)
+    assert e.closed and e.converged and 0 < lo < hi
+    assert lo <= e.lower <= e.value <= hi
+    assert e.value - e.lower <= 1e-6 * e.value
+    # the direction attains the value: h(u) = max_i h_i(u)
+    hs = [c.scaled_wrench_set(e.moment_length).support(e.direction)[0] for c in g.contacts]
+    assert max(hs) == pytest.approx(e.value, rel=1e-12)
+
+
+def test_bad_norm_is_refused():
+    with pytest.raises(ValueError, match="norm: expected one of L1, Linf"):
+        epsilon_quality(load_grasp("robots/gold_ingot_a.toml"), "L2")

@@ -32,8 +32,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--epsilon",
         action="store_true",
-        help="also print the Ferrari–Canny ε-quality, L1 and Linf (exact cones; can take "
-        "seconds: a qhull rebuild per refinement round)",
+        help="also print the Ferrari–Canny ε-quality, L1 and Linf (exact cones, proven to 1e-9 "
+        "relative; curved cones can take a minute: a qhull rebuild per refinement round)",
     )
     parser.add_argument(
         "--repeat",
