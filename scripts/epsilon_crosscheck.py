@@ -22,7 +22,7 @@ import argparse
 import time
 
 import numpy as np
-from scipy.spatial import ConvexHull
+from scipy.spatial import ConvexHull, QhullError
 
 from cablespan.feasible.zonotope import capacity_margin
 from cablespan.grasp import Contact, epsilon_quality
@@ -51,8 +51,9 @@ def _qhull_eps(points):
     """ε of co(points) about the origin: the smallest facet offset (≤ 0: not inside)."""
     try:
         return float(np.min(-ConvexHull(points).equations[:, -1]))
-    except Exception:  # flat: no interior
-        return 0.0
+    except QhullError:  # the k-gon points of one circle are coplanar: qhull needs a joggle,
+        # which moves them by ~1e-11, far below the bracket's width (~1e-5 of ε at 256 sides)
+        return float(np.min(-ConvexHull(points, qhull_options="QJ").equations[:, -1]))
 
 
 def _linearised(contacts, k, outer):
