@@ -8,8 +8,8 @@ independent solvers on many random grasps.
   verdict (closed or not) must match.
 * **Curved cones** (PCwF and SFCl contacts, 3–5, random μ and μ_s): qhull over the inscribed and
   the circumscribed k-gon linearisation of every friction circle (the soft finger's spin
-  vertices kept) brackets the exact L1 value: lo ≤ ε ≤ hi is required, and the proven bracket
-  of :func:`epsilon_quality` itself must be within ``rtol``.
+  vertices kept) brackets the exact L1 value: the proven bracket of :func:`epsilon_quality`
+  must overlap [lo, hi], and be within ``rtol``.
 
 Prints the counts and the worst deviations; exits 1 on any disagreement.
 
@@ -117,8 +117,12 @@ def check_curved(rng, count, k, rtol):
         e = epsilon_quality(contacts, "L1", rtol=rtol)
         lo = max(_qhull_eps(_linearised(contacts, k, False)), 0.0)
         hi = max(_qhull_eps(_linearised(contacts, k, True)), 0.0)
-        if not (lo <= e.value * (1 + 1e-12) and e.value <= hi * (1 + 1e-12)):
-            raise SystemExit(f"curved: ε = {e.value!r} outside the linearised [{lo!r}, {hi!r}]")
+        # both are proven brackets of the same ε: they must overlap (at rtol 1e-9 the proven
+        # one is a point at that scale)
+        if not (e.value >= lo * (1 - 1e-12) and e.lower <= hi * (1 + 1e-12)):
+            raise SystemExit(
+                f"curved: ε ∈ [{e.lower!r}, {e.value!r}] misses the linearised [{lo!r}, {hi!r}]"
+            )
         if lo > 0.0 and not e.closed:
             raise SystemExit("curved: the inscribed linearisation is closed, ε calls it open")
         if e.closed:
