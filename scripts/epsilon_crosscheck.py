@@ -27,6 +27,7 @@ from scipy.spatial import ConvexHull, QhullError
 from cablespan.feasible.zonotope import capacity_margin
 from cablespan.grasp import Contact, epsilon_quality
 from cablespan.grasp.contacts import moment_length
+from cablespan.testing.grasps import linearised_wrench_points
 
 
 def _box_contacts(rng, kinds):
@@ -54,27 +55,6 @@ def _qhull_eps(points):
     except QhullError:  # the k-gon points of one circle are coplanar: qhull needs a joggle,
         # which moves them by ~1e-11, far below the bracket's width (~1e-5 of ε at 256 sides)
         return float(np.min(-ConvexHull(points, qhull_options="QJ").equations[:, -1]))
-
-
-def _linearised(contacts, k, outer):
-    """The contact wrench sets with each friction circle replaced by a k-gon (inscribed, or
-    circumscribed: radius μ / cos(π/k)); the spin vertices of a soft finger kept."""
-    L = moment_length([c.position for c in contacts], [c.mu_spin or 0.0 for c in contacts])
-    ang = 2 * np.pi * np.arange(k) / k
-    pts = []
-    for c in contacts:
-        G = c.grasp_matrix.copy()
-        G[3:] /= L
-        if c.kind == "FPC":
-            pts.append(G.T)
-            continue
-        r = c.mu / (np.cos(np.pi / k) if outer else 1.0)
-        U = np.stack([np.ones(k), r * np.cos(ang), r * np.sin(ang)], axis=1)
-        if c.kind == "SFCl":
-            U = np.column_stack([U, np.zeros(k)])
-            U = np.vstack([U, [[1.0, 0.0, 0.0, c.mu_spin], [1.0, 0.0, 0.0, -c.mu_spin]]])
-        pts.append(U @ G.T)
-    return np.vstack(pts)
 
 
 def check_fpc(rng, count, every=1000):
@@ -115,8 +95,8 @@ def check_curved(rng, count, k, rtol):
         kinds = [str(rng.choice(["PCwF", "SFCl"])) for _ in range(int(rng.integers(3, 6)))]
         contacts = _box_contacts(rng, kinds)
         e = epsilon_quality(contacts, "L1", rtol=rtol)
-        lo = max(_qhull_eps(_linearised(contacts, k, False)), 0.0)
-        hi = max(_qhull_eps(_linearised(contacts, k, True)), 0.0)
+        lo = max(_qhull_eps(linearised_wrench_points(contacts, k, False)), 0.0)
+        hi = max(_qhull_eps(linearised_wrench_points(contacts, k, True)), 0.0)
         # both are proven brackets of the same ε: they must overlap (at rtol 1e-9 the proven
         # one is a point at that scale)
         if not (e.value >= lo * (1 - 1e-12) and e.lower <= hi * (1 + 1e-12)):

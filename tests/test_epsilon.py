@@ -12,6 +12,7 @@ from scipy.spatial import ConvexHull
 from cablespan.feasible.zonotope import capacity_margin
 from cablespan.grasp import Contact, epsilon_quality, load_grasp
 from cablespan.grasp.contacts import moment_length
+from cablespan.testing.grasps import linearised_wrench_points
 
 
 def _box_fpc(rng):
@@ -95,52 +96,20 @@ def test_friction_cone_inside_the_linearised_bracket():
     contacts = _random_pcwf(rng)
     while not force_closure(contacts).closed:
         contacts = _random_pcwf(rng)
-    L = moment_length([c.position for c in contacts])
-    k = 48
-    ang = 2 * np.pi * np.arange(k) / k
-
-    def linearised(outer):
-        pts = []
-        for c in contacts:
-            G = c.grasp_matrix.copy()
-            G[3:] /= L
-            r = c.mu / (np.cos(np.pi / k) if outer else 1.0)
-            U = np.stack([np.ones(k), r * np.cos(ang), r * np.sin(ang)], axis=1)
-            pts.append(U @ G.T)
-        return np.vstack(pts)
-
-    lo, hi = _qhull_eps(linearised(False)), _qhull_eps(linearised(True))
+    lo = _qhull_eps(linearised_wrench_points(contacts, 48, False))
+    hi = _qhull_eps(linearised_wrench_points(contacts, 48, True))
     e = epsilon_quality(contacts, "L1", rtol=1e-6)
     assert e.closed and e.converged and 0 < lo < hi
     assert lo <= e.lower <= e.value <= hi  # the proven bracket inside the linearised one
     assert e.value - e.lower <= 1e-6 * e.value
 
 
-def _linearised_grasp(grasp, k, outer):
-    """Inscribed / circumscribed k-gons for every friction circle, spin vertices kept."""
-    cs = grasp.contacts
-    L = moment_length([c.position for c in cs], [c.mu_spin or 0 for c in cs])
-    ang = 2 * np.pi * np.arange(k) / k
-    pts = []
-    for c in grasp.contacts:
-        G = c.grasp_matrix.copy()
-        G[3:] /= L
-        if c.kind == "FPC":
-            pts.append(G.T)
-            continue
-        r = c.mu / (np.cos(np.pi / k) if outer else 1.0)
-        U = np.stack([np.ones(k), r * np.cos(ang), r * np.sin(ang), np.zeros(k)], axis=1)
-        U = np.vstack([U, [[1, 0, 0, c.mu_spin], [1, 0, 0, -c.mu_spin]]])
-        pts.append(U @ G.T)
-    return np.vstack(pts)
-
-
 def test_gold_ingot_b_inside_the_linearised_bracket():
     """The seed's grasp (b), two linear soft fingers and two frictionless contacts: the proven
     bracket lies inside qhull's on 64-gon linearisations from both sides."""
     g = load_grasp("robots/gold_ingot_b.toml")
-    lo = _qhull_eps(_linearised_grasp(g, 64, False), joggle=True)
-    hi = _qhull_eps(_linearised_grasp(g, 64, True), joggle=True)
+    lo = _qhull_eps(linearised_wrench_points(g.contacts, 64, False), joggle=True)
+    hi = _qhull_eps(linearised_wrench_points(g.contacts, 64, True), joggle=True)
     e = epsilon_quality(g, "L1", rtol=1e-6)
     assert e.closed and e.converged and 0 < lo < hi
     assert lo <= e.lower <= e.value <= hi

@@ -640,6 +640,17 @@ def _refit(U, S, cS, k, n, b, G, y):
 # One pose, one chunk, the parallel drivers
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, error_model="numpy")
+def _minus_sum(U, nzi, mz, n, y):
+    """``y = −Σ w_j`` over the generators (a candidate separating direction); returns y."""
+    for d in range(n):
+        s = 0.0
+        for jj in range(mz):
+            s += U[nzi[jj], d]
+        y[d] = -s
+    return y
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
     """Closure of one pose (generators = rows of ``U[nzi[:mz]]``): (closed, iterations).
 
@@ -664,20 +675,17 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
     rho = prm[_P_RHO]
     total = 0
     warm_ok = flags[_WARM_POSES] and have_prev
-    if flags[_CERTIFICATES] and rho > 0.0 and 1 <= mz - n <= 2:
-        # a null space of dimension 1 or 2: one null basis decides either way (_certify); after
-        # an open pose, the cheap separating direction −Σ w_j (checked as it is) is tried first
-        if last[0] == 0 and not want_dist:
-            for d in range(n):
-                s = 0.0
-                for jj in range(mz):
-                    s += U[nzi[jj], d]
-                yv[d] = -s
-            if _certify_open(U, nzi, mz, n, yv, prm, 0):
-                return False, 0
-        verdict = _certify(
-            U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, warm_ok and last[0] == 1, yv, not want_dist
-        )
+    if flags[_CERTIFICATES] and rho > 0.0:
+        labels_mode = not want_dist
+        # with a null space of dimension 1 or 2 the null basis decides open poses too
+        # (_certify), and −Σ w_j is only checked as it is; otherwise _certify_open takes steps
+        by_null = 1 <= mz - n <= 2
+        steps = 0 if by_null else 8
+        tried_open = labels_mode and last[0] == 0  # after an open pose, the open proof first
+        if tried_open and _certify_open(U, nzi, mz, n, _minus_sum(U, nzi, mz, n, yv), prm, steps):
+            return False, 0
+        use_tw = warm_ok and last[0] == 1
+        verdict = _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, use_tw, yv, labels_mode)
         if verdict == 1:
             last[0] = 1
             for jj in range(mz):
@@ -686,33 +694,14 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
                 for tv in range(k_t):
                     drow[tv] = 0.0
             return True, 0
-        if verdict == 0:
+        if verdict == 0 or (
+            labels_mode
+            and not tried_open
+            and not by_null
+            and _certify_open(U, nzi, mz, n, _minus_sum(U, nzi, mz, n, yv), prm, steps)
+        ):
             last[0] = 0
             return False, 0
-        last[0] = -1
-    elif flags[_CERTIFICATES] and rho > 0.0:
-        labels_mode = not want_dist
-        for attempt in range(2):
-            try_open = (attempt == 0) == (last[0] == 0)
-            if try_open and labels_mode:
-                for d in range(n):
-                    s = 0.0
-                    for jj in range(mz):
-                        s += U[nzi[jj], d]
-                    yv[d] = -s
-                if _certify_open(U, nzi, mz, n, yv, prm, 8):
-                    last[0] = 0
-                    return False, 0
-            elif not try_open:
-                use_tw = warm_ok and last[0] == 1
-                if _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, use_tw, yv, False) == 1:
-                    last[0] = 1
-                    for jj in range(mz):
-                        tw[nzi[jj]] = tt[nzi[jj]]
-                    if want_dist:
-                        for tv in range(k_t):
-                            drow[tv] = 0.0
-                    return True, 0
         last[0] = -1
     if flags[_ONE_QUERY] and not want_dist and rho > 0.0 and not warm_ok:
         verdict, it, kk = _one_query(
@@ -1320,6 +1309,22 @@ def _gram_cholesky(U, nzi, mz, n, S, zb):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
+def _gram_solve(S, n, z):
+    """``z ← (W Wᵀ)⁻¹ z`` in place: forward ``C u = z``, back ``Cᵀ z = u``, with the Cholesky
+    factor C in S[:n] and its reciprocal diagonal in S[n] (:func:`_gram_cholesky`)."""
+    for d in range(n):
+        s = z[d]
+        for f in range(d):
+            s -= S[d, f] * z[f]
+        z[d] = s * S[n, d]
+    for d in range(n - 1, -1, -1):
+        s = z[d]
+        for f in range(d + 1, n):
+            s -= S[f, d] * z[f]
+        z[d] = s * S[n, d]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
 def _project_null(U, nzi, mz, n, S, zb, t0, t):
     """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` with the Cholesky factor in S (entries of zero rows: 0)."""
     for d in range(n):
@@ -1328,44 +1333,13 @@ def _project_null(U, nzi, mz, n, S, zb, t0, t):
             j = nzi[jj]
             s += U[j, d] * t0[j]
         zb[d] = s
-    for d in range(n):
-        s = zb[d]
-        for f in range(d):
-            s -= S[d, f] * zb[f]
-        zb[d] = s * S[n, d]
-    for d in range(n - 1, -1, -1):
-        s = zb[d]
-        for f in range(d + 1, n):
-            s -= S[f, d] * zb[f]
-        zb[d] = s * S[n, d]
+    _gram_solve(S, n, zb)
     for jj in range(mz):
         j = nzi[jj]
         s = 0.0
         for d in range(n):
             s += U[j, d] * zb[d]
         t[j] = t0[j] - s
-
-
-@njit(cache=True, fastmath=False, error_model="numpy")
-def _project_unit(U, nzi, mz, n, S, zb, j0, t):
-    """``t = P e_j0 = e_j0 − Wᵀ (W Wᵀ)⁻¹ w_j0``: :func:`_project_null` of a unit tension, whose
-    image ``W e_j0`` is the generator itself (no product to form)."""
-    for d in range(n):
-        s = U[j0, d]
-        for f in range(d):
-            s -= S[d, f] * zb[f]
-        zb[d] = s * S[n, d]
-    for d in range(n - 1, -1, -1):
-        s = zb[d]
-        for f in range(d + 1, n):
-            s -= S[f, d] * zb[f]
-        zb[d] = s * S[n, d]
-    for jj in range(mz):
-        j = nzi[jj]
-        s = 0.0
-        for d in range(n):
-            s += U[j, d] * zb[d]
-        t[j] = (1.0 if j == j0 else 0.0) - s
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -1446,7 +1420,10 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
     for jj in range(mz):
         if got == k:
             break
-        _project_unit(U, nzi, mz, n, S, zb, nzi[jj], t)
+        j0 = nzi[jj]
+        t0[j0] = 1.0
+        _project_null(U, nzi, mz, n, S, zb, t0, t)
+        t0[j0] = 0.0
         before = 0.0
         for ii in range(mz):
             before += t[nzi[ii]] * t[nzi[ii]]
@@ -1592,16 +1569,7 @@ def _open_from_null(U, nzi, mz, n, S, Nb, k, s, yv, prm):
             j = nzi[ii]
             acc += U[j, d] * s[j]
         yv[d] = acc
-    for d in range(n):  # forward: C z = W s
-        acc = yv[d]
-        for f in range(d):
-            acc -= S[d, f] * yv[f]
-        yv[d] = acc * S[n, d]
-    for d in range(n - 1, -1, -1):  # back: Cᵀ y = z
-        acc = yv[d]
-        for f in range(d + 1, n):
-            acc -= S[f, d] * yv[f]
-        yv[d] = acc * S[n, d]
+    _gram_solve(S, n, yv)
     for d in range(n):
         yv[d] = -yv[d]
     return 0 if _certify_open(U, nzi, mz, n, yv, prm, 0) else -1

@@ -158,6 +158,15 @@ _ANCHOR_COLOR = [110, 110, 110]
 _PLATFORM_COLOR = [120, 80, 190]
 _CABLE_COLOR = [50, 110, 200, 255]
 
+#: The robot's entities, shown in every 3-D / 2-D view of a sweep or trajectory recording.
+ROBOT_ENTITIES = (
+    "/world/frame/anchors",
+    "/world/frame/anchor_labels",
+    "/world/platform/attachments",
+    "/world/platform/origin",
+    "/world/cables",
+)
+
 
 # ---------------------------------------------------------------------------------------------
 # Colours
@@ -602,14 +611,7 @@ def _sweep_blueprint(
     """The layout, with every view's contents listed entity by entity. The first quality metric
     (``quality``) is shown, the others are one click away (their eye in the blueprint tree)."""
     Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
-    world = [
-        "/world/frame/anchors",
-        "/world/frame/anchor_labels",
-        "/world/platform/attachments",
-        "/world/platform/origin",
-        "/world/cables",
-        "/workspace/orientation",
-    ]
+    world = [*ROBOT_ENTITIES, "/workspace/orientation"]
     if has_attachment_labels:
         world.append("/world/platform/attachment_labels")
     if has_body:
@@ -1283,14 +1285,7 @@ def _log_trajectory(rec, robot, positions, rotations, closure, valid, distance, 
         columns=rr.TextLog.columns(text=texts, level=levels),
     )
     Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
-    world = [
-        "/world/frame/anchors",
-        "/world/frame/anchor_labels",
-        "/world/platform/attachments",
-        "/world/platform/origin",
-        "/world/cables",
-        "/trajectory/path",
-    ]
+    world = [*ROBOT_ENTITIES, "/trajectory/path"]
     if _attachment_label_groups(robot, planar) is not None:
         world.append("/world/platform/attachment_labels")
     if _has_body(robot, planar):

@@ -806,6 +806,21 @@ class _Recording(WrapperStore):
         self.sent[key] = None
 
 
+def _member(group, name: str, what: str, optional: bool = False):
+    """``group[name]``, or one line saying that the store's ``what`` (variable, coordinate) is
+    missing (None instead if ``optional``) or its metadata unreadable."""
+    try:
+        return group[name]
+    except KeyError:
+        if optional:
+            return None
+        raise integrity.DamagedStoreError(f"{what} {name} is missing") from None
+    except Exception as exc:
+        raise integrity.DamagedStoreError(
+            f"{name}/zarr.json is unreadable ({integrity.describe_error(exc)})"
+        ) from None
+
+
 def verify_store(path, variables: Iterable[str]) -> None:
     """Check a finished store before reading it: metadata, arrays, markers and checksums.
 
@@ -829,14 +844,7 @@ def verify_store(path, variables: Iterable[str]) -> None:
         if not isinstance(sweep, dict) or "chunk_shape" not in sweep:
             # a dataset saved by xarray itself (no sweep chunks, no markers): its arrays only
             for name in variables:
-                try:
-                    group[name]
-                except KeyError:
-                    raise integrity.DamagedStoreError(f"variable {name} is missing") from None
-                except Exception as exc:
-                    raise integrity.DamagedStoreError(
-                        f"{name}/zarr.json is unreadable ({integrity.describe_error(exc)})"
-                    ) from None
+                _member(group, name, "variable")
             return
         try:
             dims = list(sweep["dims"])
@@ -845,27 +853,12 @@ def verify_store(path, variables: Iterable[str]) -> None:
             raise integrity.DamagedStoreError("its sweep attribute is unreadable") from None
         sizes = {}
         for d in dims:
-            try:
-                coord = group[d]
-            except KeyError:
-                if d in ("pose",):
-                    continue
-                raise integrity.DamagedStoreError(f"coordinate {d} is missing") from None
-            except Exception as exc:
-                raise integrity.DamagedStoreError(
-                    f"{d}/zarr.json is unreadable ({integrity.describe_error(exc)})"
-                ) from None
-            sizes[d] = int(coord.shape[0])
+            coord = _member(group, d, "coordinate", optional=d == "pose")  # pose lists have none
+            if coord is not None:
+                sizes[d] = int(coord.shape[0])
         expected = {}
         for name in variables:
-            try:
-                arr = group[name]
-            except KeyError:
-                raise integrity.DamagedStoreError(f"variable {name} is missing") from None
-            except Exception as exc:
-                raise integrity.DamagedStoreError(
-                    f"{name}/zarr.json is unreadable ({integrity.describe_error(exc)})"
-                ) from None
+            arr = _member(group, name, "variable")
             names = list(arr.metadata.dimension_names or ())
             want = tuple(sizes.get(d, arr.shape[k]) for k, d in enumerate(names))
             expected[name] = (want, arr.dtype, None)
