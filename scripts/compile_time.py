@@ -71,6 +71,11 @@ def main() -> None:
     parser.add_argument("--robot", default="robots/ipanema_1.toml")
     parser.add_argument("--resolution", type=float, default=0.5, help="grid step, m")
     parser.add_argument("--top", type=int, default=15, help="rows of the compile table")
+    parser.add_argument(
+        "--signatures",
+        action="store_true",
+        help="also list every function compiled for more than one signature, with its signatures",
+    )
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         cache = str(Path(tmp) / "numba-cache")
@@ -102,6 +107,17 @@ def main() -> None:
         print(
             f"  {s['seconds']:6.1f} s  depth {s['depth']}  {s['name'].removeprefix('cablespan.')}"
         )
+    if args.signatures:
+        by_name: dict[str, dict[str, float]] = {}
+        for s in cold["spans"]:
+            sigs = by_name.setdefault(s["name"], {})
+            sigs[s["args"]] = sigs.get(s["args"], 0.0) + s["seconds"]
+        multi = {name: sigs for name, sigs in by_name.items() if len(sigs) > 1}
+        print(f"functions compiled for more than one signature: {len(multi)}")
+        for name, sigs in sorted(multi.items(), key=lambda kv: -sum(kv[1].values())):
+            print(f"  {name.removeprefix('cablespan.')}: {len(sigs)} signatures")
+            for sig, seconds in sigs.items():
+                print(f"    {seconds:6.1f} s  {sig}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """Compiled batch closure: the seed's cone distance (§III) and closure test (§IV) in numba.
 
-Two entry points, both parallel over poses (``prange`` over chunks of consecutive poses, one chunk
-per task, all per-thread scratch of fixed size, no Python per pose):
+Two entry points, both parallel over poses (chunks of consecutive poses, handed to threads by
+:func:`cablespan.cone.threads.run_chunks`; all per-thread scratch of fixed size, no Python per
+pose):
 
 * :func:`closure_batch` — the contract of :func:`cablespan.batch.closure_batch_reference`: same
   arguments, same labels, distances to rounding;
@@ -43,6 +44,13 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     tolerance stop reached only through the state's defect) is recomputed cold, the reference's
     own path.
 
+**Compile once.** An integer or boolean constant passed to another compiled function, or the
+first value of a variable that is, is written ``np.int64(0)`` / ``np.bool_(False)``: numba
+compiles a callee once per argument type, and a bare ``0`` or ``False`` is typed
+``Literal[int](0)`` / ``Literal[bool](False)`` at first, which compiled ``_pose``, ``_query``,
+``_subproblem``, ``_add`` and ``_drop`` two to four times each (``scripts/compile_time.py
+--signatures`` lists every function compiled for more than one signature).
+
 **Tolerances** (all from :mod:`cablespan.tolerances`, passed to the compiled code as arguments so
 that they are not frozen into the on-disk cache; no new ones):
 
@@ -64,12 +72,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from . import tolerances as tol
 from .basis import pivoted_basis
 from .batch import BatchClosure
 from .closure import regular_simplex, simplex_inradius
+from .threads import run_chunks
 
 __all__ = ["MOTIONS", "PoseClosure", "closure_batch", "closure_poses"]
 
@@ -274,7 +283,7 @@ def _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, n
     """Lawson–Hanson on the pool ``A_{k+1}`` (see ``_ActiveCone.solve_subproblem``); new size."""
     guard = 4 * (n + 1) * (n + 1)
     for _ in range(guard):
-        imin = -1
+        imin = np.int64(-1)
         amin = np.inf
         for i in range(kk):
             if c[i] < 0.0:
@@ -291,7 +300,7 @@ def _subproblem(U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, n
             continue
         for i in range(kk):
             x[i] = c[i]
-        best = -1
+        best = np.int64(-1)
         best_val = _noise(U, kk, n, bnorm, r, act, c, prm) + prm[_P_ANGLE] * _norm(r, n)
         for kp in range(npool):
             taken = False
@@ -334,7 +343,7 @@ _INSIDE, _OUTSIDE, _CUT = 0, 1, 2
 def _polar_noise(h, n, bnorm, c, prm):
     """Noise of a polar start (``h ≤ 0``): 0 if ``h`` is below minus the rounding floor of ``|b|``
     (a proof that every generator is on the far side of ``b``), else ``inf``."""
-    return 0.0 if h < -_floor(0, n, bnorm, c, prm) else np.inf
+    return 0.0 if h < -_floor(np.int64(0), n, bnorm, c, prm) else np.inf
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -357,21 +366,21 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         return _INSIDE, 0.0, 0, 0, 0.0
     for d in range(n):
         r[d] = b[d]
-    kk = 0
+    kk = np.int64(0)
     if mz == 0:
         return _OUTSIDE, bnorm, 0, 0, 0.0
     gram = prm[_P_GRAM]
     angle = prm[_P_ANGLE]
     have_h = False
     h = 0.0
-    j = -1
+    j = np.int64(-1)
     if nseed == 0:
         h, j = _support(U, nzi, mz, b, n)
         have_h = True
         if h <= 0.0:  # "polar": p = 0
             return _OUTSIDE, bnorm, 0, 0, _polar_noise(h, n, bnorm, c, prm)
     else:
-        npool = 0
+        npool = np.int64(0)
         for s in range(nseed):
             if _add(U, seed[s], npool, kk, n, b, r, act, key, M, Atb, c, v, w, ap, gram):
                 pool[npool] = seed[s]
@@ -389,7 +398,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             if c[i] < 0.0:
                 spoilt = True
         if spoilt or _defect(U, kk, n, r, act) > angle * _norm(r, n) + _floor(kk, n, bnorm, c, prm):
-            kk = 0
+            kk = np.int64(0)
             for d in range(n):
                 r[d] = b[d]
             h, j = _support(U, nzi, mz, b, n)
@@ -705,7 +714,7 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
         last[0] = -1
     if flags[_ONE_QUERY] and not want_dist and rho > 0.0 and not warm_ok:
         verdict, it, kk = _one_query(
-            U, nzi, mz, m, n, st, E, Q, R, qv, seed, 0, prm, flags[_MARGIN_CUT]
+            U, nzi, mz, m, n, st, E, Q, R, qv, seed, np.int64(0), prm, flags[_MARGIN_CUT]
         )
         total += it
         if verdict >= 0:
@@ -737,7 +746,7 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
                     drow[tv] = 0.0
                 prev_k = -1
                 continue
-        ns = 0
+        ns = np.int64(0)
         if warm_ok and k > 0:
             ns = k
             for i in range(ns):
@@ -751,7 +760,7 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
         if ns > 0 and out == _OUTSIDE and not nz < np.inf and not dist < 0.5 * rho:
             # a warm start ended "outside" without a proof (a stall, the cap, a stop through
             # the defect): the reference's cold iteration decides instead
-            out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, 0, cut, prm)
+            out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, np.int64(0), cut, prm)
             total += it
         prev_k = kk
         for i in range(kk):
@@ -819,18 +828,23 @@ def _invalid(T, want_dist, drow):
 # measured 25 % slower (IPAnema 1, 1.03 M poses: 1.55 M against 2.03 M poses/s, old and new
 # processes alternated three times), and was reverted in commit 3761e39. Do not fold them
 # without an A/B of scripts/bench.py.
-@njit(cache=True, fastmath=False, error_model="numpy")
-def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist):
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
+def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist):
     n = W.shape[1]
     m = W.shape[2]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+    fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
     nzi = np.zeros(m, dtype=np.int64)
-    have_prev = False
+    have_prev = np.bool_(False)
     for p in range(lo, hi):
+        if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
+            fresh += chunk
+            st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+            have_prev = np.bool_(False)
         drow = dist[p]
         ok = valid[p]
-        mz = 0
+        mz = np.int64(0)
         if ok:
             for j in range(m):
                 s = 0.0
@@ -849,24 +863,14 @@ def _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, 
             closure[p] = False
             iters[p] = 0
             _invalid(T, want_dist, drow)
-            have_prev = False
+            have_prev = np.bool_(False)
             continue
         c, it = _pose(
             U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
-        have_prev = True
-
-
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _kernel_matrices(W, valid, T, flags, prm, want_dist, chunk, closure, iters, dist):
-    N = W.shape[0]
-    nchunks = (N + chunk - 1) // chunk
-    for ci in prange(nchunks):
-        lo = ci * chunk
-        hi = min(N, lo + chunk)
-        _chunk_matrices(lo, hi, W, valid, T, flags, prm, want_dist, closure, iters, dist)
+        have_prev = np.bool_(True)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -946,18 +950,23 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     return True, mz
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
-    lo, hi, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
+    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
 ):
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+    fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
     nzi = np.zeros(m, dtype=np.int64)
     Rm = np.eye(3)
-    have_prev = False
+    have_prev = np.bool_(False)
     for p in range(lo, hi):
+        if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
+            fresh += chunk
+            st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+            have_prev = np.bool_(False)
         if code == 3:
             ri = p if Rs.shape[0] > 1 else 0
             for d in range(3):
@@ -978,43 +987,14 @@ def _chunk_poses(
             closure[p] = False
             iters[p] = 0
             _invalid(T, want_dist, drow)
-            have_prev = False
+            have_prev = np.bool_(False)
             continue
         c, it = _pose(
             U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
-        have_prev = True
-
-
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _kernel_poses(
-    code, A, B, P, Rs, thetas, T, flags, prm, want_dist, chunk, closure, valid, iters, dist
-):
-    N = P.shape[0]
-    nchunks = (N + chunk - 1) // chunk
-    for ci in prange(nchunks):
-        lo = ci * chunk
-        hi = min(N, lo + chunk)
-        _chunk_poses(
-            lo,
-            hi,
-            code,
-            A,
-            B,
-            P,
-            Rs,
-            thetas,
-            T,
-            flags,
-            prm,
-            want_dist,
-            closure,
-            valid,
-            iters,
-            dist,
-        )
+        have_prev = np.bool_(True)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -1090,7 +1070,9 @@ def closure_batch(
 
         Iteration counts do depend on them.
     chunk : int
-        Consecutive poses per parallel task (warm starts run along a chunk).
+        Consecutive poses that warm each other (each chunk starts afresh, so the results do not
+        depend on the number of threads); threads take ranges of whole chunks
+        (:func:`cablespan.cone.threads.run_chunks`).
 
     Returns
     -------
@@ -1116,7 +1098,12 @@ def closure_batch(
     iters = np.zeros(N, dtype=np.int32)
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
-        _kernel_matrices(W, valid, T, flags, prm, bool(distances), int(chunk), closure, iters, dist)
+        run_chunks(
+            _chunk_matrices,
+            N,
+            chunk,
+            (W, valid, T, flags, prm, bool(distances), closure, iters, dist),
+        )
     return BatchClosure(closure=closure, iterations=iters, distances=dist if distances else None)
 
 
@@ -1248,23 +1235,8 @@ def closure_poses(
     iters = np.zeros(N, dtype=np.int32)
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
-        _kernel_poses(
-            code,
-            A,
-            B,
-            P,
-            np.ascontiguousarray(Rs),
-            th,
-            T,
-            flags,
-            prm,
-            bool(distances),
-            chunk,
-            closure,
-            valid,
-            iters,
-            dist,
-        )
+        args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
+        run_chunks(_chunk_poses, N, chunk, (*args, closure, valid, iters, dist))
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
     )
@@ -1572,7 +1544,7 @@ def _open_from_null(U, nzi, mz, n, S, Nb, k, s, yv, prm):
     _gram_solve(S, n, yv)
     for d in range(n):
         yv[d] = -yv[d]
-    return 0 if _certify_open(U, nzi, mz, n, yv, prm, 0) else -1
+    return 0 if _certify_open(U, nzi, mz, n, yv, prm, np.int64(0)) else -1
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
