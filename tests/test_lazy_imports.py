@@ -73,3 +73,38 @@ def test_the_probe_sees_a_heavy_import(tmp_path):
     code, modules = _loaded([*argv, "--no-rrd", "--no-plots"])
     assert code == 0
     assert {"xarray", "zarr", "numba"} <= modules
+
+
+ENTRY_PROBE = """
+import contextlib, io, json, sys
+from cablespan.cli import entry
+sys.argv = ["cablespan", *json.loads(sys.argv[1])]
+out = io.StringIO()
+with contextlib.redirect_stdout(out):
+    try:
+        entry()
+    except SystemExit as exc:
+        code = exc.code
+print(json.dumps({"code": code, "out": out.getvalue(),
+                  "modules": sorted({m.split('.')[0] for m in sys.modules})}))
+"""
+
+
+def test_the_check_command_runs_its_kernels_as_python():
+    """The console script runs ``check``'s kernels as Python (cablespan.jit): no numba, no scipy
+    (numba's target context imports scipy's BLAS); the same verdict as the compiled kernels."""
+    argv = ["check", "robots/ipanema_1.toml", "--position", "0", "0", "1", "--json"]
+    proc = subprocess.run(
+        [sys.executable, "-c", ENTRY_PROBE, json.dumps(argv)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+    )
+    result = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert result["code"] == 0
+    heavy = {"numba", "scipy", "xarray", "rerun", "matplotlib"}
+    assert sorted(heavy & set(result["modules"])) == []
+    checked = json.loads(result["out"])
+    assert checked["closed"] is True and checked["tension_factor"] is not None

@@ -7,6 +7,7 @@ import importlib
 import sys
 
 from ..errors import CablespanError
+from ..jit import interpret, interpreted
 from ..version import __version__
 
 #: subcommand name -> (module in this package, its one-line help). Each module defines
@@ -56,6 +57,9 @@ SUBCOMMANDS: dict[str, tuple[str, str]] = {
 
 #: the subcommands that run compiled kernels: on a cold JIT cache they say that they compile
 COMPILING = frozenset({"grasp", "check", "sweep", "record", "shape"})
+#: the subcommands that compute one pose: the console script runs their kernels as Python
+#: (:mod:`cablespan.jit`), which answers in a fraction of the time that starting numba takes
+INTERPRETED = frozenset({"check"})
 _ANNOUNCING: list[bool] = []  # announce_compiles() is registered once per process
 
 
@@ -132,7 +136,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit status (0 success, 1 a domain error, 2 a usage error)."""
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv).parse_args(argv)
-    if args.command in COMPILING and not _ANNOUNCING and sys.stderr.isatty():  # like a progress bar
+    compiling = args.command in COMPILING and not interpreted()
+    if compiling and not _ANNOUNCING and sys.stderr.isatty():  # like a progress bar
         announce_compiles()
         _ANNOUNCING.append(True)
     try:
@@ -154,12 +159,15 @@ INTERRUPTED = (130, 143)
 
 
 def entry() -> None:  # pragma: no cover - exercised by the real-process tests
-    """The console script: :func:`main`, then exit. After an interruption the process ends at
-    once (``os._exit``, streams flushed): everything it wrote is already whole or removed, and
-    the interpreter's shutdown (joining worker and writer threads) took up to 18 s on a loaded
-    machine after Ctrl-C, while the user waits for the prompt."""
+    """The console script: :func:`main`, then exit. The subcommands in :data:`INTERPRETED` run
+    their kernels as Python (:func:`cablespan.jit.interpret`). After an interruption the process
+    ends at once (``os._exit``, streams flushed): everything it wrote is already whole or
+    removed, and the interpreter's shutdown (joining worker and writer threads) took up to 18 s
+    on a loaded machine after Ctrl-C, while the user waits for the prompt."""
     import os
 
+    if _command_of(sys.argv[1:]) in INTERPRETED:
+        interpret()
     code = main()
     if code in INTERRUPTED:
         sys.stdout.flush()

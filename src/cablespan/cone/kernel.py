@@ -72,8 +72,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from ..jit import njit
 from . import tolerances as tol
 from .basis import pivoted_basis
 from .batch import BatchClosure

@@ -20,6 +20,8 @@ from __future__ import annotations
 import itertools
 import threading
 
+from ..jit import interpreted
+
 __all__ = ["RANGES_PER_THREAD", "run_chunks", "thread_count"]
 
 #: Ranges per thread, at least (while a range holds whole chunks): enough that the last ones even
@@ -32,6 +34,8 @@ _MAX_CHUNKS_PER_RANGE = 16
 def thread_count() -> int:
     """The kernel's threads: numba's setting (``NUMBA_NUM_THREADS``, ``numba.set_num_threads``,
     which :func:`cablespan.sweeps.progress.kernel_threads` sets), read in the calling thread."""
+    if interpreted():  # kernels run as Python (cablespan.jit): threads would only share the GIL
+        return 1
     import numba
 
     return max(1, int(numba.get_num_threads()))

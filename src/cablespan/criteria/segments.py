@@ -71,7 +71,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+
+from ..jit import njit, prange
 
 __all__ = [
     "clearance_kernel",

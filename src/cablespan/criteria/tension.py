@@ -45,7 +45,8 @@ positive" (``_COST``). The tests compare all three with HiGHS (``cablespan.testi
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+
+from ..jit import njit, prange
 
 __all__ = ["METHOD_NAMES", "TensionFactorBatch", "tension_factor", "tension_factor_batch"]
 

@@ -50,9 +50,9 @@ from dataclasses import dataclass
 from itertools import combinations
 
 import numpy as np
-from numba import njit, prange
 
 from ..cone import tolerances as tol
+from ..jit import njit, prange
 from .zonotope import FACET_PIVOT, FLAT_SINE, check_limits
 
 __all__ = [

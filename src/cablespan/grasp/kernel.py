@@ -43,11 +43,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from numba import njit, prange
 
 from ..cone import tolerances as tol
 from ..cone.basis import pivoted_basis
 from ..cone.closure import regular_simplex, simplex_inradius
+from ..jit import njit, prange
 from .contacts import KINDS, contact_list, moment_length
 
 __all__ = [
