@@ -265,12 +265,12 @@ def _noise(U, kk, n, bnorm, r, act, c, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _support(U, nzi, mz, r, n):
+def _support(U, mz, r, n):
     """``h_A(r)`` over the nonzero unit generators and the first index attaining it."""
     best = -np.inf
     bj = -1
     for jj in range(mz):
-        j = nzi[jj]
+        j = jj
         val = _dot(U, j, r, n)
         if val > best:
             best = val
@@ -347,7 +347,7 @@ def _polar_noise(h, n, bnorm, c, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
+def _query(U, mz, m, n, b, st, seed, nseed, cut, prm):
     """Distance from ``b`` to the cone of the rows of ``U`` (seed §III), optionally warm-started.
 
     ``st`` is the per-thread scratch tuple. ``seed[:nseed]`` are generator indices to start from
@@ -375,7 +375,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
     h = 0.0
     j = np.int64(-1)
     if nseed == 0:
-        h, j = _support(U, nzi, mz, b, n)
+        h, j = _support(U, mz, b, n)
         have_h = True
         if h <= 0.0:  # "polar": p = 0
             return _OUTSIDE, bnorm, 0, 0, _polar_noise(h, n, bnorm, c, prm)
@@ -401,7 +401,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
             kk = np.int64(0)
             for d in range(n):
                 r[d] = b[d]
-            h, j = _support(U, nzi, mz, b, n)
+            h, j = _support(U, mz, b, n)
             have_h = True
             if h <= 0.0:
                 return _OUTSIDE, bnorm, 0, 0, _polar_noise(h, n, bnorm, c, prm)
@@ -422,7 +422,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
         if cut > 0.0 and d < cut:
             return _CUT, d, iterations, kk, nz
         if not have_h:
-            h, j = _support(U, nzi, mz, r, n)
+            h, j = _support(U, mz, r, n)
             have_h = True
         eps = angle * rnorm + nz
         if iterations >= cap and not h <= eps:
@@ -455,7 +455,7 @@ def _query(U, nzi, mz, m, n, b, st, seed, nseed, cut, prm):
                     U, kk, n, b, bnorm, r, act, key, M, Atb, c, x, v, w, ap, pool, npool, prm
                 )
         iterations += 1
-        h, j = _support(U, nzi, mz, r, n)
+        h, j = _support(U, mz, r, n)
         dn = _distance_of(U, kk, n, b, act, c, ap)
         if dn >= d and not dn <= _floor(kk, n, bnorm, c, prm):
             return _OUTSIDE, best_d, iterations, kk, np.inf  # stalled: the best state is reported
@@ -536,7 +536,7 @@ def _refresh(U, kk, n, b, r, act, M, c, Atb, qb, tmp):
 # The one-query closure test
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
+def _one_query(U, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut, rows):
     """The one-query closure test. Returns (verdict, iterations, size): 1 closed, 0 open, −1 unsure.
 
     **Claim.** Let ``â_1 … â_n`` be linearly independent unit generators among the columns of W.
@@ -567,7 +567,7 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
     open needs ``‖c*‖₁ ≥ σ/(4τ)``, the same kind of bound as the simplex test's ``ρ/(2τ)``.)
     """
     piv = st[1]  # reuse the key array as the pivot list (it is rewritten by the query below)
-    sigma = pivoted_basis(U, nzi, mz, n, prm[_P_GRAM], E, Q, R, piv, qv)
+    sigma = pivoted_basis(U, rows, mz, n, prm[_P_GRAM], E, Q, R, piv, qv)  # rows: 0 … m − 1
     if sigma == 0.0:
         return 0, 0, 0  # rank W < n: not closed
     qn = 0.0
@@ -575,7 +575,7 @@ def _one_query(U, nzi, mz, m, n, st, E, Q, R, qv, seed, nseed, prm, use_cut):
         qn += qv[d] * qv[d]
     qn = math.sqrt(qn)
     cut = 0.5 * sigma if use_cut else 0.0
-    out, dist, it, kk, nz = _query(U, nzi, mz, m, n, qv, st, seed, nseed, cut, prm)
+    out, dist, it, kk, nz = _query(U, mz, m, n, qv, st, seed, nseed, cut, prm)
     if not prm[_P_ANGLE] * qn + nz < 0.25 * sigma:
         return -1, it, kk  # the error bound is not below half the decision margin: unsure
     if out == _INSIDE or out == _CUT or dist < 0.5 * sigma:
@@ -649,19 +649,19 @@ def _refit(U, S, cS, k, n, b, G, y):
 # One pose, one chunk, the parallel drivers
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _minus_sum(U, nzi, mz, n, y):
+def _minus_sum(U, mz, n, y):
     """``y = −Σ w_j`` over the generators (a candidate separating direction); returns y."""
     for d in range(n):
         s = 0.0
         for jj in range(mz):
-            s += U[nzi[jj], d]
+            s += U[jj, d]
         y[d] = -s
     return y
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
-    """Closure of one pose (generators = rows of ``U[nzi[:mz]]``): (closed, iterations).
+def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
+    """Closure of one pose (generators = rows of ``U[:mz]``): (closed, iterations).
 
     ``warm[v, :nwarm[v]]`` and ``wc[v, :nwarm[v]]`` are the final active set of target v at the
     previous pose and its coefficients; ``nwarm[k]`` (k = number of targets) is the target that
@@ -677,7 +677,7 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
     2. else, with no carried state, the one-query test;
     3. else the target's own iteration, warm-started from the carried set.
     """
-    E, Q, R, qv, seed, G, S, Nb, t0, tt, yv, last, tw = aux
+    E, Q, R, qv, seed, G, S, Nb, t0, tt, yv, last, tw, rows = aux
     act = st[0]
     c = st[4]
     k_t = T.shape[0]
@@ -691,14 +691,14 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
         by_null = 1 <= mz - n <= 2
         steps = 0 if by_null else 8
         tried_open = labels_mode and last[0] == 0  # after an open pose, the open proof first
-        if tried_open and _certify_open(U, nzi, mz, n, _minus_sum(U, nzi, mz, n, yv), prm, steps):
+        if tried_open and _certify_open(U, mz, n, _minus_sum(U, mz, n, yv), prm, steps):
             return False, 0
         use_tw = warm_ok and last[0] == 1
-        verdict = _certify(U, nzi, mz, n, S, qv, Nb, t0, tt, prm, tw, use_tw, yv, labels_mode)
+        verdict = _certify(U, mz, n, S, qv, Nb, t0, tt, prm, tw, use_tw, yv, labels_mode)
         if verdict == 1:
             last[0] = 1
             for jj in range(mz):
-                tw[nzi[jj]] = tt[nzi[jj]]
+                tw[jj] = tt[jj]
             if want_dist:
                 for tv in range(k_t):
                     drow[tv] = 0.0
@@ -707,14 +707,14 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
             labels_mode
             and not tried_open
             and not by_null
-            and _certify_open(U, nzi, mz, n, _minus_sum(U, nzi, mz, n, yv), prm, steps)
+            and _certify_open(U, mz, n, _minus_sum(U, mz, n, yv), prm, steps)
         ):
             last[0] = 0
             return False, 0
         last[0] = -1
     if flags[_ONE_QUERY] and not want_dist and rho > 0.0 and not warm_ok:
         verdict, it, kk = _one_query(
-            U, nzi, mz, m, n, st, E, Q, R, qv, seed, np.int64(0), prm, flags[_MARGIN_CUT]
+            U, mz, m, n, st, E, Q, R, qv, seed, np.int64(0), prm, flags[_MARGIN_CUT], rows
         )
         total += it
         if verdict >= 0:
@@ -755,12 +755,12 @@ def _pose(U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, 
             ns = prev_k
             for i in range(ns):
                 seed[i] = act[i]
-        out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, ns, cut, prm)
+        out, dist, it, kk, nz = _query(U, mz, m, n, T[tv], st, seed, ns, cut, prm)
         total += it
         if ns > 0 and out == _OUTSIDE and not nz < np.inf and not dist < 0.5 * rho:
             # a warm start ended "outside" without a proof (a stall, the cap, a stop through
             # the defect): the reference's cold iteration decides instead
-            out, dist, it, kk, nz = _query(U, nzi, mz, m, n, T[tv], st, seed, np.int64(0), cut, prm)
+            out, dist, it, kk, nz = _query(U, mz, m, n, T[tv], st, seed, np.int64(0), cut, prm)
             total += it
         prev_k = kk
         for i in range(kk):
@@ -808,6 +808,7 @@ def _scratch(m, n, k_t):
         np.zeros(n),  # yv: a candidate separating direction
         np.full(1, -1, dtype=np.int64),  # last: previous certified verdict (1 closed, 0 open)
         np.zeros(m),  # tw: the previous pose's closure certificate
+        np.arange(m),  # rows: 0 … m − 1, the generators' rows for pivoted_basis
     )
     warm = np.zeros((k_t + 1, n + 1), dtype=np.int64)
     wc = np.zeros((k_t + 1, n + 1))
@@ -835,7 +836,6 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
-    nzi = np.zeros(m, dtype=np.int64)
     have_prev = np.bool_(False)
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
@@ -854,10 +854,9 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
                 if not nj < np.inf:  # NaN or inf: an invalid pose, not a NaN in the results
                     ok = False
                     break
-                if nj > 0.0:
+                if nj > 0.0:  # the nonzero columns, in order, as rows 0 … mz − 1 of U
                     for d in range(n):
-                        U[j, d] = W[p, d, j] / nj
-                    nzi[mz] = j
+                        U[mz, d] = W[p, d, j] / nj
                     mz += 1
         if not ok:
             closure[p] = False
@@ -866,7 +865,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             have_prev = np.bool_(False)
             continue
         c, it = _pose(
-            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
@@ -874,7 +873,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
+def _wrenches(code, A, B, p, Rm, U, n, prm):
     """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
 
     ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u / L]`` (planar:
@@ -884,7 +883,6 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
     """
     m = A.shape[0]
     dims = 2 if code <= 1 else 3
-    mz = 0
     il = prm[_P_INVLEVER]
     rounding = prm[_P_ROUNDING] * dims * prm[_P_UNIT]
     rotated = code == 1 or code == 3
@@ -945,9 +943,7 @@ def _wrenches(code, A, B, p, Rm, U, nzi, n, prm):
         nw = math.sqrt(acc)
         for d in range(n):
             U[j, d] /= nw
-        nzi[mz] = j
-        mz += 1
-    return True, mz
+    return True, m  # every cable has a nonzero wrench here: rows 0 … m − 1
 
 
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
@@ -959,7 +955,6 @@ def _chunk_poses(
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
-    nzi = np.zeros(m, dtype=np.int64)
     Rm = np.eye(3)
     have_prev = np.bool_(False)
     for p in range(lo, hi):
@@ -980,7 +975,7 @@ def _chunk_poses(
             Rm[0, 1] = -sn
             Rm[1, 0] = sn
             Rm[1, 1] = ct
-        ok, mz = _wrenches(code, A, B, P[p], Rm, U, nzi, n, prm)
+        ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
         valid[p] = ok
         drow = dist[p]
         if not ok:
@@ -990,7 +985,7 @@ def _chunk_poses(
             have_prev = np.bool_(False)
             continue
         c, it = _pose(
-            U, nzi, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
         closure[p] = c
         iters[p] = it
@@ -1246,7 +1241,7 @@ def closure_poses(
 # Closure certificate: a strictly positive null vector
 # --------------------------------------------------------------------------------------------------
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _gram_cholesky(U, nzi, mz, n, S, zb):
+def _gram_cholesky(U, mz, n, S, zb):
     """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S[:n], ``1/C_dd`` in S[n]) and
     ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if ``W Wᵀ`` is not positive definite at working
     precision."""
@@ -1254,7 +1249,7 @@ def _gram_cholesky(U, nzi, mz, n, S, zb):
         for e in range(d + 1):
             s = 0.0
             for jj in range(mz):
-                j = nzi[jj]
+                j = jj
                 s += U[j, d] * U[j, e]
             S[d, e] = s
     for d in range(n):
@@ -1297,17 +1292,17 @@ def _gram_solve(S, n, z):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _project_null(U, nzi, mz, n, S, zb, t0, t):
-    """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` with the Cholesky factor in S (entries of zero rows: 0)."""
+def _project_null(U, mz, n, S, zb, t0, t):
+    """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` (entries 0 … mz − 1) with the Cholesky factor in S."""
     for d in range(n):
         s = 0.0
         for jj in range(mz):
-            j = nzi[jj]
+            j = jj
             s += U[j, d] * t0[j]
         zb[d] = s
     _gram_solve(S, n, zb)
     for jj in range(mz):
-        j = nzi[jj]
+        j = jj
         s = 0.0
         for d in range(n):
             s += U[j, d] * zb[d]
@@ -1315,12 +1310,12 @@ def _project_null(U, nzi, mz, n, S, zb, t0, t):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _check_null(U, nzi, mz, n, t, sigma, prm):
+def _check_null(U, mz, n, t, sigma, prm):
     """True if ``t`` proves closure: ``t_min > 0`` and ``√m (|W t| + floor) < σ t_min``."""
     tmin = np.inf
     tsum = 0.0
     for jj in range(mz):
-        j = nzi[jj]
+        j = jj
         if t[j] < tmin:
             tmin = t[j]
         tsum += abs(t[j])
@@ -1330,7 +1325,7 @@ def _check_null(U, nzi, mz, n, t, sigma, prm):
     for d in range(n):
         s = 0.0
         for jj in range(mz):
-            j = nzi[jj]
+            j = jj
             s += U[j, d] * t[j]
         en += s * s
     floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * tsum
@@ -1338,7 +1333,7 @@ def _check_null(U, nzi, mz, n, t, sigma, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
+def _certify(U, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
     """Try to prove closure with a strictly positive null vector of W; for a null space of
     dimension k ≤ 2 (m = n + 1, n + 2), or else to prove non-closure from the same null basis.
     Returns 1 (closure proven), 0 (non-closure proven; only with ``want_open``) or −1 (neither).
@@ -1371,48 +1366,48 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
     k = mz - n
     if k < 1:
         return -1
-    sigma = _gram_cholesky(U, nzi, mz, n, S, zb)
+    sigma = _gram_cholesky(U, mz, n, S, zb)
     if not sigma > 0.0:
         return -1
     m = U.shape[0]
     if use_tw:  # the previous pose's certificate, projected on this pose's null space
-        _project_null(U, nzi, mz, n, S, zb, tw, t)
-        if _check_null(U, nzi, mz, n, t, sigma, prm):
+        _project_null(U, mz, n, S, zb, tw, t)
+        if _check_null(U, mz, n, t, sigma, prm):
             return 1
     for j in range(m):
         t0[j] = 0.0
         t[j] = 0.0
     if k >= 3:
         for jj in range(mz):
-            t0[nzi[jj]] = 1.0
-        _project_null(U, nzi, mz, n, S, zb, t0, t)
-        return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
-    # A null basis of k orthonormal vectors (columns of Nb) from P e_j, j = nzi[0], nzi[1], ...
+            t0[jj] = 1.0
+        _project_null(U, mz, n, S, zb, t0, t)
+        return 1 if _check_null(U, mz, n, t, sigma, prm) else -1
+    # A null basis of k orthonormal vectors (columns of Nb) from P e_j, j = 0, 1, ...
     got = 0
     for jj in range(mz):
         if got == k:
             break
-        j0 = nzi[jj]
+        j0 = jj
         t0[j0] = 1.0
-        _project_null(U, nzi, mz, n, S, zb, t0, t)
+        _project_null(U, mz, n, S, zb, t0, t)
         t0[j0] = 0.0
         before = 0.0
         for ii in range(mz):
-            before += t[nzi[ii]] * t[nzi[ii]]
+            before += t[ii] * t[ii]
         for g in range(got):
             s = 0.0
             for ii in range(mz):
-                s += Nb[nzi[ii], g] * t[nzi[ii]]
+                s += Nb[ii, g] * t[ii]
             for ii in range(mz):
-                t[nzi[ii]] -= s * Nb[nzi[ii], g]
+                t[ii] -= s * Nb[ii, g]
         after = 0.0
         for ii in range(mz):
-            after += t[nzi[ii]] * t[nzi[ii]]
+            after += t[ii] * t[ii]
         if not after > 0.25 * before or not after > 0.0:
             continue
         nrm = math.sqrt(after)
         for ii in range(mz):
-            Nb[nzi[ii], got] = t[nzi[ii]] / nrm
+            Nb[ii, got] = t[ii] / nrm
         got += 1
     if got < k:
         return -1
@@ -1420,38 +1415,38 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
         pos = 0
         neg = 0
         for ii in range(mz):
-            v = Nb[nzi[ii], 0]
+            v = Nb[ii, 0]
             if v > 0.0:
                 pos += 1
             elif v < 0.0:
                 neg += 1
         if pos > 0 and neg > 0:  # entries of both signs: no positive null vector
-            return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+            return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
         sgn = 1.0 if pos > 0 else -1.0
         for ii in range(mz):
-            t[nzi[ii]] = sgn * Nb[nzi[ii], 0]
-        return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
+            t[ii] = sgn * Nb[ii, 0]
+        return 1 if _check_null(U, mz, n, t, sigma, prm) else -1
     # k == 2: intersect the half-planes {α : N_i·α > 0} (N_i the rows of Nb). The intersection
     # is the open arc of directions from the ray Lo counter-clockwise to the ray Hi; after the
     # first half-plane it is narrower than π, so a half-plane that holds neither end holds none
     # of it (the arc would need a width ≥ π to leave the closed complement).
-    j = nzi[0]
+    j = 0
     lo0 = Nb[j, 1]  # Lo = N_0 turned clockwise, Hi = N_0 turned counter-clockwise
     lo1 = -Nb[j, 0]
     hi0 = -Nb[j, 1]
     hi1 = Nb[j, 0]
     full = True  # the arc is still the whole half-plane of N_0 (width π, Hi = −Lo)
     for ii in range(1, mz):
-        j = nzi[ii]
+        j = ii
         n0 = Nb[j, 0]
         n1 = Nb[j, 1]
         s_lo = n0 * lo0 + n1 * lo1
         s_hi = n0 * hi0 + n1 * hi1
         if full:
             if s_lo == 0.0:  # N_i parallel to N_0: the same half-plane, or the opposite one
-                if n0 * Nb[nzi[0], 0] + n1 * Nb[nzi[0], 1] > 0.0:
+                if n0 * Nb[0, 0] + n1 * Nb[0, 1] > 0.0:
                     continue
-                return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+                return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
             if s_lo > 0.0:
                 hi0 = -n1
                 hi1 = n0
@@ -1462,7 +1457,7 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
         elif s_lo > 0.0 and s_hi > 0.0:
             continue
         elif not s_lo > 0.0 and not s_hi > 0.0:  # no direction inside every half-plane
-            return _open_from_null(U, nzi, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
+            return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
         elif s_hi > 0.0:
             lo0 = n1
             lo1 = -n0
@@ -1470,7 +1465,7 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
             hi0 = -n1
             hi1 = n0
     if full:
-        j = nzi[0]
+        j = 0
         ca = Nb[j, 0]
         sa = Nb[j, 1]
     else:  # the bisector of the arc: the most interior direction
@@ -1479,13 +1474,13 @@ def _certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
         ca = lo0 / rl + hi0 / rh
         sa = lo1 / rl + hi1 / rh
     for ii in range(mz):
-        j = nzi[ii]
+        j = ii
         t[j] = Nb[j, 0] * ca + Nb[j, 1] * sa
-    return 1 if _check_null(U, nzi, mz, n, t, sigma, prm) else -1
+    return 1 if _check_null(U, mz, n, t, sigma, prm) else -1
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _open_weights(nzi, mz, Nb, k, s):
+def _open_weights(mz, Nb, k, s):
     """``s ≥ 1`` on the generators with ``Σ s_i N_i = 0`` (N_i the rows of the null basis Nb,
     k = 1 or 2 columns), if found: True. Start from ``s = 1`` with residual ``v = Σ N_i``; cancel
     it with ``−v = α N_a + β N_b``, ``α, β ≥ 0`` (k = 1: one entry of the opposite sign), so the
@@ -1493,7 +1488,7 @@ def _open_weights(nzi, mz, Nb, k, s):
     v0 = 0.0
     v1 = 0.0
     for ii in range(mz):
-        j = nzi[ii]
+        j = ii
         s[j] = 1.0
         v0 += Nb[j, 0]
         if k == 2:
@@ -1501,7 +1496,7 @@ def _open_weights(nzi, mz, Nb, k, s):
     if k == 1:
         best = -1
         for ii in range(mz):  # the entry of the opposite sign with the largest magnitude
-            j = nzi[ii]
+            j = ii
             if Nb[j, 0] * v0 < 0.0 and (best < 0 or abs(Nb[j, 0]) > abs(Nb[best, 0])):
                 best = j
         if v0 == 0.0:
@@ -1513,9 +1508,9 @@ def _open_weights(nzi, mz, Nb, k, s):
     if v0 == 0.0 and v1 == 0.0:
         return True
     for ia in range(mz):
-        a = nzi[ia]
+        a = ia
         for ib in range(ia + 1, mz):
-            b = nzi[ib]
+            b = ib
             det = Nb[a, 0] * Nb[b, 1] - Nb[a, 1] * Nb[b, 0]
             if det == 0.0:
                 continue
@@ -1530,25 +1525,25 @@ def _open_weights(nzi, mz, Nb, k, s):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _open_from_null(U, nzi, mz, n, S, Nb, k, s, yv, prm):
+def _open_from_null(U, mz, n, S, Nb, k, s, yv, prm):
     """0 if ``y = −(W Wᵀ)⁻¹ W s`` (s from :func:`_open_weights`) proves non-closure
     (:func:`_certify_open`'s check, no steps), else −1. S holds the Cholesky factor of W Wᵀ."""
-    if not _open_weights(nzi, mz, Nb, k, s):
+    if not _open_weights(mz, Nb, k, s):
         return -1
     for d in range(n):
         acc = 0.0
         for ii in range(mz):
-            j = nzi[ii]
+            j = ii
             acc += U[j, d] * s[j]
         yv[d] = acc
     _gram_solve(S, n, yv)
     for d in range(n):
         yv[d] = -yv[d]
-    return 0 if _certify_open(U, nzi, mz, n, yv, prm, np.int64(0)) else -1
+    return 0 if _certify_open(U, mz, n, yv, prm, np.int64(0)) else -1
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _certify_open(U, nzi, mz, n, y, prm, steps):
+def _certify_open(U, mz, n, y, prm, steps):
     """Try to prove non-closure: a y with ``w_j·y < −floor(|y|)`` for every generator. True if
     proven (then ``co W ⊂ {x : y·x ≤ 0}`` ≠ R^n, and by the inradius argument of
     :mod:`cablespan.closure` some target is at least ρ from the cone: the reference says open).
@@ -1561,7 +1556,7 @@ def _certify_open(U, nzi, mz, n, y, prm, steps):
         worst = -np.inf
         wj = -1
         for jj in range(mz):
-            j = nzi[jj]
+            j = jj
             v = _dot(U, j, y, n)
             if v > worst:
                 worst = v
