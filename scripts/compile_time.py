@@ -43,7 +43,7 @@ for ts, ev in events.buffer:
     else:
         start, depth = open_.pop(key)
         spans.append({"name": f"{mod}.{name}", "args": str(ev.data["args"]), "seconds": ts - start,
-                      "depth": depth})
+                      "depth": depth, "start": start})
 print(json.dumps({"code": code, "import": t_import, "total": total, "spans": spans}))
 """
 
@@ -66,11 +66,32 @@ def run(argv: list[str], cache: str) -> dict:
     return result
 
 
+def _exclusive(spans: list[dict]) -> dict[str, float]:
+    """Each function's compile time without the compilations nested in it, summed over its
+    signatures: where the time goes (a span's children start and end inside it, one level
+    deeper)."""
+    own: dict[str, float] = {}
+    for s in spans:
+        end = s["start"] + s["seconds"]
+        inner = sum(
+            c["seconds"]
+            for c in spans
+            if c["depth"] == s["depth"] + 1 and s["start"] <= c["start"] < end
+        )
+        own[s["name"]] = own.get(s["name"], 0.0) + s["seconds"] - inner
+    return own
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="robots/ipanema_1.toml")
     parser.add_argument("--resolution", type=float, default=0.5, help="grid step, m")
     parser.add_argument("--top", type=int, default=15, help="rows of the compile table")
+    parser.add_argument(
+        "--exclusive",
+        action="store_true",
+        help="also list each function's own compile time, without the compilations nested in it",
+    )
     parser.add_argument(
         "--signatures",
         action="store_true",
@@ -107,6 +128,11 @@ def main() -> None:
         print(
             f"  {s['seconds']:6.1f} s  depth {s['depth']}  {s['name'].removeprefix('cablespan.')}"
         )
+    if args.exclusive:
+        own = _exclusive(cold["spans"])
+        print(f"the {args.top} largest own compile times (nested compilations subtracted):")
+        for name, seconds in sorted(own.items(), key=lambda kv: -kv[1])[: args.top]:
+            print(f"  {seconds:6.1f} s  {name.removeprefix('cablespan.')}")
     if args.signatures:
         by_name: dict[str, dict[str, float]] = {}
         for s in cold["spans"]:
