@@ -68,3 +68,50 @@ def test_labels_iterations_and_distances_do_not_depend_on_the_threads():
     np.testing.assert_array_equal(a.closure, b.closure)
     np.testing.assert_array_equal(a.iterations, b.iterations)
     np.testing.assert_array_equal(da.distances, db.distances)
+
+
+def test_feasibility_does_not_depend_on_the_threads():
+    """The feasible kernel carries its worst facet and certificate from pose to pose within a
+    chunk, which changes how many facets a pose visits; each chunk starts afresh, so verdicts,
+    margins and facet counts are the same whether one thread runs all chunks in a row or two
+    threads share them."""
+    from cablespan.criteria.feasible import gravity_of
+    from cablespan.feasible.kernel import feasible_poses
+
+    robot = load_robot("robots/cogiro.toml")
+    lo, hi = np.array(robot.default_sweep.bounds).T  # its sweep box: the anchors are all on top
+    rng = np.random.default_rng(5)
+    P = lo + (hi - lo) * rng.random((2000, 3))
+    mass, com, g = gravity_of(robot)
+    limits = robot.tension_limits
+    previous = numba.get_num_threads()
+    try:
+        runs = []
+        for threads in (1, 2):
+            numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+            for margin in (False, True):
+                runs.append(
+                    feasible_poses(
+                        "spatial_rigid",
+                        robot.anchors,
+                        robot.attachments,
+                        P,
+                        limits[:, 0],
+                        limits[:, 1],
+                        np.zeros((1, 6)),
+                        mass=mass,
+                        com=com,
+                        gravity=g,
+                        margin=margin,
+                        moment_length=robot.moment_length,
+                        chunk=64,
+                    )
+                )
+    finally:
+        numba.set_num_threads(previous)
+    for a, b in zip(runs[:2], runs[2:], strict=True):
+        assert 0.1 < a.feasible.mean() < 0.9
+        np.testing.assert_array_equal(a.feasible, b.feasible)
+        np.testing.assert_array_equal(a.facets, b.facets)
+        if a.margin is not None:
+            np.testing.assert_array_equal(a.margin, b.margin)

@@ -46,7 +46,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..jit import njit, prange
+from ..cone.threads import run_chunks
+from ..jit import njit
 
 __all__ = ["METHOD_NAMES", "TensionFactorBatch", "tension_factor", "tension_factor_batch"]
 
@@ -347,9 +348,10 @@ def _one(W, force_simplex):
     return s, 3 + status
 
 
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _batch(W, valid, force_simplex, out, method):
-    for p in prange(W.shape[0]):
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
+def _batch(lo, hi, chunk, W, valid, force_simplex, out, method):
+    """Poses ``lo … hi − 1``, each on its own (``chunk``, of :func:`run_chunks`, is not needed)."""
+    for p in range(lo, hi):
         if valid[p]:
             out[p], method[p] = _one(W[p], force_simplex)
         else:
@@ -408,7 +410,9 @@ def tension_factor_batch(W, valid=None, *, method: str = "auto") -> TensionFacto
     out = np.zeros(N)
     code = np.zeros(N, dtype=np.int8)
     if N:
-        _batch(W, np.ascontiguousarray(v), method == "simplex", out, code)
+        run_chunks(
+            _batch, W.shape[0], 64, (W, np.ascontiguousarray(v), method == "simplex", out, code)
+        )
     return TensionFactorBatch(out, code)
 
 

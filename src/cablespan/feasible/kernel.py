@@ -1,7 +1,11 @@
 """Compiled batch wrench feasibility: the capacity margin of :mod:`.zonotope` in numba.
 
-Entry points, parallel over poses in the style of :mod:`cablespan.kernel` (``prange`` over
-chunks of consecutive poses, fixed-size scratch per chunk, no Python and no allocation per pose):
+(Constants passed to other compiled functions are written ``np.bool_(False)``, ``np.int64(1)``:
+a bare literal compiles the callee once more, see :mod:`cablespan.cone.kernel`.)
+
+Entry points, parallel over poses in the style of :mod:`cablespan.kernel` (chunks of consecutive
+poses handed to threads by :func:`cablespan.cone.threads.run_chunks`, fixed-size scratch per
+chunk, no Python and no allocation per pose):
 
 * :func:`feasible_batch` — structure matrices (N, n, m) in, verdicts and margins out;
 * :func:`feasible_poses` — the same on the geometry (anchors, attachments, positions,
@@ -52,7 +56,8 @@ from itertools import combinations
 import numpy as np
 
 from ..cone import tolerances as tol
-from ..jit import njit, prange
+from ..cone.threads import run_chunks
+from ..jit import njit
 from .zonotope import FACET_PIVOT, FLAT_SINE, check_limits
 
 __all__ = [
@@ -374,19 +379,19 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
             feas[p] = True
             wst[2] = 1
             return
-        if wst[2] == 1 and _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm):
+        if wst[2] == 1 and _certify(Wc, n, lo, hi, tc, base, X, Tw, np.bool_(False), ct, prm):
             feas[p] = True
             wst[2] = 1
             return
     elif not want:
         # after an infeasible pose: its worst facet first, then the certificate from the centre
-        mg, bk, seen = _margin(Wc, n, gen, gen.shape[0], combos, half, tc, base, X, False, wst[0],
-                               1, prm, st)  # fmt: skip
+        mg, bk, seen = _margin(Wc, n, gen, gen.shape[0], combos, half, tc, base, X,
+                               np.bool_(False), wst[0], np.int64(1), prm, st)  # fmt: skip
         wst[3] += seen
         if mg < 0.0:
             feas[p] = False
             return
-        if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm):
+        if _certify(Wc, n, lo, hi, tc, base, X, Tw, np.bool_(False), ct, prm):
             feas[p] = True
             wst[1] = 1
             wst[2] = 1
@@ -400,7 +405,7 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
     wst[0] = bk
     if feas[p] and not want:
         wst[1] = 1
-        wst[2] = 1 if _certify(Wc, n, lo, hi, tc, base, X, Tw, False, ct, prm) else 0
+        wst[2] = 1 if _certify(Wc, n, lo, hi, tc, base, X, Tw, np.bool_(False), ct, prm) else 0
     else:
         wst[1] = 0
         wst[2] = 0
@@ -409,9 +414,9 @@ def _decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, want, prm, st, ct,
 # --------------------------------------------------------------------------------------------------
 # Batches of structure matrices
 # --------------------------------------------------------------------------------------------------
-@njit(cache=True, fastmath=False, error_model="numpy")
-def _chunk_matrices(lo, hi, W, valid, gen, combos, half, tlo, thi, tc, B, X, want, prm, feas,
-                    marg, nfac):  # fmt: skip
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
+def _chunk_matrices(lo, hi, chunk, W, valid, gen, combos, half, tlo, thi, tc, B, X, want, prm,
+                    feas, marg, nfac):  # fmt: skip
     n = W.shape[1]
     m = W.shape[2]
     st = _scratch(m, n, X.shape[0])
@@ -419,7 +424,13 @@ def _chunk_matrices(lo, hi, W, valid, gen, combos, half, tlo, thi, tc, B, X, wan
     wst = np.zeros(4, dtype=np.int64)
     Wc = np.zeros((m, n))
     base = np.zeros(n)
+    fresh = lo  # a multiple of chunk
     for p in range(lo, hi):
+        if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
+            fresh += chunk
+            st = _scratch(m, n, X.shape[0])
+            ct, Tw = _cert_scratch(m, n, X.shape[0])
+            wst = np.zeros(4, dtype=np.int64)
         ok = valid[p]
         if ok:
             for j in range(m):
@@ -443,19 +454,6 @@ def _chunk_matrices(lo, hi, W, valid, gen, combos, half, tlo, thi, tc, B, X, wan
         _decide(p, Wc, n, gen, combos, half, tlo, thi, tc, base, X, want, prm, st, ct, Tw, wst,
                 feas, marg)  # fmt: skip
         nfac[p] = wst[3]
-
-
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _kernel_matrices(W, valid, gen, combos, half, tlo, thi, tc, B, X, want, prm, chunk, feas,
-                     marg, nfac):  # fmt: skip
-    N = W.shape[0]
-    nchunks = (N + chunk - 1) // chunk
-    for ci in prange(nchunks):
-        lo = ci * chunk
-        hi = min(N, lo + chunk)
-        _chunk_matrices(
-            lo, hi, W, valid, gen, combos, half, tlo, thi, tc, B, X, want, prm, feas, marg, nfac
-        )
 
 
 # --------------------------------------------------------------------------------------------------
@@ -538,10 +536,10 @@ def _gravity(code, Rm, com, fg, base, n, prm):
         base[5] = (rc0 * fg[1] - rc1 * fg[0]) * il
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
-    lo, hi, code, A, Bt, P, Rs, thetas, com, fg, gen, combos, half, tlo, thi, tc, X, want, prm,
-    feas, marg, valid, nfac
+    lo, hi, chunk, code, A, Bt, P, Rs, thetas, com, fg, gen, combos, half, tlo, thi, tc, X, want,
+    prm, feas, marg, valid, nfac
 ):  # fmt: skip
     m = A.shape[0]
     n = X.shape[1]
@@ -551,7 +549,13 @@ def _chunk_poses(
     Wc = np.zeros((m, n))
     base = np.zeros(n)
     Rm = np.eye(3)
+    fresh = lo  # a multiple of chunk
     for p in range(lo, hi):
+        if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
+            fresh += chunk
+            st = _scratch(m, n, X.shape[0])
+            ct, Tw = _cert_scratch(m, n, X.shape[0])
+            wst = np.zeros(4, dtype=np.int64)
         if code == 3:
             ri = p if Rs.shape[0] > 1 else 0
             for d in range(3):
@@ -578,22 +582,6 @@ def _chunk_poses(
         _decide(p, Wc, n, gen, combos, half, tlo, thi, tc, base, X, want, prm, st, ct, Tw, wst,
                 feas, marg)  # fmt: skip
         nfac[p] = wst[3]
-
-
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _kernel_poses(
-    code, A, Bt, P, Rs, thetas, com, fg, gen, combos, half, tlo, thi, tc, X, want, prm, chunk,
-    feas, marg, valid, nfac
-):  # fmt: skip
-    N = P.shape[0]
-    nchunks = (N + chunk - 1) // chunk
-    for ci in prange(nchunks):
-        lo = ci * chunk
-        hi = min(N, lo + chunk)
-        _chunk_poses(
-            lo, hi, code, A, Bt, P, Rs, thetas, com, fg, gen, combos, half, tlo, thi, tc, X, want,
-            prm, feas, marg, valid, nfac
-        )  # fmt: skip
 
 
 # --------------------------------------------------------------------------------------------------
@@ -676,10 +664,9 @@ def feasible_batch(
     marg = np.zeros(N if margin else 0)
     nfac = np.zeros(N, dtype=np.int32)
     if N and combos.shape[0]:
-        _kernel_matrices(
-            W, np.ascontiguousarray(v), gen, combos, half, tlo, thi, tc, np.ascontiguousarray(B),
-            X, bool(margin), _params(), int(chunk), feas, marg, nfac
-        )  # fmt: skip
+        args = (W, np.ascontiguousarray(v), gen, combos, half, tlo, thi, tc,
+                np.ascontiguousarray(B), X, bool(margin), _params(), feas, marg, nfac)  # fmt: skip
+        run_chunks(_chunk_matrices, N, chunk, args)
     _flat_fix(combos, feas, marg, margin)
     if margin:
         marg[~v] = -np.inf
@@ -806,11 +793,10 @@ def feasible_poses(
     valid = np.zeros(N, dtype=np.bool_)
     prm = _params(float(min_length), float(moment_length))
     if N:
-        _kernel_poses(
-            code, A, Bt, P, np.ascontiguousarray(Rs), th, c3, float(mass) * g, gen,
-            combos if combos.shape[0] else np.zeros((1, n - 1), dtype=np.int64), half, tlo, thi,
-            tc, X, bool(margin), prm, int(chunk), feas, marg, valid, nfac
-        )  # fmt: skip
+        args = (code, A, Bt, P, np.ascontiguousarray(Rs), th, c3, float(mass) * g, gen,
+                combos if combos.shape[0] else np.zeros((1, n - 1), dtype=np.int64), half, tlo,
+                thi, tc, X, bool(margin), prm, feas, marg, valid, nfac)  # fmt: skip
+        run_chunks(_chunk_poses, N, chunk, args)
     _flat_fix(combos, feas, marg, margin)
     if margin:
         marg[~valid] = -np.inf
@@ -995,8 +981,9 @@ def _distance(Wc, n, lo, hi, tc, x, floor, angle, cap, ds):
     return ny, lower, it, status
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
-def _chunk_distance(lo_i, hi_i, W, valid, X, lo, hi, tc, prm, angle, cap, dist, low, iters, stat):
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
+def _chunk_distance(lo_i, hi_i, chunk, W, valid, X, lo, hi, tc, prm, angle, cap, dist, low, iters,
+                    stat):  # fmt: skip
     n = W.shape[1]
     m = W.shape[2]
     ds = (
@@ -1042,16 +1029,6 @@ def _chunk_distance(lo_i, hi_i, W, valid, X, lo, hi, tc, prm, angle, cap, dist, 
         low[p] = lb
         iters[p] = it
         stat[p] = sc
-
-
-@njit(cache=True, parallel=True, fastmath=False, error_model="numpy")
-def _kernel_distance(W, valid, X, lo, hi, tc, prm, angle, cap, chunk, dist, low, iters, stat):
-    N = W.shape[0]
-    nchunks = (N + chunk - 1) // chunk
-    for ci in prange(nchunks):
-        a = ci * chunk
-        b = min(N, a + chunk)
-        _chunk_distance(a, b, W, valid, X, lo, hi, tc, prm, angle, cap, dist, low, iters, stat)
 
 
 @dataclass(frozen=True)
@@ -1114,8 +1091,7 @@ def aws_distance_batch(W, t_min, t_max, points, valid=None, *, chunk: int = 256)
     iters = np.zeros(N, dtype=np.int32)
     stat = np.zeros(N, dtype=np.int8)
     if N:
-        _kernel_distance(
-            W, np.ascontiguousarray(v), np.ascontiguousarray(X), lo, hi, (lo + hi) / 2.0,
-            _params(), tol.ANGLE, ITERATION_CAP, int(chunk), dist, low, iters, stat
-        )  # fmt: skip
+        args = (W, np.ascontiguousarray(v), np.ascontiguousarray(X), lo, hi, (lo + hi) / 2.0,
+                _params(), tol.ANGLE, ITERATION_CAP, dist, low, iters, stat)  # fmt: skip
+        run_chunks(_chunk_distance, N, chunk, args)
     return DistanceBatch(distance=dist, lower=low, iterations=iters, status=stat)
