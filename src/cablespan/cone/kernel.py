@@ -25,6 +25,9 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     (:func:`_certify`) proves closure; a direction with every generator strictly on its negative
     side (:func:`_certify_open`) proves the opposite. Neither proves anything when it fails; the
     pose then goes on to the steps below;
+``lanes`` (:func:`closure_poses` only)
+    run those certificates, for a null space of dimension 1 or 2, on blocks of poses at once in
+    SIMD lanes (:mod:`cablespan.cone.lanes`), the per-pose steps only for what they leave open;
 ``one_query``
     the one-query closure test (:func:`_one_query`), used when no warm state is at hand, falling
     back to the simplex test whenever its error bound is not below half its proven margin;
@@ -78,6 +81,7 @@ from . import tolerances as tol
 from .basis import pivoted_basis
 from .batch import BatchClosure
 from .closure import regular_simplex, simplex_inradius
+from .lanes import LANES, lanes_closed, lanes_open, lanes_scratch
 from .threads import run_chunks
 
 __all__ = ["MOTIONS", "PoseClosure", "closure_batch", "closure_poses"]
@@ -91,7 +95,7 @@ MOTIONS: dict[str, tuple[int, int]] = {
 }
 
 # Indices into the flags array.
-_EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES = range(6)
+_EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES, _LANES = range(7)
 # Indices into the parameters array.
 _P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN, _P_INVLEVER = range(7)
 
@@ -946,58 +950,172 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
     return True, m  # every cable has a nonzero wrench here: rows 0 … m − 1
 
 
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _rotation(code, Rs, thetas, p, Rm):
+    """The platform's rotation at pose p into Rm (rigid motions; Rm stays I for a point)."""
+    if code == 3:
+        ri = p if Rs.shape[0] > 1 else 0
+        for d in range(3):
+            for e in range(3):
+                Rm[d, e] = Rs[ri, d, e]
+    elif code == 1:
+        ti = p if thetas.shape[0] > 1 else 0
+        ct = math.cos(thetas[ti])
+        sn = math.sin(thetas[ti])
+        Rm[0, 0] = ct
+        Rm[0, 1] = -sn
+        Rm[1, 0] = sn
+        Rm[1, 1] = ct
+
+
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
     lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
 ):
+    """Poses ``lo … hi − 1``. Labels of robots with a null space of dimension 1 or 2 go through
+    the certificates in blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes; a lane
+    they leave undecided goes to :func:`_pose`); everything else pose by pose."""
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+    last = aux[11]
+    tw = aux[12]
     fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
     Rm = np.eye(3)
     have_prev = np.bool_(False)
-    for p in range(lo, hi):
+    lanes = flags[_LANES] and flags[_CERTIFICATES] and not want_dist and prm[_P_RHO] > 0.0
+    lanes = lanes and 1 <= m - n <= 2
+    Ub, S8, z8, Nb8, t8, sig8, state = lanes_scratch(m, n)
+    fl = prm[_P_ROUNDING] * n * prm[_P_UNIT]
+    p = lo
+    while p < hi:
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
             st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+            last = aux[11]
+            tw = aux[12]
             have_prev = np.bool_(False)
-        if code == 3:
-            ri = p if Rs.shape[0] > 1 else 0
-            for d in range(3):
-                for e in range(3):
-                    Rm[d, e] = Rs[ri, d, e]
-        elif code == 1:
-            ti = p if thetas.shape[0] > 1 else 0
-            ct = math.cos(thetas[ti])
-            sn = math.sin(thetas[ti])
-            Rm[0, 0] = ct
-            Rm[0, 1] = -sn
-            Rm[1, 0] = sn
-            Rm[1, 1] = ct
-        ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
-        valid[p] = ok
-        drow = dist[p]
-        if not ok:
-            closure[p] = False
-            iters[p] = 0
-            _invalid(T, want_dist, drow)
-            have_prev = np.bool_(False)
+        if not lanes:
+            _rotation(code, Rs, thetas, p, Rm)
+            ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
+            valid[p] = ok
+            drow = dist[p]
+            if not ok:
+                closure[p] = False
+                iters[p] = 0
+                _invalid(T, want_dist, drow)
+                have_prev = np.bool_(False)
+            else:
+                c, it = _pose(
+                    U,
+                    mz,
+                    m,
+                    n,
+                    T,
+                    st,
+                    aux,
+                    warm,
+                    wc,
+                    nwarm,
+                    have_prev,
+                    flags,
+                    prm,
+                    want_dist,
+                    drow,
+                )
+                closure[p] = c
+                iters[p] = it
+                have_prev = np.bool_(True)
+            p += 1
             continue
-        c, it = _pose(
-            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
-        )
-        closure[p] = c
-        iters[p] = it
-        have_prev = np.bool_(True)
+        nb = min(LANES, hi - p, fresh - p)  # a block never crosses a chunk boundary
+        for lane in range(LANES):
+            state[lane] = 2  # 2: no pose or an invalid one; −1: undecided
+        for lane in range(nb):
+            q = p + lane
+            _rotation(code, Rs, thetas, q, Rm)
+            ok, mz = _wrenches(code, A, B, P[q], Rm, U, n, prm)
+            valid[q] = ok
+            if ok:
+                state[lane] = -1
+                for j in range(m):
+                    for d in range(n):
+                        Ub[j, d, lane] = U[j, d]
+        lanes_open(Ub, m, n, fl, state, z8)
+        todo = False
+        for lane in range(LANES):
+            if state[lane] == -1:
+                todo = True
+        if todo:
+            lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8)
+        for lane in range(nb):  # in pose order: the per-pose state runs along the chunk
+            q = p + lane
+            verdict = state[lane]
+            iters[q] = 0
+            if verdict == 2:
+                closure[q] = False
+                _invalid(T, want_dist, dist[q])
+                have_prev = np.bool_(False)
+                continue
+            if verdict == 1:
+                closure[q] = True
+                last[0] = 1
+                for j in range(m):
+                    tw[j] = t8[j, lane]
+            elif verdict == 0:
+                closure[q] = False
+                last[0] = 0
+            else:
+                for j in range(m):
+                    for d in range(n):
+                        U[j, d] = Ub[j, d, lane]
+                if verdict == -2:  # the null basis has no positive vector: an open proof?
+                    S = aux[6]
+                    Nb = aux[7]
+                    for d in range(n + 1):
+                        for e in range(n):
+                            S[d, e] = S8[d, e, lane]
+                    for j in range(m):
+                        Nb[j, 0] = Nb8[j, 0, lane]
+                        Nb[j, 1] = Nb8[j, 1, lane]
+                    if _open_from_null(U, m, n, S, Nb, m - n, aux[8], aux[10], prm) == 0:
+                        closure[q] = False
+                        last[0] = 0
+                        have_prev = np.bool_(True)
+                        continue
+                c, it = _pose(
+                    U,
+                    m,
+                    m,
+                    n,
+                    T,
+                    st,
+                    aux,
+                    warm,
+                    wc,
+                    nwarm,
+                    have_prev,
+                    flags,
+                    prm,
+                    want_dist,
+                    dist[q],
+                )
+                closure[q] = c
+                iters[q] = it
+            have_prev = np.bool_(True)
+        p += nb
 
 
 # --------------------------------------------------------------------------------------------------
 # Python API
 # --------------------------------------------------------------------------------------------------
-def _flags(early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates) -> np.ndarray:
+def _flags(
+    early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates, lanes=True
+) -> np.ndarray:
     return np.array(
-        [early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates], dtype=np.bool_
+        [early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates, lanes],
+        dtype=np.bool_,
     )
 
 
@@ -1153,7 +1271,11 @@ def closure_poses(
     thetas : array_like, shape (N,) or scalar, optional
         Rotation angle about z per pose, or one for all (planar_rigid; default 0).
     targets, distances, **speedups
-        As :func:`cablespan.kernel.closure_batch`.
+        As :func:`cablespan.kernel.closure_batch`, plus ``lanes`` (default on): with a null
+        space of dimension 1 or 2 and labels only, the certificates run on blocks of
+        :data:`cablespan.cone.lanes.LANES` poses at once (:mod:`cablespan.cone.lanes`; the same
+        operations in the same order, so the same proofs), and only the poses they leave
+        undecided go through the per-pose steps.
     min_length : float
         Cables not longer than this (metres) also count as zero-length, e.g.
         ``CABLE_LENGTH_REL * robot.scale`` to match :func:`cablespan.structure.structure_matrices`.
@@ -1218,6 +1340,7 @@ def closure_poses(
         warm_poses=True,
         one_query=True,
         certificates=True,
+        lanes=True,
     )
     chunk = int(speedups.pop("chunk", 256))
     unknown = set(speedups) - set(opts)

@@ -1,0 +1,317 @@
+"""The certificates of :mod:`cablespan.cone.kernel`, for ``LANES`` poses at once (SIMD lanes).
+
+The per-pose certificates (:func:`cablespan.cone.kernel._certify_open` from ``y = −Σ w_j`` and
+:func:`cablespan.cone.kernel._certify` for a null space of dimension k = m − n ∈ {1, 2}) are
+mostly linear algebra on one small matrix: a Gram matrix, its Cholesky factor, two triangular
+solves per null vector. Written for one pose, that is a chain of dependent scalar operations.
+Here the same operations, in the same order, run over ``LANES`` poses side by side: every array
+has the lane as its last, contiguous index, so each loop body is one vector instruction across
+the poses (the arithmetic of each lane is exactly that of the per-pose code, operation by
+operation, hence the same numbers and the same proofs).
+
+A lane is decided here only where the per-pose code would decide it the same way with no
+choice: "open" when ``−Σ w_j`` separates, "closed" when the null basis from ``P e_0`` (and
+``P e_1``) gives a positive null vector that passes the proof. Every other lane (a Gram matrix
+that is not positive definite, a projection that the per-pose code would skip, an empty
+half-plane intersection, a failed check) is left undecided, and the caller runs the per-pose
+code on it, which then proves what it can and iterates where it must.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..jit import njit
+
+__all__ = ["LANES", "lanes_closed", "lanes_open", "lanes_scratch"]
+
+#: Poses per block (a vector of 8 doubles with AVX-512, two with AVX2).
+LANES = 8
+
+_JIT = dict(cache=True, fastmath=False, error_model="numpy")
+
+
+@njit(**_JIT)
+def lanes_scratch(m, n):
+    """The block's arrays: the generators (m, n, LANES) and the certificates' work space."""
+    L = LANES
+    return (
+        np.zeros((m, n, L)),  # Ub: unit wrenches, lane last
+        np.zeros((n + 1, n, L)),  # S: Cholesky factors (row n: reciprocal diagonal)
+        np.zeros((n, L)),  # z: a solve's right-hand side
+        np.zeros((m, 2, L)),  # Nb: the null basis
+        np.zeros((m, L)),  # t: a null vector
+        np.zeros(L),  # sigma
+        np.zeros(L, dtype=np.int64),  # state: 1 closed, 0 open, −1 undecided
+    )
+
+
+@njit(**_JIT)
+def lanes_open(Ub, m, n, fl, state, z):
+    """``state[l] = 0`` where ``y = −Σ w_j`` proves the undecided lane l (state −1) open:
+    ``max_j w_j·y < −fl |y|`` (:func:`cablespan.cone.kernel._certify_open` with no steps; ``fl``
+    the floor factor ``ROUNDING · n · u``)."""
+    L = LANES
+    for d in range(n):
+        for lane in range(L):
+            z[d, lane] = 0.0
+        for j in range(m):
+            for lane in range(L):
+                z[d, lane] += Ub[j, d, lane]
+        for lane in range(L):
+            z[d, lane] = -z[d, lane]
+    yn = np.zeros(L)
+    for d in range(n):
+        for lane in range(L):
+            yn[lane] += z[d, lane] * z[d, lane]
+    worst = np.full(L, -np.inf)
+    for j in range(m):
+        v = np.zeros(L)
+        for d in range(n):
+            for lane in range(L):
+                v[lane] += Ub[j, d, lane] * z[d, lane]
+        for lane in range(L):
+            if v[lane] > worst[lane]:
+                worst[lane] = v[lane]
+    for lane in range(L):
+        if state[lane] == -1 and worst[lane] < -(fl * math.sqrt(yn[lane])):
+            state[lane] = 0
+
+
+@njit(**_JIT)
+def _cholesky(Ub, m, n, S, z, sigma, ok):
+    """:func:`cablespan.cone.kernel._gram_cholesky` in lanes; ``ok[l]`` False where ``W Wᵀ`` is
+    not positive definite at working precision."""
+    L = LANES
+    for d in range(n):
+        for e in range(d + 1):
+            for lane in range(L):
+                S[d, e, lane] = 0.0
+            for j in range(m):
+                for lane in range(L):
+                    S[d, e, lane] += Ub[j, d, lane] * Ub[j, e, lane]
+    s = np.zeros(L)
+    for d in range(n):
+        for e in range(d + 1):
+            for lane in range(L):
+                s[lane] = S[d, e, lane]
+            for f in range(e):
+                for lane in range(L):
+                    s[lane] -= S[d, f, lane] * S[e, f, lane]
+            if d == e:
+                for lane in range(L):
+                    if not s[lane] > 0.0:
+                        ok[lane] = False
+                        s[lane] = 1.0  # keeps the lane finite; it is not used
+                    S[d, d, lane] = math.sqrt(s[lane])
+                    S[n, d, lane] = 1.0 / S[d, d, lane]
+            else:
+                for lane in range(L):
+                    S[d, e, lane] = s[lane] * S[n, e, lane]
+    fro = np.zeros(L)
+    for col in range(n):
+        for d in range(col, n):
+            for lane in range(L):
+                s[lane] = 1.0 if d == col else 0.0
+            for f in range(col, d):
+                for lane in range(L):
+                    s[lane] -= S[d, f, lane] * z[f, lane]
+            for lane in range(L):
+                z[d, lane] = s[lane] * S[n, d, lane]
+                fro[lane] += z[d, lane] * z[d, lane]
+    for lane in range(L):
+        sigma[lane] = 1.0 / math.sqrt(fro[lane])
+
+
+@njit(**_JIT)
+def _null_basis(Ub, m, n, S, z, Nb, t, k, ok):
+    """The k orthonormal columns of the null basis from ``P e_0, P e_1, …``, each lane taking
+    the projections that the per-pose code takes (:func:`cablespan.cone.kernel._certify`'s loop,
+    with :func:`_project_null` and :func:`_gram_solve`, in lanes); ``ok[l]`` False where fewer
+    than k are found."""
+    L = LANES
+    got = np.zeros(L, dtype=np.int64)
+    for lane in range(L):
+        if not ok[lane]:
+            got[lane] = k  # nothing to find
+    before = np.zeros(L)
+    after = np.zeros(L)
+    s = np.zeros(L)
+    acc = np.zeros(L)
+    for j0 in range(m):
+        need = False
+        for lane in range(L):
+            if got[lane] < k:
+                need = True
+        if not need:
+            break
+        for d in range(n):
+            for lane in range(L):
+                z[d, lane] = Ub[j0, d, lane]  # W e_j0: the per-pose sum, one nonzero term
+        for d in range(n):
+            for f in range(d):
+                for lane in range(L):
+                    z[d, lane] -= S[d, f, lane] * z[f, lane]
+            for lane in range(L):
+                z[d, lane] = z[d, lane] * S[n, d, lane]
+        for d in range(n - 1, -1, -1):
+            for f in range(d + 1, n):
+                for lane in range(L):
+                    z[d, lane] -= S[f, d, lane] * z[f, lane]
+            for lane in range(L):
+                z[d, lane] = z[d, lane] * S[n, d, lane]
+        for j in range(m):
+            e = 1.0 if j == j0 else 0.0
+            for lane in range(L):
+                acc[lane] = 0.0
+            for d in range(n):
+                for lane in range(L):
+                    acc[lane] += Ub[j, d, lane] * z[d, lane]
+            for lane in range(L):
+                t[j, lane] = e - acc[lane]
+        for lane in range(L):
+            before[lane] = 0.0
+            s[lane] = 0.0
+            after[lane] = 0.0
+        for j in range(m):
+            for lane in range(L):
+                before[lane] += t[j, lane] * t[j, lane]
+        # k ≤ 2: a second column is orthogonalised against the first (got = 1); with got = 0
+        # the coefficient is 0 and t − 0·N is t exactly, as in the per-pose code's empty loop
+        for j in range(m):
+            for lane in range(L):
+                s[lane] += Nb[j, 0, lane] * t[j, lane]
+        for lane in range(L):
+            if got[lane] != 1:
+                s[lane] = 0.0
+        for j in range(m):
+            for lane in range(L):
+                t[j, lane] -= s[lane] * Nb[j, 0, lane]
+        for j in range(m):
+            for lane in range(L):
+                after[lane] += t[j, lane] * t[j, lane]
+        for lane in range(L):
+            if got[lane] < k and after[lane] > 0.25 * before[lane] and after[lane] > 0.0:
+                nrm = math.sqrt(after[lane])
+                g = got[lane]
+                for j in range(m):
+                    Nb[j, g, lane] = t[j, lane] / nrm
+                got[lane] = g + 1
+    for lane in range(L):
+        if got[lane] < k:
+            ok[lane] = False
+
+
+@njit(**_JIT)
+def _arc(Nb, m, lane):
+    """The half-plane intersection of :func:`cablespan.cone.kernel._certify` (k = 2) for one
+    lane: (True, cos, sin) of the most interior direction, or (False, 0, 0) where it is empty
+    (the per-pose code would then look for an open certificate: left undecided here)."""
+    lo0 = Nb[0, 1, lane]
+    lo1 = -Nb[0, 0, lane]
+    hi0 = -Nb[0, 1, lane]
+    hi1 = Nb[0, 0, lane]
+    full = True
+    for j in range(1, m):
+        n0 = Nb[j, 0, lane]
+        n1 = Nb[j, 1, lane]
+        s_lo = n0 * lo0 + n1 * lo1
+        s_hi = n0 * hi0 + n1 * hi1
+        if full:
+            if s_lo == 0.0:
+                if n0 * Nb[0, 0, lane] + n1 * Nb[0, 1, lane] > 0.0:
+                    continue
+                return False, 0.0, 0.0
+            if s_lo > 0.0:
+                hi0 = -n1
+                hi1 = n0
+            else:
+                lo0 = n1
+                lo1 = -n0
+            full = False
+        elif s_lo > 0.0 and s_hi > 0.0:
+            continue
+        elif not s_lo > 0.0 and not s_hi > 0.0:
+            return False, 0.0, 0.0
+        elif s_hi > 0.0:
+            lo0 = n1
+            lo1 = -n0
+        else:
+            hi0 = -n1
+            hi1 = n0
+    if full:
+        return True, Nb[0, 0, lane], Nb[0, 1, lane]
+    rl = math.sqrt(lo0 * lo0 + lo1 * lo1)
+    rh = math.sqrt(hi0 * hi0 + hi1 * hi1)
+    return True, lo0 / rl + hi0 / rh, lo1 / rl + hi1 / rh
+
+
+@njit(**_JIT)
+def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
+    """``state[l] = 1`` where the null basis proves lane l closed (k = m − n ∈ {1, 2}); ``t``
+    then holds its positive null vector (the certificate). ``state[l] = −2`` where the null
+    basis has no positive vector: S and Nb then hold the lane's Cholesky factor and null basis
+    for :func:`cablespan.cone.kernel._open_from_null`. Lanes already decided (state ≥ 0) are
+    computed along but not changed."""
+    L = LANES
+    k = m - n
+    ok = np.ones(L, dtype=np.bool_)
+    for lane in range(L):
+        if state[lane] >= 0:
+            ok[lane] = False
+    _cholesky(Ub, m, n, S, z, sigma, ok)
+    for lane in range(L):
+        if not sigma[lane] > 0.0:
+            ok[lane] = False
+    _null_basis(Ub, m, n, S, z, Nb, t, k, ok)
+    for lane in range(L):
+        if not ok[lane]:
+            continue
+        if k == 1:
+            pos = 0
+            neg = 0
+            for j in range(m):
+                v = Nb[j, 0, lane]
+                if v > 0.0:
+                    pos += 1
+                elif v < 0.0:
+                    neg += 1
+            if pos > 0 and neg > 0:  # no positive null vector: the open certificate's turn
+                ok[lane] = False
+                state[lane] = -2
+                continue
+            sgn = 1.0 if pos > 0 else -1.0
+            for j in range(m):
+                t[j, lane] = sgn * Nb[j, 0, lane]
+        else:
+            inside, ca, sa = _arc(Nb, m, lane)
+            if not inside:  # no positive null vector: the open certificate's turn
+                ok[lane] = False
+                state[lane] = -2
+                continue
+            for j in range(m):
+                t[j, lane] = Nb[j, 0, lane] * ca + Nb[j, 1, lane] * sa
+    # the proof (:func:`cablespan.cone.kernel._check_null`), in lanes
+    tmin = np.full(L, np.inf)
+    tsum = np.zeros(L)
+    for j in range(m):
+        for lane in range(L):
+            if t[j, lane] < tmin[lane]:
+                tmin[lane] = t[j, lane]
+            tsum[lane] += abs(t[j, lane])
+    en = np.zeros(L)
+    for d in range(n):
+        s = np.zeros(L)
+        for j in range(m):
+            for lane in range(L):
+                s[lane] += Ub[j, d, lane] * t[j, lane]
+        for lane in range(L):
+            en[lane] += s[lane] * s[lane]
+    root_m = math.sqrt(m)
+    for lane in range(L):
+        if ok[lane] and tmin[lane] > 0.0:
+            floor = fl * tsum[lane]
+            if root_m * (math.sqrt(en[lane]) + floor) < sigma[lane] * tmin[lane]:
+                state[lane] = 1

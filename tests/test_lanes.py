@@ -1,0 +1,69 @@
+"""The certificates in SIMD lanes (cablespan.cone.lanes) label every pose as the per-pose path
+does, on robots with a null space of dimension 1 and 2, at 1 mm and 1 km, near the workspace
+boundary and far from it, with orientations; and the per-pose path agrees with HiGHS (the
+certificate tests), so both do."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cablespan.cone.kernel import closure_poses
+from cablespan.model.orientation import from_rpy
+from cablespan.model.robot import load_robot
+
+KERNEL_MOTION = {
+    "spatial": "spatial_rigid",
+    "planar": "planar_rigid",
+    "planar-point": "planar_point",
+    "spatial-point": "spatial_point",
+}
+
+
+@pytest.mark.parametrize(
+    "path",
+    [
+        "robots/ipanema_1.toml",  # m = n + 2
+        "robots/caspr_spatial_7cables.toml",  # m = n + 1
+        "robots/planar_basic.toml",  # 4 cables, n = 3: m = n + 1
+        "robots/point_xz_4cables.toml",  # planar point, m = n + 2
+        "robots/spatial_point_4cables.toml",  # spatial point, m = n + 1
+    ],
+)
+@pytest.mark.parametrize("scale", [1e-3, 1.0, 1e3])
+def test_lanes_label_as_the_per_pose_path(path, scale):
+    robot = load_robot(path)
+    motion = KERNEL_MOTION[robot.motion]
+    d = 2 if motion.startswith("planar") else 3
+    A = robot.anchors[:, :d] * scale
+    B = robot.attachments[:, :d] * scale
+    assert 1 <= robot.m - robot.n <= 2
+    rng = np.random.default_rng(7)
+    lo, hi = A.min(0), A.max(0)
+    pad = (hi - lo) / 4
+    P = lo - pad + (hi - lo + 2 * pad) * rng.random((6000, d))
+    kw = dict(moment_length=robot.moment_length * scale)
+    rot = {}
+    if motion == "spatial_rigid":
+        rot["rotations"] = np.stack([from_rpy(*a) for a in rng.uniform(-0.05, 0.05, (len(P), 3))])
+    elif motion == "planar_rigid":
+        rot["thetas"] = rng.uniform(-0.3, 0.3, len(P))
+    on = closure_poses(motion, A, B, P, **rot, **kw)
+    off = closure_poses(motion, A, B, P, **rot, **kw, lanes=False)
+    assert 0.01 < on.closure.mean() < 0.99
+    np.testing.assert_array_equal(on.valid, off.valid)
+    np.testing.assert_array_equal(on.closure, off.closure)
+    # near the boundary: points between a closed and an open pose, bisected to 1e-9 of the size
+    inner = P[on.closure][:200]
+    outer = P[~on.closure & on.valid][:200]
+    a, b = inner.copy(), outer.copy()
+    for _ in range(30):
+        mid = (a + b) / 2
+        res = closure_poses(motion, A, B, mid, **kw)
+        a = np.where(res.closure[:, None], mid, a)
+        b = np.where(res.closure[:, None], b, mid)
+    edge = np.vstack([a, b, (a + b) / 2])
+    on = closure_poses(motion, A, B, edge, **kw)
+    off = closure_poses(motion, A, B, edge, **kw, lanes=False)
+    np.testing.assert_array_equal(on.closure, off.closure)
+    assert on.closure.any() and not on.closure.all()
