@@ -67,8 +67,10 @@ def lanes_open(Ub, m, n, fl, state, z):
         for lane in range(L):
             yn[lane] += z[d, lane] * z[d, lane]
     worst = np.full(L, -np.inf)
+    v = np.zeros(L)
     for j in range(m):
-        v = np.zeros(L)
+        for lane in range(L):
+            v[lane] = 0.0
         for d in range(n):
             for lane in range(L):
                 v[lane] += Ub[j, d, lane] * z[d, lane]
@@ -302,8 +304,10 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
                 tmin[lane] = t[j, lane]
             tsum[lane] += abs(t[j, lane])
     en = np.zeros(L)
+    s = np.zeros(L)
     for d in range(n):
-        s = np.zeros(L)
+        for lane in range(L):
+            s[lane] = 0.0
         for j in range(m):
             for lane in range(L):
                 s[lane] += Ub[j, d, lane] * t[j, lane]
