@@ -15,10 +15,11 @@ labels agree:
   the reference's own decision threshold (:mod:`cablespan.closure`).
 
 The slow methods run on a subsample (every k-th pose); the ratios are per pose. Speed-ups are
-toggled one at a time (defaults, then each one off; warm_targets, off by default, on). Also: the
-JIT compile time in fresh processes (empty cache, then warm), the cost per pose from 10^4 to 10^7
-poses, one thread against all, the peak memory, and the seed's grasp test (reference, compiled
-verdict, compiled distances, a batch of grasps; ``scripts/bench_grasp.py`` has more detail).
+toggled one at a time (defaults, then each one off, lanes included; warm_targets, off by default,
+on). Also: the JIT compile time in fresh processes (empty cache, then warm), the cost per pose
+from 10^4 to 10^7 poses, one thread against all, the peak memory, and the seed's grasp test
+(reference, compiled verdict, compiled distances, a batch of grasps; ``scripts/bench_grasp.py``
+has more detail).
 Usage::
 
     .venv/bin/python scripts/bench.py            # full: up to 10^7 poses
@@ -42,7 +43,7 @@ from scipy.optimize import linprog, nnls
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNEL_REPEAT = 3  # kernel timings: best of 3
-SPEEDUPS = ("certificates", "one_query", "margin_cut", "warm_poses", "early_exit")
+SPEEDUPS = ("lanes", "certificates", "one_query", "margin_cut", "warm_poses", "early_exit")
 
 
 # --------------------------------------------------------------------------------------------------
@@ -237,7 +238,12 @@ def breakdown(motion, A, B, P, R, n) -> None:
             ("iterated (one-query / simplex targets)", ~cert & res.valid),
             ("invalid (a zero-length cable)", ~res.valid),
         ]
-        print(f"cost per pose, one thread, CPU time: {us:.3f} µs over all {N:,} poses")
+        us_off, _ = cpu_us(lambda: K.closure_poses(motion, A, B, P, **kw, lanes=False), N)
+        print(
+            f"cost per pose, one thread, CPU time: {us:.3f} µs over all {N:,} poses "
+            f"({us_off:.3f} µs with the certificates pose by pose, lanes off: "
+            f"{us_off / us:.2f}×)"
+        )
         for label, mask in paths:
             if not mask.any():
                 print(f"  {label:40s} {0.0:6.1%} of poses")
@@ -257,8 +263,9 @@ def breakdown(motion, A, B, P, R, n) -> None:
         costs = [cpu_us(lambda lv=lv: stages(code, A_, B_, P_, Rm, prm, n, lv), N)[0]
                  for lv in range(3)]  # fmt: skip
         print(
-            f"  steps alone: structure matrix {costs[0]:.3f} µs; Gram matrix and Cholesky "
-            f"+{costs[1] - costs[0]:.3f} µs; the whole certificate (null basis, both verdicts) "
+            f"  steps alone, pose by pose: structure matrix {costs[0]:.3f} µs; Gram matrix and "
+            f"Cholesky +{costs[1] - costs[0]:.3f} µs; the whole certificate (null basis, both "
+            f"verdicts) "
             f"+{costs[2] - costs[0]:.3f} µs"
         )
     finally:
