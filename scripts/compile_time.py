@@ -86,6 +86,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--robot", default="robots/ipanema_1.toml")
     parser.add_argument("--resolution", type=float, default=0.5, help="grid step, m")
+    parser.add_argument("--criterion", help="the sweep's --criterion (default: the robot's)")
     parser.add_argument("--top", type=int, default=15, help="rows of the compile table")
     parser.add_argument(
         "--exclusive",
@@ -101,6 +102,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         cache = str(Path(tmp) / "numba-cache")
         argv = ["sweep", args.robot, "--resolution", str(args.resolution), "--no-rrd", "--no-plots"]
+        if args.criterion:
+            argv += ["--criterion", args.criterion]
         start = time.perf_counter()
         cold = run([*argv, "--out", str(Path(tmp) / "cold.zarr")], cache)
         cold_wall = time.perf_counter() - start

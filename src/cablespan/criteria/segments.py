@@ -59,7 +59,7 @@ exact, and a negative gap proves the two apart, which also tells a segment wholl
 :func:`seg_box_signed` and :func:`seg_hull_signed` return the signed distance: the distance when
 apart, minus the depth when they meet. coal's signed distance (EPA) is the reference in the tests.
 
-:func:`clearance_kernel` evaluates, per pose in parallel (``prange``), every cable pair and every
+:func:`clearance_kernel` evaluates, per pose in parallel (threads), every cable pair and every
 cable against the platform (in the platform frame) and the obstacles (in the world frame), and
 returns the minimum signed clearance (distance minus the radii; minus the depth minus the radius
 where a cable enters a convex shape) and the pair of elements attaining it; the cases one closed
@@ -72,7 +72,8 @@ import math
 
 import numpy as np
 
-from ..jit import njit, prange
+from ..cone.threads import run_chunks
+from ..jit import njit
 
 __all__ = [
     "clearance_kernel",
@@ -551,7 +552,6 @@ def _tri_signed(q0, q1, q2, w0, w1, w2, tris, t0, t1, convex, verts, normals, ed
     return math.sqrt(best)
 
 
-@njit(parallel=True, **_JIT)
 def clearance_kernel(
     positions,
     rotations,
@@ -588,7 +588,8 @@ def clearance_kernel(
     the capsule in the shape, coal's signed distance. A non-convex mesh has no such depth: a
     cable that meets it or lies inside it has clearance ``−r_i``.
 
-    **Speed.** The poses are taken in blocks of ``_BLOCK`` (in parallel, ``prange``), their cables
+    **Speed.** The poses are taken in blocks of ``_BLOCK`` (in parallel: ranges of blocks on
+    threads, :func:`cablespan.cone.threads.run_chunks`), their cables
     built once as structure-of-arrays (``x_i = p + R b_i`` and ``a_i − x_i``); each cable pair,
     then each cable–box, runs over the block in one branch-free loop (SIMD lanes) for the cases
     its closed form decides — segments far from parallel (:func:`_seg_seg_clamped`), a cable
@@ -642,13 +643,18 @@ def clearance_kernel(
         ``max(max|RᵀR − I|, |det R − 1|)`` of each rotation (:func:`rotation_errors`): the caller
         refuses a batch that holds a matrix that is no rotation.
     """
-    N = positions.shape[0]
-    n_blocks = (N + _BLOCK - 1) // _BLOCK
-    for blk in prange(n_blocks):
-        _block(blk * _BLOCK, min(N, (blk + 1) * _BLOCK), positions, rotations, anchors,
-               attachments, radii, pair_i, pair_j, trim_attach, trim_anchor, exclusion,
-               shape_kind, shape_in_platform, shape_half, shape_T, shape_ranges, shape_ball,
-               tris, hull_pts, tiny, clearance, elem_a, elem_b, valid, rot_err)  # fmt: skip
+    args = (positions, rotations, anchors, attachments, radii, pair_i, pair_j, trim_attach,
+            trim_anchor, exclusion, shape_kind, shape_in_platform, shape_half, shape_T,
+            shape_ranges, shape_ball, tris, hull_pts, tiny, clearance, elem_a, elem_b, valid,
+            rot_err)  # fmt: skip
+    run_chunks(_blocks, positions.shape[0], _BLOCK, args)
+
+
+@njit(nogil=True, **_JIT)
+def _blocks(lo, hi, block, *args):
+    """Poses ``lo … hi − 1`` (a range of whole blocks, :func:`run_chunks`), block by block."""
+    for n0 in range(lo, hi, block):
+        _block(n0, min(hi, n0 + block), *args)
 
 
 @njit(**_JIT)
