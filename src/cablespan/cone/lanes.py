@@ -15,6 +15,10 @@ choice: "open" when ``−Σ w_j`` separates, "closed" when the null basis from `
 that is not positive definite, a projection that the per-pose code would skip, an empty
 half-plane intersection, a failed check) is left undecided, and the caller runs the per-pose
 code on it, which then proves what it can and iterates where it must.
+
+(numba's on-disk cache checks only a function's own source file: the cached kernels of
+:mod:`cablespan.cone.kernel` hold this module's code compiled in, so after editing this file
+touch ``kernel.py`` too, or clear the ``__pycache__`` entries. An install replaces both.)
 """
 
 from __future__ import annotations
