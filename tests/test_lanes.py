@@ -53,6 +53,12 @@ def test_lanes_label_as_the_per_pose_path(path, scale):
     assert 0.01 < on.closure.mean() < 0.99
     np.testing.assert_array_equal(on.valid, off.valid)
     np.testing.assert_array_equal(on.closure, off.closure)
+    # with distances: the closure proof in lanes makes a closed pose's distances 0, the others
+    # iterate as before (the same warm state along the chunk, so the same numbers)
+    don = closure_poses(motion, A, B, P[:1500], distances=True, **kw)
+    doff = closure_poses(motion, A, B, P[:1500], distances=True, **kw, lanes=False)
+    np.testing.assert_array_equal(don.closure, doff.closure)
+    np.testing.assert_allclose(don.distances, doff.distances, rtol=1e-9, atol=1e-12)
     # near the boundary: points between a closed and an open pose, bisected to 1e-9 of the size
     inner = P[on.closure][:200]
     outer = P[~on.closure & on.valid][:200]

@@ -972,9 +972,10 @@ def _rotation(code, Rs, thetas, p, Rm):
 def _chunk_poses(
     lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
 ):
-    """Poses ``lo … hi − 1``. Labels of robots with a null space of dimension 1 or 2 go through
-    the certificates in blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes; a lane
-    they leave undecided goes to :func:`_pose`); everything else pose by pose."""
+    """Poses ``lo … hi − 1``. For robots with a null space of dimension 1 or 2 the certificates
+    run on blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways;
+    with distances only the closure proof, which makes every distance 0); a lane they leave
+    undecided goes to :func:`_pose`. Everything else goes pose by pose."""
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
@@ -984,8 +985,7 @@ def _chunk_poses(
     U = np.zeros((m, n))
     Rm = np.eye(3)
     have_prev = np.bool_(False)
-    lanes = flags[_LANES] and flags[_CERTIFICATES] and not want_dist and prm[_P_RHO] > 0.0
-    lanes = lanes and 1 <= m - n <= 2
+    lanes = flags[_LANES] and flags[_CERTIFICATES] and prm[_P_RHO] > 0.0 and 1 <= m - n <= 2
     Ub, S8, z8, Nb8, t8, sig8, state = lanes_scratch(m, n)
     fl = prm[_P_ROUNDING] * n * prm[_P_UNIT]
     p = lo
@@ -1042,7 +1042,8 @@ def _chunk_poses(
                 for j in range(m):
                     for d in range(n):
                         Ub[j, d, lane] = U[j, d]
-        lanes_open(Ub, m, n, fl, state, z8)
+        if not want_dist:  # an open pose's distances need the iteration anyway
+            lanes_open(Ub, m, n, fl, state, z8)
         todo = False
         for lane in range(LANES):
             if state[lane] == -1:
@@ -1063,6 +1064,9 @@ def _chunk_poses(
                 last[0] = 1
                 for j in range(m):
                     tw[j] = t8[j, lane]
+                if want_dist:  # closed: every target is in the cone
+                    for tv in range(T.shape[0]):
+                        dist[q, tv] = 0.0
             elif verdict == 0:
                 closure[q] = False
                 last[0] = 0
@@ -1070,7 +1074,7 @@ def _chunk_poses(
                 for j in range(m):
                     for d in range(n):
                         U[j, d] = Ub[j, d, lane]
-                if verdict == -2:  # the null basis has no positive vector: an open proof?
+                if verdict == -2 and not want_dist:  # no positive null vector: an open proof?
                     S = aux[6]
                     Nb = aux[7]
                     for d in range(n + 1):
