@@ -90,13 +90,18 @@ __all__ = ["NORMS", "EpsilonQuality", "epsilon_of_sets", "epsilon_quality"]
 NORMS = ("L1", "Linf")
 
 #: A point is beyond a facet when farther than this (relative to the set's size R) past it.
-_VISIBLE = 1e-12
+_VISIBLE = 1e-14
 #: Every point of the inner polytope is moved towards its centroid by a fraction in [δ/2, δ]:
 #: still a point of K, but no longer exactly coplanar with the other points of its contact's
 #: circle (a 2-plane), which qhull cannot triangulate without perturbing the input outwards.
 _INWARD = 1e-9
-#: The absolute floor of the bracket (relative to R): the rounding of the facet offsets.
-_ATOL = 1e-11
+#: Random starting directions, per dimension (besides ±e_k).
+_START_RANDOM = 2
+#: The absolute floor of the bracket (relative to R): above the rounding of the facet offsets.
+_ATOL = 1e-13
+#: A grasp whose origin is proven within this (relative to R) of K's boundary is reported not
+#: force-closure (ε = 0): the working precision of the verdict.
+_ATOL_OPEN = 1e-11
 
 
 @dataclass(frozen=True)
@@ -138,13 +143,14 @@ class EpsilonQuality:
 
 
 class _Support:
-    """h of K₁ or K∞ and the points of K it yields, from the member sets' support mappings.
+    """h of K₁ or K∞ and its support point (a point of K), from the member sets' support mappings.
 
-    ``__call__(u)`` returns ``h(u)`` and several points of K found on the way (each may join the
-    inner polytope), the support point first: for L1 the support point of *every* contact
-    (``s_{Wᵢ}(u) ∈ Wᵢ ⊂ K₁``), for Linf the support point ``Σ_{hᵢ>0} sᵢ`` and the sums with one
-    contact toggled (any sum of points of ``co({0} ∪ Wᵢ)`` is in K∞). A facet of K spanned by
-    several contacts is then found from one query near its normal.
+    ``__call__(u)`` returns ``h(u)`` and, as an array of one row, the support point: for L1
+    ``s_{Wᵢ}(u) ∈ Wᵢ ⊂ K₁`` of the contact with the largest ``h_{Wᵢ}(u)``, for Linf
+    ``Σ_{hᵢ>0} sᵢ`` (a sum of points of the ``co({0} ∪ Wᵢ)``, so in K∞). Only this point joins the
+    inner polytope: adding the other contacts' support points (L1) or the sums with one contact
+    toggled (Linf), points of K below the support plane, multiplied the polytope's facets, and so
+    the cost of every qhull update, for no better bound.
     """
 
     def __init__(self, sets, norm):
@@ -162,48 +168,78 @@ class _Support:
         hs = np.array(hs)
         X = np.array(xs)
         if not self.linf:
-            order = np.argsort(-hs)
-            return float(hs[order[0]]), X[order]
+            top = int(np.argmax(hs))
+            return float(hs[top]), X[top : top + 1]
         on = hs > 0.0
         total = X[on].sum(axis=0) if on.any() else np.zeros(u.shape[0])
-        toggled = total[None, :] + np.where(on[:, None], -X, X)
-        return float(hs[on].sum()), np.vstack([total[None, :], toggled])
+        return float(hs[on].sum()), total[None, :]
 
 
 class _InnerPolytope:
-    """The inner polytope P: points of K, its boundary triangulated by qhull.
+    """The inner polytope P: points of K, its boundary triangulated by qhull, kept incrementally.
 
-    :class:`scipy.spatial.ConvexHull` with options ``Qx Q12`` and never ``QJ``: qhull merges
-    facets that are coplanar to its precision (the points of one contact's circle or disk lie in
-    a 2- or 3-plane, so such facets are common; ``Q12`` lets it merge wide ones rather than fail)
-    and triangulates them (``Qt``, which scipy always adds); nothing is perturbed. For each
-    simplex f of the triangulation and any unit vector c, every point y of the simplex has
-    ``|y| ≥ c·y ≥ min over its vertices v of c·v``; ``D[f]`` is that bound for the better of two
-    normals, qhull's facet normal and the simplex's own (the null vector of its edges; they differ
-    where qhull merged a wide facet), and ``C[f]`` that normal. ``min D`` bounds the distance
-    from the origin to the boundary surface from below, whatever the rounding in either normal
-    (module docstring). If qhull fails on the points as they are, it runs (from then on) on the
-    points moved inwards (``raw − shift·(raw − z)``, module docstring: *Degeneracy*).
+    qhull (:class:`scipy.spatial.ConvexHull`) runs in incremental mode (``add_points``) with
+    option ``Q0``: no facet merging, so every facet is a simplex of its input points and scipy's
+    re-triangulation after each addition has nothing to do; a point within qhull's precision of a
+    facet is kept as a coplanar point, and a configuration qhull cannot build without merging
+    raises :class:`~scipy.spatial.QhullError`. Never ``QJ`` (module docstring). For each simplex
+    f and any unit vector c, every point y of the simplex has ``|y| ≥ c·y ≥ min over its vertices
+    v of c·v``; ``D[f]`` is that bound for the better of two normals, qhull's facet normal and the
+    simplex's own (the null vector of its edges), and ``C[f]`` that normal. ``min D`` bounds the
+    distance from the origin to the boundary surface from below, whatever the rounding in either
+    normal (module docstring).
+
+    *Degeneracy.* qhull first gets the points as they are. If it fails (points of one contact's
+    circle lie in a 2-plane), it is rebuilt on the points each moved towards a centre z by a
+    fraction in ``[δ/2, δ]`` (``raw − t·(raw − z)``): convex combinations of points of K, so still
+    points of K. Until the origin is proven inside P, z is the start's centroid and ``δ = 1e-9``
+    (a shift of at most ``δ·max|x − z|``); once it is (:meth:`origin_inside`), z is the origin and
+    ``δ = min(1e-9, rtol/10)``, which shrinks P by the factor ``1 − δ`` at most: the lower bound
+    loses at most the fraction δ of itself. If an incremental addition fails, the hull is rebuilt
+    from scratch (``Qx Q12``, merging allowed, no increments) on the moved points, and is rebuilt
+    so for every later addition.
     """
 
-    def __init__(self, points):
+    def __init__(self, points, rtol):
         self.raw = np.asarray(points, dtype=float)
         self.z = self.raw.mean(axis=0)  # in P, so in K
-        self.shift = np.random.default_rng(1).uniform(0.5, 1.0, size=len(self.raw)) * _INWARD
+        self.delta = _INWARD
+        self.delta_origin = min(_INWARD, 0.5 * rtol) if rtol > 0.0 else 1e-12
+        self.t = self._fractions(len(self.raw), 1)
         self.seen = {x.tobytes() for x in self.raw}
-        self.shifted = False
-        self._build()
+        self.shifted = False  # points moved towards z
+        self.incremental = True
+        self.hull = None
+        self._fresh()
 
-    def _build(self):
+    def _fractions(self, n, seed):
+        return np.random.default_rng(seed).uniform(0.5, 1.0, size=n) * self.delta
+
+    def _moved(self, raw, t):
+        return raw - t[:, None] * (raw - self.z) if self.shifted else raw
+
+    def _fresh(self):
+        """Build the hull from scratch on all points (raises QhullError if qhull cannot)."""
         from scipy.spatial import QhullError
 
-        try:  # the points as they are; if qhull cannot, moved inwards (still points of K)
-            if self.shifted:
-                raise QhullError("shifted")
-            hull = _qhull(self.raw)
-        except QhullError:
-            self.shifted = True
-            hull = _qhull(self.raw - self.shift[:, None] * (self.raw - self.z))
+        if self.hull is not None:
+            self.hull.close()
+            self.hull = None
+        while True:
+            try:
+                self.hull = _qhull(self._moved(self.raw, self.t), self.incremental)
+                break
+            except QhullError:  # next: the moved points; then without increments (merging)
+                if not self.shifted:
+                    self.shifted = True
+                elif self.incremental:
+                    self.incremental = False
+                else:
+                    raise
+        self._facets()
+
+    def _facets(self):
+        hull = self.hull
         C = hull.equations[:, :-1].copy()
         V = hull.points[hull.simplices]  # (f, d, d)
         D = np.min(np.einsum("fj,fij->fi", C, V), axis=1)
@@ -218,23 +254,44 @@ class _InnerPolytope:
             C[low[better]] = own[better]
             D[low[better]] = Dl[better]
         self.C, self.D = C, D
-        keep = hull.vertices  # interior and coplanar points leave
-        self.raw, self.shift = self.raw[keep], self.shift[keep]
+        if not self.incremental:  # interior and coplanar points leave
+            keep = hull.vertices
+            self.raw, self.t = self.raw[keep], self.t[keep]
+
+    def origin_inside(self):
+        """The origin is proven inside P: from now on points move towards it (a shrink)."""
+        if self.z.any():
+            self.z = np.zeros_like(self.z)
+            self.delta = self.delta_origin
+            self.t = self._fractions(len(self.raw), 2)
+            if self.shifted:
+                self._fresh()
 
     def add(self, new) -> bool:
         """Add the points not yet in P's list; False if there were none."""
+        from scipy.spatial import QhullError
+
         new = [x for x in np.asarray(new, dtype=float) if x.tobytes() not in self.seen]
         if not new:
             return False
+        new = np.array(new)
         self.seen.update(x.tobytes() for x in new)
-        shift = np.random.default_rng(len(self.seen)).uniform(0.5, 1.0, size=len(new)) * _INWARD
+        t = self._fractions(len(new), len(self.seen))
         self.raw = np.vstack([self.raw, new])
-        self.shift = np.concatenate([self.shift, shift])
-        self._build()
+        self.t = np.concatenate([self.t, t])
+        if self.incremental:
+            try:
+                self.hull.add_points(self._moved(new, t))
+                self._facets()
+                return True
+            except QhullError:  # rebuilt from scratch, merging allowed, from now on
+                self.incremental = False
+                self.shifted = True
+        self._fresh()
         return True
 
 
-def _qhull(points):
+def _qhull(points, incremental=False):
     try:
         from scipy.spatial import ConvexHull
     except ImportError:  # pragma: no cover - scipy is in the quality and dev extras
@@ -242,6 +299,8 @@ def _qhull(points):
             "epsilon_quality needs scipy (qhull triangulates the inner polytope): "
             "pip install 'cablespan[quality]'"
         ) from None
+    if incremental:
+        return ConvexHull(points, incremental=True, qhull_options="Q0")
     return ConvexHull(points, qhull_options="Qx Q12")
 
 
@@ -252,7 +311,7 @@ def _start(h, d, rng):
     if K is flat), the points found, the best query ``(h, u)``, the direction proving K flat
     (None otherwise) and R, the largest norm of the points found.
     """
-    dirs = np.vstack([np.eye(d), -np.eye(d), rng.normal(size=(4 * d, d))])
+    dirs = np.vstack([np.eye(d), -np.eye(d), rng.normal(size=(_START_RANDOM * d, d))])
     dirs /= np.linalg.norm(dirs, axis=1)[:, None]
     best = (np.inf, dirs[0])
     pts = []
@@ -286,14 +345,14 @@ def _start(h, d, rng):
         for hv, uv in ((hp, v), (hm, -v)):
             if hv < best[0]:
                 best = (hv, uv.copy())
-        if hp + hm <= _ATOL * scale:  # K lies in the hyperplane v·x = const: no interior
+        if hp + hm <= _ATOL_OPEN * scale:  # K lies in the hyperplane v·x = const: no interior
             return None, cloud, best, v if hp <= hm else -v, scale
         cloud = np.unique(np.vstack([cloud, Xp, Xm]), axis=0)
     return None, cloud, best, best[1], scale  # pragma: no cover - d + 1 rounds always suffice
 
 
 def epsilon_of_sets(
-    sets, norm: str = "L1", *, rtol: float = 1e-9, max_steps: int = 2000, batch: int = 16
+    sets, norm: str = "L1", *, rtol: float = 1e-9, max_steps: int = 2000, batch: int = 1
 ) -> EpsilonQuality:
     """ε-quality of ``K₁ = co(∪ sets)`` or ``K∞ = ⊕ co({0} ∪ set)`` (module docstring).
 
@@ -307,7 +366,7 @@ def epsilon_of_sets(
     max_steps : int
         Support queries before giving up (``converged=False``, the bracket reached).
     batch : int
-        Facets refined per qhull rebuild (the nearest ones, while below U).
+        Facets refined per qhull update (the nearest ones, while below U).
     """
     if norm not in NORMS:
         raise ValueError(f"norm: expected one of {', '.join(NORMS)}, got {norm!r}")
@@ -317,50 +376,73 @@ def epsilon_of_sets(
     if not (np.isfinite(rtol) and rtol >= 0.0):
         raise ValueError(f"rtol: expected a number ≥ 0, got {rtol!r}")
     d = sets[0].dim
-    h = _Support(sets, norm)
-
-    def result(value, direction, lower, closed, converged):
-        return EpsilonQuality(
-            value=float(value),
-            direction=np.asarray(direction, dtype=float),
-            lower=float(lower),
-            norm=norm,
-            closed=closed,
-            converged=converged,
-            steps=h.queries,
-            moment_length=1.0,
+    steps = 0
+    if norm == "Linf":
+        # The verdict first, on K₁ ⊂ K∞ (cheaper): the origin is interior to K∞ iff it is to K₁
+        # (both span the cone of ∪ Wᵢ); a direction with h₁(u) = maxᵢ h_{Wᵢ}(u) ≤ atol has
+        # every h_{Wᵢ}(u) ≤ atol, so it proves K∞ not closed as well.
+        h1 = _Support(sets, "L1")
+        value, direction, lower, closed, converged = _iterate(
+            h1, d, rtol, max_steps, batch, verdict_only=True
         )
+        steps = h1.queries
+        if not closed:
+            return EpsilonQuality(0.0, direction, 0.0, norm, False, converged, steps, 1.0)
+    h = _Support(sets, norm)
+    value, direction, lower, closed, converged = _iterate(h, d, rtol, max_steps - steps, batch)
+    return EpsilonQuality(
+        value=float(value),
+        direction=np.asarray(direction, dtype=float),
+        lower=float(lower),
+        norm=norm,
+        closed=closed,
+        converged=converged,
+        steps=steps + h.queries,
+        moment_length=1.0,
+    )
 
+
+def _iterate(h, d, rtol, max_steps, batch, verdict_only=False):
+    """The expanding inner polytope on the support h (module docstring): ``(value, direction,
+    lower, closed, converged)``; with ``verdict_only``, stop once the origin is proven inside."""
     simplex, cloud, (U, u_best), flat, scale = _start(h, d, np.random.default_rng(0))
     if simplex is None:
-        return result(0.0, flat, 0.0, False, True)
-    atol = _ATOL * scale
-    if U <= atol:  # K ⊂ {u·x ≤ atol}: the origin is not interior (at working precision)
-        return result(0.0, u_best, 0.0, False, True)
+        return 0.0, flat, 0.0, False, True
+    atol, atol_open = _ATOL * scale, _ATOL_OPEN * scale
+    if U <= atol_open:  # K ⊂ {u·x ≤ atol_open}: the origin is not interior (working precision)
+        return 0.0, u_best, 0.0, False, True
     from scipy.spatial import QhullError
 
     try:
-        P = _InnerPolytope(cloud)
+        P = _InnerPolytope(cloud, rtol)
     except QhullError:  # pragma: no cover - the start holds a nondegenerate simplex
-        return result(0.0, u_best, 0.0, False, False)
+        return 0.0, u_best, 0.0, False, False
     lower = 0.0
     while True:
         L = float(np.min(P.D))
-        lower = max(lower, L)  # each round's bound holds (P only grows)
+        if L > 0.0 and lower <= 0.0:  # the origin is inside P
+            if verdict_only:
+                return U, u_best, L, True, False
+            try:  # points move towards the origin from now on
+                P.origin_inside()
+            except QhullError:  # pragma: no cover - P was built from these points before
+                break
+        lower = max(lower, L)  # each round's bound holds (each round's P is in K)
         if lower > 0.0 and U - lower <= rtol * U + atol:
-            return result(U, u_best, min(lower, U), True, True)
+            return U, u_best, min(lower, U), True, True
         if h.queries >= max_steps:
             break
         new = []
-        for k, f in enumerate(np.argsort(P.D)[:batch]):
+        near = np.argpartition(P.D, batch)[:batch] if len(P.D) > batch else np.arange(len(P.D))
+        for k, f in enumerate(near[np.argsort(P.D[near])]):
             if k and P.D[f] > U - rtol * U - atol:
                 break
             c = P.C[f]
             hc, X = h(c)
             if hc < U:
                 U, u_best = hc, c.copy()
-            if L <= 0.0 and k == 0 and hc <= atol:  # K ⊂ {c·x ≤ atol}: not force-closure
-                return result(0.0, c, 0.0, False, True)
+            if L <= 0.0 and k == 0 and hc <= atol_open:  # K ⊂ {c·x ≤ atol_open}: not closed
+                return 0.0, c, 0.0, False, True
             beyond = X[X @ c - P.D[f] > _VISIBLE * scale]
             if len(beyond):
                 new.append(beyond)
@@ -372,8 +454,8 @@ def epsilon_of_sets(
         except QhullError:  # qhull's precision reached: report the bracket
             break
     if lower > 0.0:
-        return result(U, u_best, min(lower, U), True, U - lower <= rtol * U + atol)
-    return result(0.0, u_best, 0.0, False, False)
+        return U, u_best, min(lower, U), True, U - lower <= rtol * U + atol
+    return 0.0, u_best, 0.0, False, False
 
 
 def epsilon_quality(
