@@ -30,7 +30,8 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--epsilon",
         action="store_true",
         help="also print the Ferrari–Canny ε-quality, L1 and Linf (exact cones, proven to 1e-9 "
-        "relative; curved cones can take a minute: a qhull rebuild per refinement round)",
+        "relative; curved cones take a fraction of a second to a few seconds: an incremental "
+        "qhull update per refinement round)",
     )
     parser.add_argument(
         "--repeat",

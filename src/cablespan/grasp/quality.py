@@ -22,8 +22,9 @@ GJK/EPA, van den Bergen 2001, run on the exact support mappings). P is the conve
 of K (support points ``s(u) ∈ K``), its boundary triangulated into simplices by qhull; for each
 simplex f a unit normal ``c_f`` and ``d_f = min over the vertices v of f of c_f·v``. While P
 does not contain the origin (some ``d_f ≤ 0``), the facet with the smallest ``d_f`` gives a
-direction c, and ``h(c) ≤ atol`` proves ``K ⊂ {c·x ≤ atol}``: not force-closure (ε = 0, c
-returned). Once it does, every round has
+direction c, and ``h(c) ≤ atol_open`` proves ``K ⊂ {c·x ≤ atol_open}``: not force-closure at
+working precision (ε = 0, c returned; ``atol_open = 1e-11·R``, R the largest support point of
+the start). Once it does, every round has
 
     L = min_f d_f  ≤  ε  ≤  U = min_{queried u} h(u).
 
@@ -31,48 +32,65 @@ returned). Once it does, every round has
 rounding in the normal cannot break it). The simplices form a closed surface S ⊂ P around the
 origin; a ball about the origin of radius below ``dist(0, S) ≥ L`` meets no simplex and
 contains the origin, so it lies in the region S encloses, which is in ``co S ⊂ P ⊂ K``. So
-``L ≤ r(P) ≤ r(K) = ε``; the largest L of all rounds is kept (P only grows). *Upper bound.*
-``ε ≤ h(u)`` for every unit u by the definition; each query is an exact support value.
+``L ≤ r(P) ≤ r(K) = ε`` for every round's P (each is the hull of points of K), and the largest
+L of all rounds is kept. *Upper bound.* ``ε ≤ h(u)`` for every unit u by the definition; each
+query is an exact support value.
 
-*Iteration.* Each round queries the normals of the ``batch`` nearest facets (those below U);
-the support points beyond them (for L1 the support point of every contact in that direction,
-for Linf the sum and its one-contact toggles, all points of K) join P and qhull rebuilds its
-boundary. It stops when ``U − L ≤ rtol·U + atol`` (``atol = 1e-11·R``, R the largest support
-point of the start; ``converged=True``). *Termination:* if the nearest facet's query has
+*Iteration.* Each round queries the normal of the nearest facet (``batch`` facets, default 1);
+the support point, if beyond it, joins P and qhull updates the hull incrementally
+(``ConvexHull(..., incremental=True).add_points``: only the facets the new point sees are
+replaced). It stops when ``U − L ≤ rtol·U + atol`` (``atol = 1e-13·R``, above the rounding of
+the offsets; ``converged=True``). *Termination:* if the nearest facet's query has
 ``h(c) − d_f ≤ rtol·U + atol`` the bracket is closed (``U ≤ h(c)``); otherwise its support point
 lies more than that beyond the facet, hence at that distance from P, and the points so added
 are pairwise farther apart than ``rtol·ε`` in the compact K, so there are finitely many (a
 packing bound). In practice ``max_steps`` (support queries) caps the work, and
-``converged=False`` reports the bracket reached.
+``converged=False`` reports the bracket reached. For Linf the verdict comes first from the
+same iteration on K₁ (the origin is interior to K∞ iff to K₁ ⊂ K∞, both spanning the cone of
+∪ Wᵢ, and a direction with ``maxᵢ h_{Wᵢ}(u) ≤ atol_open`` bounds every contact, so K∞ too).
 
-*Degeneracy, without joggling.* qhull runs with ``Qx Q12`` and never ``QJ`` (which moves points
-outwards, off K, so that its facets no longer bound ε from below). The points of one contact's
-friction circle lie in one 2-plane (a soft finger's in a 3-plane), so P has many exactly
-coplanar points, and qhull then often fails ("wide merge", "twisted facet"). It is then run on
-the points moved *inwards*, each towards the centroid z of the start by a fraction in
-``[δ/2, δ]``, ``δ = 1e-9``: convex combinations of points of K, so still points of K and the
-bound still holds, but no longer coplanar. This costs the lower bound at most ``δ·max|x − z|``.
-Where qhull's merged facets leave a simplex with a vertex below qhull's facet plane, the
-simplex's own plane is used when it gives the larger ``d_f``. A flat start (the support points
-span less than R^d) queries the normals of their affine hull until K is proven flat
-(``h(v) + h(−v) ≤ atol``: no interior, ε = 0) or the points span R^d.
+*Degeneracy, without joggling.* qhull never gets ``QJ`` (which moves points outwards, off K,
+so that its facets no longer bound ε from below). The incremental hull uses ``Q0`` (no facet
+merging: every facet stays a simplex of input points, and a configuration qhull cannot build
+without merging raises an error instead of being merged). The points of one contact's friction
+circle lie in one 2-plane (a soft finger's in a 3-plane), which qhull cannot triangulate
+without merging, so it then runs on the points moved *inwards*, each by a fraction in
+``[δ/2, δ]`` towards a point z of K: convex combinations of points of K, so still points of K
+and the bound still holds, but no longer coplanar. Until the origin is proven inside P, z is
+the start's centroid and ``δ = 1e-9`` (L ≤ 0 then: nothing is lost); from then on z is the
+origin and ``δ = min(1e-9, rtol/2)``: a shrink of P by at most the factor ``1 − δ``, so the lower
+bound loses at most the fraction δ of itself, and the points still leave their circle's plane
+by about δ (the planes pass at a distance ~1 from the origin). Should an incremental update
+fail, the hull is rebuilt from scratch on the moved points with ``Qx Q12`` (exact merges,
+wide merges allowed), as it is for every later round; where qhull's merged facets leave a
+simplex with a vertex below qhull's facet plane, the simplex's own plane is used when it gives
+the larger ``d_f``. A flat start (the support points span less than R^d) queries the normals
+of their affine hull until K is proven flat (``h(v) + h(−v) ≤ atol_open``: no interior, ε = 0)
+or the points span R^d.
 
 The value returned is U with its direction (an attained support value, ``h(direction) =
 value``: the unit wrench where the largest ball touches the boundary of K) and ``lower = L``.
 
-*Cost.* Frictionless grasps (polytopes) take milliseconds (L1) to a few tenths of a second
-(Linf). Curved cones converge slowly: each round is a qhull rebuild in R^6 over a growing point
-set; the seed's grasp (b) takes about 20 s (L1) and 60 s (Linf) to ``rtol = 1e-9`` on the
-development machine, 7 s and 35 s to ``rtol = 1e-6``.
+*Cost.* Each round costs a qhull update, linear in the hull's facets (scipy re-reads them all),
+and the facets multiply with the points on each curved contact set, so the work is in keeping
+the point set small: one point per round, near the minimiser. Frictionless grasps (polytopes)
+take milliseconds. On random 3–5-contact grasps with friction cones and linear soft fingers
+(``scripts/epsilon_crosscheck.py``) a closed grasp takes about 0.2 s for both norms together to
+``rtol = 1e-9``; the seed's grasp (b), symmetric, about 1–2 s (L1) and 1 s (Linf)
+(``scripts/epsilon_bench.py``: before this method, 8–20 s and about 60 s).
 
 *Why not a smooth local refinement.* Minimising h over the sphere locally (after the polytope)
 improves U only: it proves no lower bound (h is convex on R^d but not on the sphere, which may
 hold several local minima, e.g. the mirror images of a symmetric grasp), and h is not smooth at
 the minimiser (for L1 a maximum of several active ``h_{Wᵢ}``), where gradient methods stall.
 
-The test truth is qhull: exactly on polytopes (frictionless contacts), and on finely
-linearised cones from both sides, inscribed polygons (a subset of K, ε below) and circumscribed
-ones (a superset, ε above), which bracket the exact value (``scripts/epsilon_crosscheck.py``).
+The test truth is qhull: exactly on polytopes (frictionless contacts: qhull's facets for L1,
+the zonotope's facets for Linf), and for L1 on linearised cones from both sides, inscribed
+polygons (a subset of K, ε below) and circumscribed ones (a superset, ε above), which bracket
+the exact value; for Linf on curved cones (whose linearised Minkowski sums are too large for
+qhull) the value is checked to be attained between the polygons' support values and the proven
+ball to lie inside the circumscribed sum along sampled directions (HiGHS)
+(``scripts/epsilon_crosscheck.py``).
 """
 
 from __future__ import annotations
@@ -91,9 +109,10 @@ NORMS = ("L1", "Linf")
 
 #: A point is beyond a facet when farther than this (relative to the set's size R) past it.
 _VISIBLE = 1e-14
-#: Every point of the inner polytope is moved towards its centroid by a fraction in [δ/2, δ]:
-#: still a point of K, but no longer exactly coplanar with the other points of its contact's
-#: circle (a 2-plane), which qhull cannot triangulate without perturbing the input outwards.
+#: Where qhull needs it, every point of the inner polytope is moved towards a point of K (the
+#: start's centroid, then the origin) by a fraction in [δ/2, δ], δ ≤ this: still a point of K,
+#: but no longer exactly coplanar with the other points of its contact's circle (a 2-plane),
+#: which qhull cannot triangulate without merging or perturbing the input outwards.
 _INWARD = 1e-9
 #: Random starting directions, per dimension (besides ±e_k).
 _START_RANDOM = 2
@@ -115,7 +134,8 @@ class EpsilonQuality:
     direction : ndarray, shape (6,)
         A unit wrench direction u with ``h(u) = value`` (where the ball touches the boundary of
         K), in the normalised wrench space; for a grasp proven not closed, a direction with
-        ``h(u) ≤ atol`` (every wrench of K has ``u·w ≤ atol``, ``atol = 1e-11·R``).
+        every contact's ``h_{Wᵢ}(u) ≤ atol_open`` (every wrench of every contact has
+        ``u·w ≤ atol_open = 1e-11·R``).
     lower : float
         Proven lower bound: ε ∈ [lower, value].
     norm : {"L1", "Linf"}
@@ -194,10 +214,10 @@ class _InnerPolytope:
     fraction in ``[δ/2, δ]`` (``raw − t·(raw − z)``): convex combinations of points of K, so still
     points of K. Until the origin is proven inside P, z is the start's centroid and ``δ = 1e-9``
     (a shift of at most ``δ·max|x − z|``); once it is (:meth:`origin_inside`), z is the origin and
-    ``δ = min(1e-9, rtol/10)``, which shrinks P by the factor ``1 − δ`` at most: the lower bound
-    loses at most the fraction δ of itself. If an incremental addition fails, the hull is rebuilt
-    from scratch (``Qx Q12``, merging allowed, no increments) on the moved points, and is rebuilt
-    so for every later addition.
+    ``δ = min(1e-9, rtol/2)`` (1e-12 for rtol = 0), which shrinks P by the factor ``1 − δ`` at
+    most: the lower bound loses at most the fraction δ of itself. If an incremental addition
+    fails, the hull is rebuilt from scratch (``Qx Q12``, merging allowed, no increments) on the
+    moved points, and is rebuilt so for every later addition.
     """
 
     def __init__(self, points, rtol):
@@ -362,7 +382,7 @@ def epsilon_of_sets(
         The contact wrench sets (``support(u) -> (h, point, label)``), all of one dimension d.
     norm : {"L1", "Linf"}
     rtol : float
-        Stop when ``value − lower ≤ rtol·value + atol`` (``atol = 1e-11·R``).
+        Stop when ``value − lower ≤ rtol·value + atol`` (``atol = 1e-13·R``).
     max_steps : int
         Support queries before giving up (``converged=False``, the bracket reached).
     batch : int
@@ -471,7 +491,7 @@ def epsilon_quality(
         ``"Linf"``: their Minkowski sum (every normal force ≤ 1).
     rtol : float
         Relative width of the proven bracket at which the iteration stops (default 1e-9; an
-        absolute floor of 1e-11 of the wrench set's size applies below it).
+        absolute floor of 1e-13 of the wrench set's size applies below it).
     max_steps : int
         Cap on the support queries.
 
