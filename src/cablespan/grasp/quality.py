@@ -304,8 +304,9 @@ class _InnerPolytope:
                 self.hull.add_points(self._moved(new, t))
                 self._facets()
                 return True
-            except QhullError:  # rebuilt from scratch, merging allowed, from now on
-                self.incremental = False
+            except QhullError:  # rebuilt from scratch: on the moved points, then merging
+                if self.shifted:
+                    self.incremental = False
                 self.shifted = True
         self._fresh()
         return True
