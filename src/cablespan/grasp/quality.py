@@ -74,10 +74,12 @@ value``: the unit wrench where the largest ball touches the boundary of K) and `
 *Cost.* Each round costs a qhull update, linear in the hull's facets (scipy re-reads them all),
 and the facets multiply with the points on each curved contact set, so the work is in keeping
 the point set small: one point per round, near the minimiser. Frictionless grasps (polytopes)
-take milliseconds. On random 3–5-contact grasps with friction cones and linear soft fingers
-(``scripts/epsilon_crosscheck.py``) a closed grasp takes about 0.2 s for both norms together to
-``rtol = 1e-9``; the seed's grasp (b), symmetric, about 1–2 s (L1) and 1 s (Linf)
-(``scripts/epsilon_bench.py``: before this method, 8–20 s and about 60 s).
+take milliseconds. On 1,500 random 3–5-contact grasps with friction cones and linear soft
+fingers (``scripts/epsilon_crosscheck.py``) a closed one took 0.4 s for both norms together to
+``rtol = 1e-9`` (development machine, shared); the seed's grasp (b), symmetric, 1.4 s (L1) and
+0.6 s (Linf), against 8 s and 65 s for the previous method, which rebuilt the hull every round
+(``scripts/epsilon_bench.py``, side by side). About 1% of the closed random grasps stop short of
+``rtol`` (qhull's precision or the step cap): ``converged=False``, still a proven bracket.
 
 *Why not a smooth local refinement.* Minimising h over the sphere locally (after the polytope)
 improves U only: it proves no lower bound (h is convex on R^d but not on the sphere, which may
