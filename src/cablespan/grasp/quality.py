@@ -22,8 +22,9 @@ GJK/EPA, van den Bergen 2001, run on the exact support mappings). P is the conve
 of K (support points ``s(u) ∈ K``), its boundary triangulated into simplices by qhull; for each
 simplex f a unit normal ``c_f`` and ``d_f = min over the vertices v of f of c_f·v``. While P
 does not contain the origin (some ``d_f ≤ 0``), the facet with the smallest ``d_f`` gives a
-direction c, and ``h(c) ≤ atol`` proves ``K ⊂ {c·x ≤ atol}``: not force-closure (ε = 0, c
-returned). Once it does, every round has
+direction c, and ``h(c) ≤ atol_open`` proves ``K ⊂ {c·x ≤ atol_open}``: not force-closure at
+working precision (ε = 0, c returned; ``atol_open = 1e-11·R``, R the largest support point of
+the start). Once it does, every round has
 
     L = min_f d_f  ≤  ε  ≤  U = min_{queried u} h(u).
 
@@ -31,48 +32,67 @@ returned). Once it does, every round has
 rounding in the normal cannot break it). The simplices form a closed surface S ⊂ P around the
 origin; a ball about the origin of radius below ``dist(0, S) ≥ L`` meets no simplex and
 contains the origin, so it lies in the region S encloses, which is in ``co S ⊂ P ⊂ K``. So
-``L ≤ r(P) ≤ r(K) = ε``; the largest L of all rounds is kept (P only grows). *Upper bound.*
-``ε ≤ h(u)`` for every unit u by the definition; each query is an exact support value.
+``L ≤ r(P) ≤ r(K) = ε`` for every round's P (each is the hull of points of K), and the largest
+L of all rounds is kept. *Upper bound.* ``ε ≤ h(u)`` for every unit u by the definition; each
+query is an exact support value.
 
-*Iteration.* Each round queries the normals of the ``batch`` nearest facets (those below U);
-the support points beyond them (for L1 the support point of every contact in that direction,
-for Linf the sum and its one-contact toggles, all points of K) join P and qhull rebuilds its
-boundary. It stops when ``U − L ≤ rtol·U + atol`` (``atol = 1e-11·R``, R the largest support
-point of the start; ``converged=True``). *Termination:* if the nearest facet's query has
+*Iteration.* Each round queries the normal of the nearest facet (``batch`` facets, default 1);
+the support point, if beyond it, joins P and qhull updates the hull incrementally
+(``ConvexHull(..., incremental=True).add_points``: only the facets the new point sees are
+replaced). It stops when ``U − L ≤ rtol·U + atol`` (``atol = 1e-13·R``, above the rounding of
+the offsets; ``converged=True``). *Termination:* if the nearest facet's query has
 ``h(c) − d_f ≤ rtol·U + atol`` the bracket is closed (``U ≤ h(c)``); otherwise its support point
 lies more than that beyond the facet, hence at that distance from P, and the points so added
 are pairwise farther apart than ``rtol·ε`` in the compact K, so there are finitely many (a
 packing bound). In practice ``max_steps`` (support queries) caps the work, and
-``converged=False`` reports the bracket reached.
+``converged=False`` reports the bracket reached. For Linf the verdict comes first from the
+same iteration on K₁ (the origin is interior to K∞ iff to K₁ ⊂ K∞, both spanning the cone of
+∪ Wᵢ, and a direction with ``maxᵢ h_{Wᵢ}(u) ≤ atol_open`` bounds every contact, so K∞ too).
 
-*Degeneracy, without joggling.* qhull runs with ``Qx Q12`` and never ``QJ`` (which moves points
-outwards, off K, so that its facets no longer bound ε from below). The points of one contact's
-friction circle lie in one 2-plane (a soft finger's in a 3-plane), so P has many exactly
-coplanar points, and qhull then often fails ("wide merge", "twisted facet"). It is then run on
-the points moved *inwards*, each towards the centroid z of the start by a fraction in
-``[δ/2, δ]``, ``δ = 1e-9``: convex combinations of points of K, so still points of K and the
-bound still holds, but no longer coplanar. This costs the lower bound at most ``δ·max|x − z|``.
-Where qhull's merged facets leave a simplex with a vertex below qhull's facet plane, the
-simplex's own plane is used when it gives the larger ``d_f``. A flat start (the support points
-span less than R^d) queries the normals of their affine hull until K is proven flat
-(``h(v) + h(−v) ≤ atol``: no interior, ε = 0) or the points span R^d.
+*Degeneracy, without joggling.* qhull never gets ``QJ`` (which moves points outwards, off K,
+so that its facets no longer bound ε from below). The incremental hull uses ``Q0`` (no facet
+merging: every facet stays a simplex of input points, and a configuration qhull cannot build
+without merging raises an error instead of being merged). The points of one contact's friction
+circle lie in one 2-plane (a soft finger's in a 3-plane), which qhull cannot triangulate
+without merging, so it then runs on the points moved *inwards*, each by a fraction in
+``[δ/2, δ]`` towards a point z of K: convex combinations of points of K, so still points of K
+and the bound still holds, but no longer coplanar. Until the origin is proven inside P, z is
+the start's centroid and ``δ = 1e-9`` (L ≤ 0 then: nothing is lost); from then on z is the
+origin and ``δ = min(1e-9, rtol/2)``: a shrink of P by at most the factor ``1 − δ``, so the lower
+bound loses at most the fraction δ of itself, and the points still leave their circle's plane
+by about δ (the planes pass at a distance ~1 from the origin). Should an incremental update
+fail, the hull is rebuilt from scratch on the moved points with ``Qx Q12`` (exact merges,
+wide merges allowed), as it is for every later round; where qhull's merged facets leave a
+simplex with a vertex below qhull's facet plane, the simplex's own plane is used when it gives
+the larger ``d_f``. A flat start (the support points span less than R^d) queries the normals
+of their affine hull until K is proven flat (``h(v) + h(−v) ≤ atol_open``: no interior, ε = 0)
+or the points span R^d.
 
 The value returned is U with its direction (an attained support value, ``h(direction) =
 value``: the unit wrench where the largest ball touches the boundary of K) and ``lower = L``.
 
-*Cost.* Frictionless grasps (polytopes) take milliseconds (L1) to a few tenths of a second
-(Linf). Curved cones converge slowly: each round is a qhull rebuild in R^6 over a growing point
-set; the seed's grasp (b) takes about 20 s (L1) and 60 s (Linf) to ``rtol = 1e-9`` on the
-development machine, 7 s and 35 s to ``rtol = 1e-6``.
+*Cost.* Each round costs a qhull update, linear in the hull's facets (scipy re-reads them all),
+and the facets multiply with the points on each curved contact set, so the work is in keeping
+the point set small: one point per round, near the minimiser. Frictionless grasps (polytopes)
+take milliseconds. On 1,500 random 3–5-contact grasps with friction cones and linear soft
+fingers (``scripts/epsilon_crosscheck.py``) a closed one took 0.4 s for both norms together to
+``rtol = 1e-9`` (development machine, shared); the seed's grasp (b), symmetric, 1.4 s (L1) and
+0.6 s (Linf), against 8 s and 65 s for the previous method, which rebuilt the hull every round
+(``scripts/epsilon_bench.py``, side by side). About 1% of the closed random grasps stop short of
+``rtol`` (qhull's precision or the step cap): ``converged=False``, still a proven bracket.
 
 *Why not a smooth local refinement.* Minimising h over the sphere locally (after the polytope)
 improves U only: it proves no lower bound (h is convex on R^d but not on the sphere, which may
 hold several local minima, e.g. the mirror images of a symmetric grasp), and h is not smooth at
 the minimiser (for L1 a maximum of several active ``h_{Wᵢ}``), where gradient methods stall.
 
-The test truth is qhull: exactly on polytopes (frictionless contacts), and on finely
-linearised cones from both sides, inscribed polygons (a subset of K, ε below) and circumscribed
-ones (a superset, ε above), which bracket the exact value (``scripts/epsilon_crosscheck.py``).
+The test truth is qhull: exactly on polytopes (frictionless contacts: qhull's facets for L1,
+the zonotope's facets for Linf), and for L1 on linearised cones from both sides, inscribed
+polygons (a subset of K, ε below) and circumscribed ones (a superset, ε above), which bracket
+the exact value; for Linf on curved cones (whose linearised Minkowski sums are too large for
+qhull) the value is checked to be attained between the polygons' support values and the proven
+ball to lie inside the circumscribed sum along sampled directions (HiGHS)
+(``scripts/epsilon_crosscheck.py``).
 """
 
 from __future__ import annotations
@@ -90,13 +110,19 @@ __all__ = ["NORMS", "EpsilonQuality", "epsilon_of_sets", "epsilon_quality"]
 NORMS = ("L1", "Linf")
 
 #: A point is beyond a facet when farther than this (relative to the set's size R) past it.
-_VISIBLE = 1e-12
-#: Every point of the inner polytope is moved towards its centroid by a fraction in [δ/2, δ]:
-#: still a point of K, but no longer exactly coplanar with the other points of its contact's
-#: circle (a 2-plane), which qhull cannot triangulate without perturbing the input outwards.
+_VISIBLE = 1e-14
+#: Where qhull needs it, every point of the inner polytope is moved towards a point of K (the
+#: start's centroid, then the origin) by a fraction in [δ/2, δ], δ ≤ this: still a point of K,
+#: but no longer exactly coplanar with the other points of its contact's circle (a 2-plane),
+#: which qhull cannot triangulate without merging or perturbing the input outwards.
 _INWARD = 1e-9
-#: The absolute floor of the bracket (relative to R): the rounding of the facet offsets.
-_ATOL = 1e-11
+#: Random starting directions, per dimension (besides ±e_k).
+_START_RANDOM = 2
+#: The absolute floor of the bracket (relative to R): above the rounding of the facet offsets.
+_ATOL = 1e-13
+#: A grasp whose origin is proven within this (relative to R) of K's boundary is reported not
+#: force-closure (ε = 0): the working precision of the verdict.
+_ATOL_OPEN = 1e-11
 
 
 @dataclass(frozen=True)
@@ -110,7 +136,8 @@ class EpsilonQuality:
     direction : ndarray, shape (6,)
         A unit wrench direction u with ``h(u) = value`` (where the ball touches the boundary of
         K), in the normalised wrench space; for a grasp proven not closed, a direction with
-        ``h(u) ≤ atol`` (every wrench of K has ``u·w ≤ atol``, ``atol = 1e-11·R``).
+        every contact's ``h_{Wᵢ}(u) ≤ atol_open`` (every wrench of every contact has
+        ``u·w ≤ atol_open = 1e-11·R``).
     lower : float
         Proven lower bound: ε ∈ [lower, value].
     norm : {"L1", "Linf"}
@@ -138,13 +165,14 @@ class EpsilonQuality:
 
 
 class _Support:
-    """h of K₁ or K∞ and the points of K it yields, from the member sets' support mappings.
+    """h of K₁ or K∞ and its support point (a point of K), from the member sets' support mappings.
 
-    ``__call__(u)`` returns ``h(u)`` and several points of K found on the way (each may join the
-    inner polytope), the support point first: for L1 the support point of *every* contact
-    (``s_{Wᵢ}(u) ∈ Wᵢ ⊂ K₁``), for Linf the support point ``Σ_{hᵢ>0} sᵢ`` and the sums with one
-    contact toggled (any sum of points of ``co({0} ∪ Wᵢ)`` is in K∞). A facet of K spanned by
-    several contacts is then found from one query near its normal.
+    ``__call__(u)`` returns ``h(u)`` and, as an array of one row, the support point: for L1
+    ``s_{Wᵢ}(u) ∈ Wᵢ ⊂ K₁`` of the contact with the largest ``h_{Wᵢ}(u)``, for Linf
+    ``Σ_{hᵢ>0} sᵢ`` (a sum of points of the ``co({0} ∪ Wᵢ)``, so in K∞). Only this point joins the
+    inner polytope: adding the other contacts' support points (L1) or the sums with one contact
+    toggled (Linf), points of K below the support plane, multiplied the polytope's facets, and so
+    the cost of every qhull update, for no better bound.
     """
 
     def __init__(self, sets, norm):
@@ -162,48 +190,78 @@ class _Support:
         hs = np.array(hs)
         X = np.array(xs)
         if not self.linf:
-            order = np.argsort(-hs)
-            return float(hs[order[0]]), X[order]
+            top = int(np.argmax(hs))
+            return float(hs[top]), X[top : top + 1]
         on = hs > 0.0
         total = X[on].sum(axis=0) if on.any() else np.zeros(u.shape[0])
-        toggled = total[None, :] + np.where(on[:, None], -X, X)
-        return float(hs[on].sum()), np.vstack([total[None, :], toggled])
+        return float(hs[on].sum()), total[None, :]
 
 
 class _InnerPolytope:
-    """The inner polytope P: points of K, its boundary triangulated by qhull.
+    """The inner polytope P: points of K, its boundary triangulated by qhull, kept incrementally.
 
-    :class:`scipy.spatial.ConvexHull` with options ``Qx Q12`` and never ``QJ``: qhull merges
-    facets that are coplanar to its precision (the points of one contact's circle or disk lie in
-    a 2- or 3-plane, so such facets are common; ``Q12`` lets it merge wide ones rather than fail)
-    and triangulates them (``Qt``, which scipy always adds); nothing is perturbed. For each
-    simplex f of the triangulation and any unit vector c, every point y of the simplex has
-    ``|y| ≥ c·y ≥ min over its vertices v of c·v``; ``D[f]`` is that bound for the better of two
-    normals, qhull's facet normal and the simplex's own (the null vector of its edges; they differ
-    where qhull merged a wide facet), and ``C[f]`` that normal. ``min D`` bounds the distance
-    from the origin to the boundary surface from below, whatever the rounding in either normal
-    (module docstring). If qhull fails on the points as they are, it runs (from then on) on the
-    points moved inwards (``raw − shift·(raw − z)``, module docstring: *Degeneracy*).
+    qhull (:class:`scipy.spatial.ConvexHull`) runs in incremental mode (``add_points``) with
+    option ``Q0``: no facet merging, so every facet is a simplex of its input points and scipy's
+    re-triangulation after each addition has nothing to do; a point within qhull's precision of a
+    facet is kept as a coplanar point, and a configuration qhull cannot build without merging
+    raises :class:`~scipy.spatial.QhullError`. Never ``QJ`` (module docstring). For each simplex
+    f and any unit vector c, every point y of the simplex has ``|y| ≥ c·y ≥ min over its vertices
+    v of c·v``; ``D[f]`` is that bound for the better of two normals, qhull's facet normal and the
+    simplex's own (the null vector of its edges), and ``C[f]`` that normal. ``min D`` bounds the
+    distance from the origin to the boundary surface from below, whatever the rounding in either
+    normal (module docstring).
+
+    *Degeneracy.* qhull first gets the points as they are. If it fails (points of one contact's
+    circle lie in a 2-plane), it is rebuilt on the points each moved towards a centre z by a
+    fraction in ``[δ/2, δ]`` (``raw − t·(raw − z)``): convex combinations of points of K, so still
+    points of K. Until the origin is proven inside P, z is the start's centroid and ``δ = 1e-9``
+    (a shift of at most ``δ·max|x − z|``); once it is (:meth:`origin_inside`), z is the origin and
+    ``δ = min(1e-9, rtol/2)`` (1e-12 for rtol = 0), which shrinks P by the factor ``1 − δ`` at
+    most: the lower bound loses at most the fraction δ of itself. If an incremental addition
+    fails, the hull is rebuilt from scratch (``Qx Q12``, merging allowed, no increments) on the
+    moved points, and is rebuilt so for every later addition.
     """
 
-    def __init__(self, points):
+    def __init__(self, points, rtol):
         self.raw = np.asarray(points, dtype=float)
         self.z = self.raw.mean(axis=0)  # in P, so in K
-        self.shift = np.random.default_rng(1).uniform(0.5, 1.0, size=len(self.raw)) * _INWARD
+        self.delta = _INWARD
+        self.delta_origin = min(_INWARD, 0.5 * rtol) if rtol > 0.0 else 1e-12
+        self.t = self._fractions(len(self.raw), 1)
         self.seen = {x.tobytes() for x in self.raw}
-        self.shifted = False
-        self._build()
+        self.shifted = False  # points moved towards z
+        self.incremental = True
+        self.hull = None
+        self._fresh()
 
-    def _build(self):
+    def _fractions(self, n, seed):
+        return np.random.default_rng(seed).uniform(0.5, 1.0, size=n) * self.delta
+
+    def _moved(self, raw, t):
+        return raw - t[:, None] * (raw - self.z) if self.shifted else raw
+
+    def _fresh(self):
+        """Build the hull from scratch on all points (raises QhullError if qhull cannot)."""
         from scipy.spatial import QhullError
 
-        try:  # the points as they are; if qhull cannot, moved inwards (still points of K)
-            if self.shifted:
-                raise QhullError("shifted")
-            hull = _qhull(self.raw)
-        except QhullError:
-            self.shifted = True
-            hull = _qhull(self.raw - self.shift[:, None] * (self.raw - self.z))
+        if self.hull is not None:
+            self.hull.close()
+            self.hull = None
+        while True:
+            try:
+                self.hull = _qhull(self._moved(self.raw, self.t), self.incremental)
+                break
+            except QhullError:  # next: the moved points; then without increments (merging)
+                if not self.shifted:
+                    self.shifted = True
+                elif self.incremental:
+                    self.incremental = False
+                else:
+                    raise
+        self._facets()
+
+    def _facets(self):
+        hull = self.hull
         C = hull.equations[:, :-1].copy()
         V = hull.points[hull.simplices]  # (f, d, d)
         D = np.min(np.einsum("fj,fij->fi", C, V), axis=1)
@@ -218,23 +276,45 @@ class _InnerPolytope:
             C[low[better]] = own[better]
             D[low[better]] = Dl[better]
         self.C, self.D = C, D
-        keep = hull.vertices  # interior and coplanar points leave
-        self.raw, self.shift = self.raw[keep], self.shift[keep]
+        if not self.incremental:  # interior and coplanar points leave
+            keep = hull.vertices
+            self.raw, self.t = self.raw[keep], self.t[keep]
+
+    def origin_inside(self):
+        """The origin is proven inside P: from now on points move towards it (a shrink)."""
+        if self.z.any():
+            self.z = np.zeros_like(self.z)
+            self.delta = self.delta_origin
+            self.t = self._fractions(len(self.raw), 2)
+            if self.shifted:
+                self._fresh()
 
     def add(self, new) -> bool:
         """Add the points not yet in P's list; False if there were none."""
+        from scipy.spatial import QhullError
+
         new = [x for x in np.asarray(new, dtype=float) if x.tobytes() not in self.seen]
         if not new:
             return False
+        new = np.array(new)
         self.seen.update(x.tobytes() for x in new)
-        shift = np.random.default_rng(len(self.seen)).uniform(0.5, 1.0, size=len(new)) * _INWARD
+        t = self._fractions(len(new), len(self.seen))
         self.raw = np.vstack([self.raw, new])
-        self.shift = np.concatenate([self.shift, shift])
-        self._build()
+        self.t = np.concatenate([self.t, t])
+        if self.incremental:
+            try:
+                self.hull.add_points(self._moved(new, t))
+                self._facets()
+                return True
+            except QhullError:  # rebuilt from scratch: on the moved points, then merging
+                if self.shifted:
+                    self.incremental = False
+                self.shifted = True
+        self._fresh()
         return True
 
 
-def _qhull(points):
+def _qhull(points, incremental=False):
     try:
         from scipy.spatial import ConvexHull
     except ImportError:  # pragma: no cover - scipy is in the quality and dev extras
@@ -242,6 +322,8 @@ def _qhull(points):
             "epsilon_quality needs scipy (qhull triangulates the inner polytope): "
             "pip install 'cablespan[quality]'"
         ) from None
+    if incremental:
+        return ConvexHull(points, incremental=True, qhull_options="Q0")
     return ConvexHull(points, qhull_options="Qx Q12")
 
 
@@ -252,7 +334,7 @@ def _start(h, d, rng):
     if K is flat), the points found, the best query ``(h, u)``, the direction proving K flat
     (None otherwise) and R, the largest norm of the points found.
     """
-    dirs = np.vstack([np.eye(d), -np.eye(d), rng.normal(size=(4 * d, d))])
+    dirs = np.vstack([np.eye(d), -np.eye(d), rng.normal(size=(_START_RANDOM * d, d))])
     dirs /= np.linalg.norm(dirs, axis=1)[:, None]
     best = (np.inf, dirs[0])
     pts = []
@@ -286,14 +368,14 @@ def _start(h, d, rng):
         for hv, uv in ((hp, v), (hm, -v)):
             if hv < best[0]:
                 best = (hv, uv.copy())
-        if hp + hm <= _ATOL * scale:  # K lies in the hyperplane v·x = const: no interior
+        if hp + hm <= _ATOL_OPEN * scale:  # K lies in the hyperplane v·x = const: no interior
             return None, cloud, best, v if hp <= hm else -v, scale
         cloud = np.unique(np.vstack([cloud, Xp, Xm]), axis=0)
     return None, cloud, best, best[1], scale  # pragma: no cover - d + 1 rounds always suffice
 
 
 def epsilon_of_sets(
-    sets, norm: str = "L1", *, rtol: float = 1e-9, max_steps: int = 2000, batch: int = 16
+    sets, norm: str = "L1", *, rtol: float = 1e-9, max_steps: int = 2000, batch: int = 1
 ) -> EpsilonQuality:
     """ε-quality of ``K₁ = co(∪ sets)`` or ``K∞ = ⊕ co({0} ∪ set)`` (module docstring).
 
@@ -303,11 +385,11 @@ def epsilon_of_sets(
         The contact wrench sets (``support(u) -> (h, point, label)``), all of one dimension d.
     norm : {"L1", "Linf"}
     rtol : float
-        Stop when ``value − lower ≤ rtol·value + atol`` (``atol = 1e-11·R``).
+        Stop when ``value − lower ≤ rtol·value + atol`` (``atol = 1e-13·R``).
     max_steps : int
         Support queries before giving up (``converged=False``, the bracket reached).
     batch : int
-        Facets refined per qhull rebuild (the nearest ones, while below U).
+        Facets refined per qhull update (the nearest ones, while below U).
     """
     if norm not in NORMS:
         raise ValueError(f"norm: expected one of {', '.join(NORMS)}, got {norm!r}")
@@ -317,50 +399,73 @@ def epsilon_of_sets(
     if not (np.isfinite(rtol) and rtol >= 0.0):
         raise ValueError(f"rtol: expected a number ≥ 0, got {rtol!r}")
     d = sets[0].dim
-    h = _Support(sets, norm)
-
-    def result(value, direction, lower, closed, converged):
-        return EpsilonQuality(
-            value=float(value),
-            direction=np.asarray(direction, dtype=float),
-            lower=float(lower),
-            norm=norm,
-            closed=closed,
-            converged=converged,
-            steps=h.queries,
-            moment_length=1.0,
+    steps = 0
+    if norm == "Linf":
+        # The verdict first, on K₁ ⊂ K∞ (cheaper): the origin is interior to K∞ iff it is to K₁
+        # (both span the cone of ∪ Wᵢ); a direction with h₁(u) = maxᵢ h_{Wᵢ}(u) ≤ atol has
+        # every h_{Wᵢ}(u) ≤ atol, so it proves K∞ not closed as well.
+        h1 = _Support(sets, "L1")
+        value, direction, lower, closed, converged = _iterate(
+            h1, d, rtol, max_steps, batch, verdict_only=True
         )
+        steps = h1.queries
+        if not closed:
+            return EpsilonQuality(0.0, direction, 0.0, norm, False, converged, steps, 1.0)
+    h = _Support(sets, norm)
+    value, direction, lower, closed, converged = _iterate(h, d, rtol, max_steps - steps, batch)
+    return EpsilonQuality(
+        value=float(value),
+        direction=np.asarray(direction, dtype=float),
+        lower=float(lower),
+        norm=norm,
+        closed=closed,
+        converged=converged,
+        steps=steps + h.queries,
+        moment_length=1.0,
+    )
 
+
+def _iterate(h, d, rtol, max_steps, batch, verdict_only=False):
+    """The expanding inner polytope on the support h (module docstring): ``(value, direction,
+    lower, closed, converged)``; with ``verdict_only``, stop once the origin is proven inside."""
     simplex, cloud, (U, u_best), flat, scale = _start(h, d, np.random.default_rng(0))
     if simplex is None:
-        return result(0.0, flat, 0.0, False, True)
-    atol = _ATOL * scale
-    if U <= atol:  # K ⊂ {u·x ≤ atol}: the origin is not interior (at working precision)
-        return result(0.0, u_best, 0.0, False, True)
+        return 0.0, flat, 0.0, False, True
+    atol, atol_open = _ATOL * scale, _ATOL_OPEN * scale
+    if U <= atol_open:  # K ⊂ {u·x ≤ atol_open}: the origin is not interior (working precision)
+        return 0.0, u_best, 0.0, False, True
     from scipy.spatial import QhullError
 
     try:
-        P = _InnerPolytope(cloud)
+        P = _InnerPolytope(cloud, rtol)
     except QhullError:  # pragma: no cover - the start holds a nondegenerate simplex
-        return result(0.0, u_best, 0.0, False, False)
+        return 0.0, u_best, 0.0, False, False
     lower = 0.0
     while True:
         L = float(np.min(P.D))
-        lower = max(lower, L)  # each round's bound holds (P only grows)
+        if L > 0.0 and lower <= 0.0:  # the origin is inside P
+            if verdict_only:
+                return U, u_best, L, True, False
+            try:  # points move towards the origin from now on
+                P.origin_inside()
+            except QhullError:  # pragma: no cover - P was built from these points before
+                break
+        lower = max(lower, L)  # each round's bound holds (each round's P is in K)
         if lower > 0.0 and U - lower <= rtol * U + atol:
-            return result(U, u_best, min(lower, U), True, True)
+            return U, u_best, min(lower, U), True, True
         if h.queries >= max_steps:
             break
         new = []
-        for k, f in enumerate(np.argsort(P.D)[:batch]):
+        near = np.argpartition(P.D, batch)[:batch] if len(P.D) > batch else np.arange(len(P.D))
+        for k, f in enumerate(near[np.argsort(P.D[near])]):
             if k and P.D[f] > U - rtol * U - atol:
                 break
             c = P.C[f]
             hc, X = h(c)
             if hc < U:
                 U, u_best = hc, c.copy()
-            if L <= 0.0 and k == 0 and hc <= atol:  # K ⊂ {c·x ≤ atol}: not force-closure
-                return result(0.0, c, 0.0, False, True)
+            if L <= 0.0 and k == 0 and hc <= atol_open:  # K ⊂ {c·x ≤ atol_open}: not closed
+                return 0.0, c, 0.0, False, True
             beyond = X[X @ c - P.D[f] > _VISIBLE * scale]
             if len(beyond):
                 new.append(beyond)
@@ -372,8 +477,8 @@ def epsilon_of_sets(
         except QhullError:  # qhull's precision reached: report the bracket
             break
     if lower > 0.0:
-        return result(U, u_best, min(lower, U), True, U - lower <= rtol * U + atol)
-    return result(0.0, u_best, 0.0, False, False)
+        return U, u_best, min(lower, U), True, U - lower <= rtol * U + atol
+    return 0.0, u_best, 0.0, False, False
 
 
 def epsilon_quality(
@@ -389,7 +494,7 @@ def epsilon_quality(
         ``"Linf"``: their Minkowski sum (every normal force ≤ 1).
     rtol : float
         Relative width of the proven bracket at which the iteration stops (default 1e-9; an
-        absolute floor of 1e-11 of the wrench set's size applies below it).
+        absolute floor of 1e-13 of the wrench set's size applies below it).
     max_steps : int
         Cap on the support queries.
 
