@@ -181,7 +181,6 @@ def _stage_kernel():
         def stages(code, A, B, P, Rm, prm, n, level):
             m = A.shape[0]
             U = np.zeros((m, n))
-            nzi = np.zeros(m, dtype=np.int64)
             S = np.zeros((n + 1, n))
             zb = np.zeros(n)
             Nb = np.zeros((m, 2))
@@ -191,13 +190,13 @@ def _stage_kernel():
             yv = np.zeros(n)
             decided = 0
             for p in range(P.shape[0]):
-                ok, mz = K._wrenches(code, A, B, P[p], Rm, U, nzi, n, prm)
+                ok, mz = K._wrenches(code, A, B, P[p], Rm, U, n, prm)
                 if not ok:
                     continue
                 if level == 1:
-                    decided += K._gram_cholesky(U, nzi, mz, n, S, zb) > 0.0
+                    decided += K._gram_cholesky(U, mz, n, S, zb) > 0.0
                 elif level == 2:
-                    v = K._certify(U, nzi, mz, n, S, zb, Nb, t0, t, prm, tw, False, yv, True)
+                    v = K._certify(U, mz, n, S, zb, Nb, t0, t, prm, tw, False, yv, True)
                     decided += v >= 0
             return decided
 
