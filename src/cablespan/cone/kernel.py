@@ -81,7 +81,7 @@ from . import tolerances as tol
 from .basis import pivoted_basis
 from .batch import BatchClosure
 from .closure import regular_simplex, simplex_inradius
-from .lanes import LANES, lanes_closed, lanes_open, lanes_scratch
+from .lanes import LANES, arc, lanes_closed, lanes_open, lanes_scratch
 from .threads import run_chunks
 
 __all__ = ["MOTIONS", "PoseClosure", "closure_batch", "closure_poses"]
@@ -951,8 +951,9 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _rotation(code, Rs, thetas, p, Rm):
-    """The platform's rotation at pose p into Rm (rigid motions; Rm stays I for a point)."""
+def pose_rotation(code, Rs, thetas, p, Rm):
+    """The platform's rotation at pose p into Rm (motion codes of :data:`MOTIONS`: 3 a rotation
+    per pose or one for all, 1 a θ per pose or one; Rm is left as it is for a point)."""
     if code == 3:
         ri = p if Rs.shape[0] > 1 else 0
         for d in range(3):
@@ -997,7 +998,7 @@ def _chunk_poses(
             tw = aux[12]
             have_prev = np.bool_(False)
         if not lanes:
-            _rotation(code, Rs, thetas, p, Rm)
+            pose_rotation(code, Rs, thetas, p, Rm)
             ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
             valid[p] = ok
             drow = dist[p]
@@ -1034,7 +1035,7 @@ def _chunk_poses(
             state[lane] = 2  # 2: no pose or an invalid one; −1: undecided
         for lane in range(nb):
             q = p + lane
-            _rotation(code, Rs, thetas, q, Rm)
+            pose_rotation(code, Rs, thetas, q, Rm)
             ok, mz = _wrenches(code, A, B, P[q], Rm, U, n, prm)
             valid[q] = ok
             if ok:
@@ -1553,53 +1554,10 @@ def _certify(U, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
         for ii in range(mz):
             t[ii] = sgn * Nb[ii, 0]
         return 1 if _check_null(U, mz, n, t, sigma, prm) else -1
-    # k == 2: intersect the half-planes {α : N_i·α > 0} (N_i the rows of Nb). The intersection
-    # is the open arc of directions from the ray Lo counter-clockwise to the ray Hi; after the
-    # first half-plane it is narrower than π, so a half-plane that holds neither end holds none
-    # of it (the arc would need a width ≥ π to leave the closed complement).
-    j = 0
-    lo0 = Nb[j, 1]  # Lo = N_0 turned clockwise, Hi = N_0 turned counter-clockwise
-    lo1 = -Nb[j, 0]
-    hi0 = -Nb[j, 1]
-    hi1 = Nb[j, 0]
-    full = True  # the arc is still the whole half-plane of N_0 (width π, Hi = −Lo)
-    for ii in range(1, mz):
-        j = ii
-        n0 = Nb[j, 0]
-        n1 = Nb[j, 1]
-        s_lo = n0 * lo0 + n1 * lo1
-        s_hi = n0 * hi0 + n1 * hi1
-        if full:
-            if s_lo == 0.0:  # N_i parallel to N_0: the same half-plane, or the opposite one
-                if n0 * Nb[0, 0] + n1 * Nb[0, 1] > 0.0:
-                    continue
-                return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
-            if s_lo > 0.0:
-                hi0 = -n1
-                hi1 = n0
-            else:
-                lo0 = n1
-                lo1 = -n0
-            full = False
-        elif s_lo > 0.0 and s_hi > 0.0:
-            continue
-        elif not s_lo > 0.0 and not s_hi > 0.0:  # no direction inside every half-plane
-            return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
-        elif s_hi > 0.0:
-            lo0 = n1
-            lo1 = -n0
-        else:
-            hi0 = -n1
-            hi1 = n0
-    if full:
-        j = 0
-        ca = Nb[j, 0]
-        sa = Nb[j, 1]
-    else:  # the bisector of the arc: the most interior direction
-        rl = math.sqrt(lo0 * lo0 + lo1 * lo1)
-        rh = math.sqrt(hi0 * hi0 + hi1 * hi1)
-        ca = lo0 / rl + hi0 / rh
-        sa = lo1 / rl + hi1 / rh
+    # k == 2: a direction inside every half-plane {α : N_i·α > 0} (:func:`lanes.arc`)
+    inside, ca, sa = arc(Nb, mz)
+    if not inside:  # no direction inside every half-plane
+        return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
     for ii in range(mz):
         j = ii
         t[j] = Nb[j, 0] * ca + Nb[j, 1] * sa

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..jit import njit
 
-__all__ = ["LANES", "lanes_closed", "lanes_open", "lanes_scratch"]
+__all__ = ["LANES", "arc", "lanes_closed", "lanes_open", "lanes_scratch"]
 
 #: Poses per block (a vector of 8 doubles with AVX-512, two with AVX2).
 LANES = 8
@@ -211,23 +211,29 @@ def _null_basis(Ub, m, n, S, z, Nb, t, k, ok):
 
 
 @njit(**_JIT)
-def _arc(Nb, m, lane):
-    """The half-plane intersection of :func:`cablespan.cone.kernel._certify` (k = 2) for one
-    lane: (True, cos, sin) of the most interior direction, or (False, 0, 0) where it is empty
-    (the per-pose code would then look for an open certificate: left undecided here)."""
-    lo0 = Nb[0, 1, lane]
-    lo1 = -Nb[0, 0, lane]
-    hi0 = -Nb[0, 1, lane]
-    hi1 = Nb[0, 0, lane]
-    full = True
+def arc(N, m):
+    """A direction α with ``N_i·α > 0`` for every row of ``N[:m]`` (m × 2): (True, cos, sin) of
+    the most interior one, or (False, 0, 0) if there is none. Shared by the per-pose
+    certificate (:func:`cablespan.cone.kernel._certify`, k = 2) and the lanes.
+
+    The intersection of the half-planes is the open arc of directions from the ray Lo
+    counter-clockwise to the ray Hi; after the first half-plane it is narrower than π, so a
+    half-plane that holds neither end holds none of it (the arc would need a width ≥ π to leave
+    the closed complement). By sign tests only, no trigonometry; α is the arc's bisector.
+    """
+    lo0 = N[0, 1]  # Lo = N_0 turned clockwise, Hi = N_0 turned counter-clockwise
+    lo1 = -N[0, 0]
+    hi0 = -N[0, 1]
+    hi1 = N[0, 0]
+    full = True  # the arc is still the whole half-plane of N_0 (width π, Hi = −Lo)
     for j in range(1, m):
-        n0 = Nb[j, 0, lane]
-        n1 = Nb[j, 1, lane]
+        n0 = N[j, 0]
+        n1 = N[j, 1]
         s_lo = n0 * lo0 + n1 * lo1
         s_hi = n0 * hi0 + n1 * hi1
         if full:
-            if s_lo == 0.0:
-                if n0 * Nb[0, 0, lane] + n1 * Nb[0, 1, lane] > 0.0:
+            if s_lo == 0.0:  # N_j parallel to N_0: the same half-plane, or the opposite one
+                if n0 * N[0, 0] + n1 * N[0, 1] > 0.0:
                     continue
                 return False, 0.0, 0.0
             if s_lo > 0.0:
@@ -248,7 +254,7 @@ def _arc(Nb, m, lane):
             hi0 = -n1
             hi1 = n0
     if full:
-        return True, Nb[0, 0, lane], Nb[0, 1, lane]
+        return True, N[0, 0], N[0, 1]
     rl = math.sqrt(lo0 * lo0 + lo1 * lo1)
     rh = math.sqrt(hi0 * hi0 + hi1 * hi1)
     return True, lo0 / rl + hi0 / rh, lo1 / rl + hi1 / rh
@@ -292,7 +298,7 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
             for j in range(m):
                 t[j, lane] = sgn * Nb[j, 0, lane]
         else:
-            inside, ca, sa = _arc(Nb, m, lane)
+            inside, ca, sa = arc(Nb[:, :, lane], m)
             if not inside:  # no positive null vector: the open certificate's turn
                 ok[lane] = False
                 state[lane] = -2

@@ -56,6 +56,7 @@ from itertools import combinations
 import numpy as np
 
 from ..cone import tolerances as tol
+from ..cone.kernel import pose_rotation
 from ..cone.threads import run_chunks
 from ..jit import njit
 from .zonotope import FACET_PIVOT, FLAT_SINE, check_limits
@@ -556,19 +557,7 @@ def _chunk_poses(
             st = _scratch(m, n, X.shape[0])
             ct, Tw = _cert_scratch(m, n, X.shape[0])
             wst = np.zeros(4, dtype=np.int64)
-        if code == 3:
-            ri = p if Rs.shape[0] > 1 else 0
-            for d in range(3):
-                for e in range(3):
-                    Rm[d, e] = Rs[ri, d, e]
-        elif code == 1:
-            ti = p if thetas.shape[0] > 1 else 0
-            cth = math.cos(thetas[ti])
-            sth = math.sin(thetas[ti])
-            Rm[0, 0] = cth
-            Rm[0, 1] = -sth
-            Rm[1, 0] = sth
-            Rm[1, 1] = cth
+        pose_rotation(code, Rs, thetas, p, Rm)
         ok = _columns(code, A, Bt, P[p], Rm, Wc, n, prm)
         valid[p] = ok
         if not ok:
