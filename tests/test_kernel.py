@@ -350,3 +350,28 @@ def test_nearly_flat_wrench_spaces_agree_with_lp(n, lo):
     assert 0 < lp.sum() < len(lp)
     if (n, lo) == (6, -5):
         assert labels[85] and lp[85]
+
+
+def test_a_column_that_vanishes_leaves_no_stale_generator():
+    """closure_batch packs the nonzero columns of each W into rows 0 … mz − 1. When a column
+    vanishes at the next pose, the carried warm state must not reach the row it left behind:
+    three directions 120° apart are closed, the same with the last one zeroed is open. The
+    targets are iterated (certificates and the one-query test off), so warm states are carried;
+    then random chains of such matrices against the reference."""
+    from cablespan.cone.batch import closure_batch_reference
+    from cablespan.cone.kernel import closure_batch as compiled
+
+    ang = np.radians([0.0, 120.0, 240.0])
+    W0 = np.stack([np.cos(ang), np.sin(ang)])
+    W1 = W0.copy()
+    W1[:, 2] = 0.0
+    res = compiled(np.stack([W0, W1]), certificates=False, one_query=False)
+    np.testing.assert_array_equal(res.closure, [True, False])
+    rng = np.random.default_rng(17)
+    N, n, m = 600, 3, 6
+    W = rng.normal(size=(n, m))[None] + 0.3 * rng.normal(size=(N, n, m))
+    W[np.repeat((rng.random((N, m)) < 0.25)[:, None, :], n, axis=1)] = 0.0
+    ref = closure_batch_reference(W)
+    assert 0.05 < ref.closure.mean() < 0.95
+    for flags in ({}, {"certificates": False, "one_query": False}):
+        np.testing.assert_array_equal(compiled(W, chunk=64, **flags).closure, ref.closure)

@@ -1,7 +1,8 @@
 """The kernels' compiler: numba, or plain Python for a process that computes a handful of poses.
 
-Every compiled kernel of cablespan is decorated with this module's :func:`njit` and loops with
-its ``prange``. By default they are numba's. A process may instead run the very same functions
+Every compiled kernel of cablespan is decorated with this module's :func:`njit` (and the one
+kernel that still loops with ``prange``, the grasp batch, takes it from here). By default they
+are numba's. A process may instead run the very same functions
 as Python, by calling :func:`interpret` before the first kernel module is imported (or with
 ``CABLESPAN_JIT=0`` in its environment); numba is then not imported at all.
 

@@ -841,6 +841,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
     fresh = lo  # a multiple of chunk
     U = np.zeros((m, n))
     have_prev = np.bool_(False)
+    prev_mz = np.int64(-1)
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
@@ -868,6 +869,12 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             _invalid(T, want_dist, drow)
             have_prev = np.bool_(False)
             continue
+        if mz != prev_mz:  # fewer rows: a carried index could point past them (a stale row)
+            have_prev = np.bool_(False)
+        prev_mz = mz
+        if not have_prev:  # no carried set may outlive the rows it indexes: targets that an
+            for tv in range(nwarm.shape[0] - 1):  # early exit skips keep none
+                nwarm[tv] = 0
         c, it = _pose(
             U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
         )
@@ -1277,7 +1284,7 @@ def closure_poses(
         Rotation angle about z per pose, or one for all (planar_rigid; default 0).
     targets, distances, **speedups
         As :func:`cablespan.kernel.closure_batch`, plus ``lanes`` (default on): with a null
-        space of dimension 1 or 2 and labels only, the certificates run on blocks of
+        space of dimension 1 or 2, the certificates run on blocks of
         :data:`cablespan.cone.lanes.LANES` poses at once (:mod:`cablespan.cone.lanes`; the same
         operations in the same order, so the same proofs), and only the poses they leave
         undecided go through the per-pose steps.

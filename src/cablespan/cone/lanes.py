@@ -48,7 +48,8 @@ def lanes_scratch(m, n):
         np.zeros((m, 2, L)),  # Nb: the null basis
         np.zeros((m, L)),  # t: a null vector
         np.zeros(L),  # sigma
-        np.zeros(L, dtype=np.int64),  # state: 1 closed, 0 open, −1 undecided
+        np.zeros(L, dtype=np.int64),  # state: 1 closed, 0 open, −1 undecided, −2 no positive
+        # null vector (the per-pose open proof's turn), 2 no pose or an invalid one
     )
 
 

@@ -74,10 +74,17 @@ def run_chunks(kernel, total: int, chunk: int, args: tuple, threads: int | None 
 
     count = min(nthreads, nranges) - 1
     helpers = [threading.Thread(target=work, daemon=True) for _ in range(count)]
-    for t in helpers:
-        t.start()
-    work()
-    for t in helpers:
-        t.join()
+    started = []
+    try:
+        for t in helpers:
+            t.start()
+            started.append(t)
+        work()
+    except BaseException as exc:  # e.g. Ctrl-C between two ranges: the helpers stop too
+        errors.append(exc)
+        raise
+    finally:
+        for t in started:
+            t.join()
     if errors:
         raise errors[0]

@@ -56,7 +56,7 @@ from itertools import combinations
 import numpy as np
 
 from ..cone import tolerances as tol
-from ..cone.kernel import pose_rotation
+from ..cone.kernel import pose_rotation  # compiled in: edit it, touch this file (cache)
 from ..cone.threads import run_chunks
 from ..jit import njit
 from .zonotope import FACET_PIVOT, FLAT_SINE, check_limits
