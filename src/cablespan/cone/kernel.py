@@ -273,8 +273,7 @@ def _support(U, mz, r, n):
     """``h_A(r)`` over the nonzero unit generators and the first index attaining it."""
     best = -np.inf
     bj = -1
-    for jj in range(mz):
-        j = jj
+    for j in range(mz):
         val = _dot(U, j, r, n)
         if val > best:
             best = val
@@ -838,7 +837,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
     n = W.shape[1]
     m = W.shape[2]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
-    fresh = lo  # a multiple of chunk
+    fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
     have_prev = np.bool_(False)
     prev_mz = np.int64(-1)
@@ -989,13 +988,15 @@ def _chunk_poses(
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     last = aux[11]
     tw = aux[12]
-    fresh = lo  # a multiple of chunk
+    fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
     Rm = np.eye(3)
     have_prev = np.bool_(False)
     lanes = flags[_LANES] and flags[_CERTIFICATES] and prm[_P_RHO] > 0.0 and 1 <= m - n <= 2
     Ub, S8, z8, Nb8, t8, sig8, state = lanes_scratch(m, n)
     fl = prm[_P_ROUNDING] * n * prm[_P_UNIT]
+    rest = flags.copy()  # for the lanes' undecided poses: their certificates have failed
+    rest[_CERTIFICATES] = False
     p = lo
     while p < hi:
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
@@ -1016,21 +1017,7 @@ def _chunk_poses(
                 have_prev = np.bool_(False)
             else:
                 c, it = _pose(
-                    U,
-                    mz,
-                    m,
-                    n,
-                    T,
-                    st,
-                    aux,
-                    warm,
-                    wc,
-                    nwarm,
-                    have_prev,
-                    flags,
-                    prm,
-                    want_dist,
-                    drow,
+                    U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
                 )
                 closure[p] = c
                 iters[p] = it
@@ -1096,22 +1083,9 @@ def _chunk_poses(
                         last[0] = 0
                         have_prev = np.bool_(True)
                         continue
+                dq = dist[q]  # what the lanes could not prove, without the certificates again
                 c, it = _pose(
-                    U,
-                    m,
-                    m,
-                    n,
-                    T,
-                    st,
-                    aux,
-                    warm,
-                    wc,
-                    nwarm,
-                    have_prev,
-                    flags,
-                    prm,
-                    want_dist,
-                    dist[q],
+                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, rest, prm, want_dist, dq
                 )
                 closure[q] = c
                 iters[q] = it
@@ -1383,8 +1357,7 @@ def _gram_cholesky(U, mz, n, S, zb):
     for d in range(n):
         for e in range(d + 1):
             s = 0.0
-            for jj in range(mz):
-                j = jj
+            for j in range(mz):
                 s += U[j, d] * U[j, e]
             S[d, e] = s
     for d in range(n):
@@ -1431,13 +1404,11 @@ def _project_null(U, mz, n, S, zb, t0, t):
     """``t = t0 − Wᵀ (W Wᵀ)⁻¹ W t0`` (entries 0 … mz − 1) with the Cholesky factor in S."""
     for d in range(n):
         s = 0.0
-        for jj in range(mz):
-            j = jj
+        for j in range(mz):
             s += U[j, d] * t0[j]
         zb[d] = s
     _gram_solve(S, n, zb)
-    for jj in range(mz):
-        j = jj
+    for j in range(mz):
         s = 0.0
         for d in range(n):
             s += U[j, d] * zb[d]
@@ -1449,8 +1420,7 @@ def _check_null(U, mz, n, t, sigma, prm):
     """True if ``t`` proves closure: ``t_min > 0`` and ``√m (|W t| + floor) < σ t_min``."""
     tmin = np.inf
     tsum = 0.0
-    for jj in range(mz):
-        j = jj
+    for j in range(mz):
         if t[j] < tmin:
             tmin = t[j]
         tsum += abs(t[j])
@@ -1459,8 +1429,7 @@ def _check_null(U, mz, n, t, sigma, prm):
     en = 0.0
     for d in range(n):
         s = 0.0
-        for jj in range(mz):
-            j = jj
+        for j in range(mz):
             s += U[j, d] * t[j]
         en += s * s
     floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * tsum
@@ -1565,8 +1534,7 @@ def _certify(U, mz, n, S, zb, Nb, t0, t, prm, tw, use_tw, yv, want_open):
     inside, ca, sa = arc(Nb, mz)
     if not inside:  # no direction inside every half-plane
         return _open_from_null(U, mz, n, S, Nb, k, t0, yv, prm) if want_open else -1
-    for ii in range(mz):
-        j = ii
+    for j in range(mz):
         t[j] = Nb[j, 0] * ca + Nb[j, 1] * sa
     return 1 if _check_null(U, mz, n, t, sigma, prm) else -1
 
@@ -1579,16 +1547,14 @@ def _open_weights(mz, Nb, k, s):
     weights stay ≥ 1. Found whenever the rows positively span R^k; a candidate only."""
     v0 = 0.0
     v1 = 0.0
-    for ii in range(mz):
-        j = ii
+    for j in range(mz):
         s[j] = 1.0
         v0 += Nb[j, 0]
         if k == 2:
             v1 += Nb[j, 1]
     if k == 1:
         best = -1
-        for ii in range(mz):  # the entry of the opposite sign with the largest magnitude
-            j = ii
+        for j in range(mz):  # the entry of the opposite sign with the largest magnitude
             if Nb[j, 0] * v0 < 0.0 and (best < 0 or abs(Nb[j, 0]) > abs(Nb[best, 0])):
                 best = j
         if v0 == 0.0:
@@ -1624,8 +1590,7 @@ def _open_from_null(U, mz, n, S, Nb, k, s, yv, prm):
         return -1
     for d in range(n):
         acc = 0.0
-        for ii in range(mz):
-            j = ii
+        for j in range(mz):
             acc += U[j, d] * s[j]
         yv[d] = acc
     _gram_solve(S, n, yv)
@@ -1647,8 +1612,7 @@ def _certify_open(U, mz, n, y, prm, steps):
         yn = _norm(y, n)
         worst = -np.inf
         wj = -1
-        for jj in range(mz):
-            j = jj
+        for j in range(mz):
             v = _dot(U, j, y, n)
             if v > worst:
                 worst = v

@@ -425,7 +425,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, gen, combos, half, tlo, thi, tc, B,
     wst = np.zeros(4, dtype=np.int64)
     Wc = np.zeros((m, n))
     base = np.zeros(n)
-    fresh = lo  # a multiple of chunk
+    fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
@@ -550,7 +550,7 @@ def _chunk_poses(
     Wc = np.zeros((m, n))
     base = np.zeros(n)
     Rm = np.eye(3)
-    fresh = lo  # a multiple of chunk
+    fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
