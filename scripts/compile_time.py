@@ -4,7 +4,8 @@ Runs ``cablespan sweep ROBOT`` (a coarse grid, store only) in a fresh process wh
 directory is empty, then again with that cache warm, and prints both wall times and, for the
 empty-cache run, the compile time of every compiled function (numba's ``numba:compile`` events;
 nested compilations are included in their caller's time, so the top-level rows add up to the
-total).
+total), and when the first kernel starts computing: the process's start to the end of the first
+top-level compile (imports, the sweep's set-up and that compile).
 
     python scripts/compile_time.py                       # IPAnema 1
     python scripts/compile_time.py --robot robots/planar_basic.toml --top 25
@@ -26,6 +27,7 @@ ROOT = Path(__file__).resolve().parents[1]
 CHILD = r"""
 import json, sys, time
 t0 = time.perf_counter()
+wall0 = time.time()  # numba's event times are time.time()
 from numba.core import event
 recorder = event.install_recorder("numba:compile")
 events = recorder.__enter__()
@@ -44,7 +46,8 @@ for ts, ev in events.buffer:
         start, depth = open_.pop(key)
         spans.append({"name": f"{mod}.{name}", "args": str(ev.data["args"]), "seconds": ts - start,
                       "depth": depth, "start": start})
-print(json.dumps({"code": code, "import": t_import, "total": total, "spans": spans}))
+print(json.dumps({"code": code, "import": t_import, "total": total, "spans": spans,
+                  "wall0": wall0}))
 """
 
 
@@ -120,6 +123,13 @@ def main() -> None:
         )
     top = [s for s in cold["spans"] if s["depth"] == 0]
     total = sum(s["seconds"] for s in top)
+    if top:  # the first compiled kernel runs as soon as its compile ends
+        first = min(top, key=lambda s: s["start"])
+        began = first["start"] + first["seconds"] - cold["wall0"]
+        print(
+            f"empty cache: the first kernel ({first['name'].rsplit('.', 1)[-1]}) starts "
+            f"computing {began:.1f} s after the process started"
+        )
     print(f"compiled at top level: {len(top)} signatures, {total:.1f} s:")
     for s in sorted(top, key=lambda s: -s["seconds"]):
         print(f"  {s['seconds']:6.1f} s  {s['name']}  {s['args'][:110]}")

@@ -48,3 +48,70 @@ def test_rank_deficiency_is_declared():
     B = np.array([[1.0, 0.0], [1.0, 1e-14]])
     B /= np.linalg.norm(B, axis=1, keepdims=True)
     assert run(B)[0] == 0.0  # residual² ≈ 1e-28 ≤ GRAM_PIVOT: numerically in the span
+
+
+# --------------------------------------------------------------------------------------------------
+# symmetric_pinv: the kernels' rebuild of a spoilt Gram inverse, against numpy's SVD pinv
+# --------------------------------------------------------------------------------------------------
+def sym_pinv(G):
+    from cablespan.cone.basis import symmetric_pinv
+
+    k = G.shape[0]
+    M = np.full((k + 1, k + 1), np.nan)  # larger than k: only M[:k, :k] is written
+    symmetric_pinv(G.copy(), k, np.empty((k, k)), M)
+    assert np.isnan(M[k]).all() and np.isnan(M[:, k]).all()
+    return M[:k, :k]
+
+
+def test_symmetric_pinv_matches_numpy_on_gram_matrices_of_every_rank():
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        k = int(rng.integers(1, 8))
+        n = int(rng.integers(1, 7))
+        A = rng.normal(size=(k, n)) * 10.0 ** rng.uniform(-3, 3)
+        if rng.random() < 0.3 and k > 1:  # a repeated generator: singular
+            A[-1] = A[0]
+        G = A @ A.T
+        ref = np.linalg.pinv(G)
+        got = sym_pinv(G)
+        scale = np.abs(ref).max() if ref.size else 1.0
+        np.testing.assert_allclose(got, ref, atol=1e-9 * scale, rtol=0)
+        np.testing.assert_allclose(got, got.T, atol=1e-12 * scale, rtol=0)
+
+
+def test_symmetric_pinv_of_known_matrices():
+    np.testing.assert_allclose(sym_pinv(np.array([[4.0]])), [[0.25]])
+    np.testing.assert_array_equal(sym_pinv(np.zeros((3, 3))), np.zeros((3, 3)))
+    # two equal unit generators and an orthogonal one: pinv of [[1,1,0],[1,1,0],[0,0,1]]
+    G = np.array([[1.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    want = [[0.25, 0.25, 0], [0.25, 0.25, 0], [0, 0, 1]]
+    np.testing.assert_allclose(sym_pinv(G), want, atol=1e-15)
+    # symmetric indefinite (rounding can leave a small negative eigenvalue): 1/λ keeps its sign
+    G = np.array([[2.0, 0.0], [0.0, -1e-3]])
+    np.testing.assert_allclose(sym_pinv(G), [[0.5, 0.0], [0.0, -1e3]], rtol=1e-14)
+    # below numpy's cut-off (1e-15 of the largest) an eigenvalue counts as zero
+    np.testing.assert_allclose(sym_pinv(np.diag([1.0, 1e-16])), np.diag([1.0, 0.0]), atol=0)
+
+
+def test_cable_kernel_drop_rebuilds_a_spoilt_inverse_as_pinv():
+    """The rebuild branch of the closure kernel's (17): when rounding has made ``C22 ≤ 0``, the
+    inverse of the remaining generators' Gram matrix is rebuilt, as the reference does with
+    ``np.linalg.pinv``."""
+    from cablespan.cone import kernel as K
+
+    rng = np.random.default_rng(3)
+    n = 6
+    U = rng.normal(size=(8, n))
+    U[5] = U[1]  # two equal cables: the remaining Gram matrix is singular
+    U /= np.linalg.norm(U, axis=1, keepdims=True)
+    act = np.array([0, 1, 2, 5, 4, 0, 0], dtype=np.int64)
+    kk, i = 5, 4
+    M = np.linalg.pinv(U[act[:kk]] @ U[act[:kk]].T)
+    M = np.pad(M, ((0, 2), (0, 2)))
+    M[i, i] = -1.0  # spoilt by rounding
+    key, Atb, c, x = np.arange(7, dtype=np.int64), np.arange(7.0), np.arange(7.0), np.arange(7.0)
+    new = K._drop(U, i, kk, n, act, key, M, Atb, c, x)
+    assert new == 4
+    assert act[:4].tolist() == [0, 1, 2, 5] and Atb[:4].tolist() == [0, 1, 2, 3]
+    rest = U[[0, 1, 2, 5]]
+    np.testing.assert_allclose(M[:4, :4], np.linalg.pinv(rest @ rest.T), atol=1e-9)

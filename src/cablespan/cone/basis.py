@@ -1,8 +1,13 @@
-"""A well-conditioned basis among unit vectors, for the one-query closure tests.
+"""Small dense linear algebra shared by the compiled cable and grasp kernels.
 
-Shared by the compiled cable kernel (:func:`cablespan.kernel._one_query`) and the compiled grasp
-test (:func:`cablespan.grasp_kernel._one_query`): pivoted modified Gram–Schmidt picks n of the
-given unit vectors, largest residual first, and returns the proven margin of the basis.
+* :func:`pivoted_basis` — a well-conditioned basis among unit vectors, for the one-query closure
+  tests (:func:`cablespan.cone.kernel._one_query`, :func:`cablespan.grasp.kernel._one_query`):
+  pivoted modified Gram–Schmidt picks n of the given unit vectors, largest residual first, and
+  returns the proven margin of the basis;
+* :func:`symmetric_pinv` — the pseudo-inverse of a small symmetric matrix by cyclic Jacobi, for
+  the kernels' rare rebuild of a Gram inverse that rounding has spoilt. It replaces
+  ``np.linalg.pinv`` there, whose LAPACK wrappers cost 4 s of every first run's compile (they
+  are compiled into each caller up to the sweep's entry point: ``scripts/compile_time.py``).
 """
 
 from __future__ import annotations
@@ -83,3 +88,69 @@ def pivoted_basis(A, rows, count, n, gram, E, Q, R, piv, qv):
             s += A[piv[k], d]
         qv[d] = -s
     return 1.0 / math.sqrt(fro)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def symmetric_pinv(G, k, V, M):
+    """``M[:k, :k] = pinv(G[:k, :k])`` for a symmetric ``G``, by cyclic Jacobi; ``G`` is destroyed.
+
+    The rule is ``np.linalg.pinv``'s (rcond 1e-15): with the eigen-decomposition ``G = V Λ Vᵀ``
+    (the singular values of a symmetric matrix are ``|λ_i|``), ``M = Σ v_i v_iᵀ / λ_i`` over the
+    ``|λ_i| > 1e-15 · max |λ|``. Jacobi rotations give the eigenvalues of a symmetric matrix to
+    high relative accuracy; an off-diagonal entry is dropped when it is below the unit roundoff
+    of its diagonal pair, ``|g_pq| ≤ u · sqrt(|g_pp g_qq|)``. ``V`` is a (≥ k, ≥ k) work array.
+    """
+    for p in range(k):
+        for q in range(k):
+            V[p, q] = 1.0 if p == q else 0.0
+    for _ in range(64):  # quadratic convergence: a handful of sweeps for k ≤ 7
+        rotated = False
+        for p in range(k - 1):
+            for q in range(p + 1, k):
+                gpq = G[p, q]
+                if gpq == 0.0:
+                    continue
+                gpp = G[p, p]
+                gqq = G[q, q]
+                if abs(gpq) <= 1.1102230246251565e-16 * math.sqrt(abs(gpp * gqq)):
+                    G[p, q] = 0.0
+                    G[q, p] = 0.0
+                    continue
+                rotated = True
+                theta = (gqq - gpp) / (2.0 * gpq)
+                t = 1.0 / (abs(theta) + math.sqrt(theta * theta + 1.0))
+                if theta < 0.0:
+                    t = -t
+                c = 1.0 / math.sqrt(t * t + 1.0)
+                s = t * c
+                for r in range(k):  # G J, then Jᵀ (G J); V J
+                    grp = G[r, p]
+                    grq = G[r, q]
+                    G[r, p] = c * grp - s * grq
+                    G[r, q] = s * grp + c * grq
+                for r in range(k):
+                    gpr = G[p, r]
+                    gqr = G[q, r]
+                    G[p, r] = c * gpr - s * gqr
+                    G[q, r] = s * gpr + c * gqr
+                G[p, q] = 0.0
+                G[q, p] = 0.0
+                for r in range(k):
+                    vrp = V[r, p]
+                    vrq = V[r, q]
+                    V[r, p] = c * vrp - s * vrq
+                    V[r, q] = s * vrp + c * vrq
+        if not rotated:
+            break
+    top = 0.0
+    for i in range(k):
+        top = max(top, abs(G[i, i]))
+    cut = 1e-15 * top
+    for p in range(k):
+        for q in range(k):
+            s = 0.0
+            for i in range(k):
+                lam = G[i, i]
+                if abs(lam) > cut:
+                    s += V[p, i] * V[q, i] / lam
+            M[p, q] = s

@@ -27,7 +27,10 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     pose then goes on to the steps below;
 ``lanes`` (:func:`closure_poses` only)
     run those certificates, for a null space of dimension 1 or 2, on blocks of poses at once in
-    SIMD lanes (:mod:`cablespan.cone.lanes`), the per-pose steps only for what they leave open;
+    SIMD lanes (:mod:`cablespan.cone.lanes`), the per-target steps only for what they leave open
+    (no per-pose certificate, no one-query test). A compiled entry point of its own
+    (:func:`_chunk_lanes`; :func:`_chunk_poses` for every other case), so that a sweep of such
+    a robot compiles only what it runs: about a quarter less compile in a first run;
 ``one_query``
     the one-query closure test (:func:`_one_query`), used when no warm state is at hand, falling
     back to the simplex test whenever its error bound is not below half its proven margin;
@@ -78,7 +81,7 @@ import numpy as np
 
 from ..jit import njit
 from . import tolerances as tol
-from .basis import pivoted_basis
+from .basis import pivoted_basis, symmetric_pinv
 from .batch import BatchClosure
 from .closure import regular_simplex, simplex_inradius
 from .lanes import LANES, arc, lanes_closed, lanes_open, lanes_scratch
@@ -201,18 +204,16 @@ def _drop(U, i, kk, n, act, key, M, Atb, c, x):
         c[p] = c[sp]
         x[p] = x[sp]
     kk -= 1
-    if not ok and kk > 0:  # rounding destroyed positive definiteness: rebuild (as the reference)
-        G = np.empty((kk, kk))
+    if not ok and kk > 0:  # rounding destroyed positive definiteness: rebuild (as the reference,
+        G = np.empty((kk, kk))  # M = pinv(A_kᵀ A_k))
+        V = np.empty((kk, kk))
         for p in range(kk):
             for q in range(kk):
                 s = 0.0
                 for d in range(n):
                     s += U[act[p], d] * U[act[q], d]
                 G[p, q] = s
-        P = np.linalg.pinv(G)
-        for p in range(kk):
-            for q in range(kk):
-                M[p, q] = P[p, q]
+        symmetric_pinv(G, kk, V, M)
     return kk
 
 
@@ -679,10 +680,11 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
        floor (the reference's "interior": distance 0);
     2. else, with no carried state, the one-query test;
     3. else the target's own iteration, warm-started from the carried set.
+
+    Steps 1 and 3 are :func:`_per_target`, all that the lanes leave to a pose
+    (:func:`_chunk_lanes`).
     """
-    E, Q, R, qv, seed, G, S, Nb, t0, tt, yv, last, tw, rows = aux
-    act = st[0]
-    c = st[4]
+    E, Q, R, qv, seed, _, S, Nb, t0, tt, yv, last, tw, rows = aux
     k_t = T.shape[0]
     rho = prm[_P_RHO]
     total = 0
@@ -716,7 +718,7 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
             return False, 0
         last[0] = -1
     if flags[_ONE_QUERY] and not want_dist and rho > 0.0 and not warm_ok:
-        verdict, it, kk = _one_query(
+        verdict, it, _ = _one_query(
             U, mz, m, n, st, E, Q, R, qv, seed, np.int64(0), prm, flags[_MARGIN_CUT], rows
         )
         total += it
@@ -725,6 +727,25 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
                 nwarm[tv] = 0
             nwarm[k_t] = -1
             return verdict == 1, total
+    closed, it = _per_target(
+        U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+    )
+    return closed, total + it
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _per_target(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
+    """The per-target steps of :func:`_pose` (1 and 3 there): a carried combination, else the
+    target's own iteration; (closed, iterations). No certificate and no one-query test."""
+    qv = aux[3]
+    seed = aux[4]
+    G = aux[5]
+    act = st[0]
+    c = st[4]
+    k_t = T.shape[0]
+    rho = prm[_P_RHO]
+    total = 0
+    warm_ok = flags[_WARM_POSES] and have_prev
     closed = True
     cut = 0.5 * rho if (flags[_MARGIN_CUT] and not want_dist and rho > 0.0) else 0.0
     labels_only = not want_dist and rho > 0.0
@@ -784,6 +805,12 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
 
 @njit(cache=True, fastmath=False, error_model="numpy")
 def _scratch(m, n, k_t):
+    # np.zeros only (np.full, np.arange each compile an allocator of their own, into every caller)
+    last = np.zeros(1, dtype=np.int64)
+    last[0] = -1
+    rows = np.zeros(m, dtype=np.int64)
+    for j in range(m):
+        rows[j] = j
     st = (
         np.zeros(n + 1, dtype=np.int64),  # act
         np.zeros(n + 1, dtype=np.int64),  # key
@@ -809,9 +836,9 @@ def _scratch(m, n, k_t):
         np.zeros(m),  # t0
         np.zeros(m),  # tt: a candidate null vector
         np.zeros(n),  # yv: a candidate separating direction
-        np.full(1, -1, dtype=np.int64),  # last: previous certified verdict (1 closed, 0 open)
+        last,  # previous certified verdict (1 closed, 0 open, −1 none)
         np.zeros(m),  # tw: the previous pose's closure certificate
-        np.arange(m),  # rows: 0 … m − 1, the generators' rows for pivoted_basis
+        rows,  # 0 … m − 1, the generators' rows for pivoted_basis
     )
     warm = np.zeros((k_t + 1, n + 1), dtype=np.int64)
     wc = np.zeros((k_t + 1, n + 1))
@@ -979,58 +1006,79 @@ def pose_rotation(code, Rs, thetas, p, Rm):
 def _chunk_poses(
     lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
 ):
-    """Poses ``lo … hi − 1``. For robots with a null space of dimension 1 or 2 the certificates
-    run on blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways;
-    with distances only the closure proof, which makes every distance 0); a lane they leave
-    undecided goes to :func:`_pose`. Everything else goes pose by pose."""
+    """Poses ``lo … hi − 1``, one by one (:func:`_pose`): any robot, any flags."""
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
-    last = aux[11]
-    tw = aux[12]
     fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
-    Rm = np.eye(3)
+    Rm = _identity3()
     have_prev = np.bool_(False)
-    lanes = flags[_LANES] and flags[_CERTIFICATES] and prm[_P_RHO] > 0.0 and 1 <= m - n <= 2
+    for p in range(lo, hi):
+        if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
+            fresh += chunk
+            st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+            have_prev = np.bool_(False)
+        pose_rotation(code, Rs, thetas, p, Rm)
+        ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
+        valid[p] = ok
+        drow = dist[p]
+        if not ok:
+            closure[p] = False
+            iters[p] = 0
+            _invalid(T, want_dist, drow)
+            have_prev = np.bool_(False)
+            continue
+        c, it = _pose(
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+        )
+        closure[p] = c
+        iters[p] = it
+        have_prev = np.bool_(True)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _identity3():
+    Rm = np.zeros((3, 3))  # not np.eye: one allocator less to compile into every caller
+    for d in range(3):
+        Rm[d, d] = 1.0
+    return Rm
+
+
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
+def _chunk_lanes(
+    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
+):
+    """Poses ``lo … hi − 1`` of a robot with a null space of dimension 1 or 2, with the
+    certificates on (:func:`_uses_lanes`): the certificates run on blocks of
+    :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways; with distances only
+    the closure proof, which makes every distance 0); a lane they leave undecided goes to the
+    per-pose open proof from its null basis, then to :func:`_per_target`.
+
+    A separate entry point from :func:`_chunk_poses` so that a sweep of such a robot compiles
+    neither the per-pose certificates nor the one-query test (about 6 s of a first run)."""
+    m = A.shape[0]
+    n = T.shape[1]
+    st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
+    fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
+    U = np.zeros((m, n))
+    Rm = _identity3()
+    have_prev = np.bool_(False)
     Ub, S8, z8, Nb8, t8, sig8, state = lanes_scratch(m, n)
     fl = prm[_P_ROUNDING] * n * prm[_P_UNIT]
-    rest = flags.copy()  # for the lanes' undecided poses: their certificates have failed
-    rest[_CERTIFICATES] = False
     p = lo
     while p < hi:
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
             st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
-            last = aux[11]
-            tw = aux[12]
             have_prev = np.bool_(False)
-        if not lanes:
-            pose_rotation(code, Rs, thetas, p, Rm)
-            ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
-            valid[p] = ok
-            drow = dist[p]
-            if not ok:
-                closure[p] = False
-                iters[p] = 0
-                _invalid(T, want_dist, drow)
-                have_prev = np.bool_(False)
-            else:
-                c, it = _pose(
-                    U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
-                )
-                closure[p] = c
-                iters[p] = it
-                have_prev = np.bool_(True)
-            p += 1
-            continue
         nb = min(LANES, hi - p, fresh - p)  # a block never crosses a chunk boundary
         for lane in range(LANES):
             state[lane] = 2  # 2: no pose or an invalid one; −1: undecided
         for lane in range(nb):
             q = p + lane
             pose_rotation(code, Rs, thetas, q, Rm)
-            ok, mz = _wrenches(code, A, B, P[q], Rm, U, n, prm)
+            ok, _ = _wrenches(code, A, B, P[q], Rm, U, n, prm)
             valid[q] = ok
             if ok:
                 state[lane] = -1
@@ -1056,15 +1104,11 @@ def _chunk_poses(
                 continue
             if verdict == 1:
                 closure[q] = True
-                last[0] = 1
-                for j in range(m):
-                    tw[j] = t8[j, lane]
                 if want_dist:  # closed: every target is in the cone
                     for tv in range(T.shape[0]):
                         dist[q, tv] = 0.0
             elif verdict == 0:
                 closure[q] = False
-                last[0] = 0
             else:
                 for j in range(m):
                     for d in range(n):
@@ -1080,17 +1124,21 @@ def _chunk_poses(
                         Nb[j, 1] = Nb8[j, 1, lane]
                     if _open_from_null(U, m, n, S, Nb, m - n, aux[8], aux[10], prm) == 0:
                         closure[q] = False
-                        last[0] = 0
                         have_prev = np.bool_(True)
                         continue
-                dq = dist[q]  # what the lanes could not prove, without the certificates again
-                c, it = _pose(
-                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, rest, prm, want_dist, dq
+                dq = dist[q]  # what the lanes could not prove: the targets themselves
+                c, it = _per_target(
+                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, dq
                 )
                 closure[q] = c
                 iters[q] = it
             have_prev = np.bool_(True)
         p += nb
+
+
+def _uses_lanes(flags: np.ndarray, prm: np.ndarray, m: int, n: int) -> bool:
+    """Whether :func:`closure_poses` runs :func:`_chunk_lanes` (else :func:`_chunk_poses`)."""
+    return bool(flags[_LANES] and flags[_CERTIFICATES] and prm[_P_RHO] > 0.0 and 1 <= m - n <= 2)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -1340,7 +1388,8 @@ def closure_poses(
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
         args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
-        run_chunks(_chunk_poses, N, chunk, (*args, closure, valid, iters, dist))
+        kernel = _chunk_lanes if _uses_lanes(flags, prm, m, n) else _chunk_poses
+        run_chunks(kernel, N, chunk, (*args, closure, valid, iters, dist))
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
     )

@@ -71,7 +71,9 @@ def lanes_open(Ub, m, n, fl, state, z):
     for d in range(n):
         for lane in range(L):
             yn[lane] += z[d, lane] * z[d, lane]
-    worst = np.full(L, -np.inf)
+    worst = np.zeros(L)
+    for lane in range(L):
+        worst[lane] = -np.inf
     v = np.zeros(L)
     for j in range(m):
         for lane in range(L):
@@ -270,10 +272,9 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
     computed along but not changed."""
     L = LANES
     k = m - n
-    ok = np.ones(L, dtype=np.bool_)
+    ok = np.zeros(L, dtype=np.bool_)
     for lane in range(L):
-        if state[lane] >= 0:
-            ok[lane] = False
+        ok[lane] = state[lane] < 0
     _cholesky(Ub, m, n, S, z, sigma, ok)
     for lane in range(L):
         if not sigma[lane] > 0.0:
@@ -307,7 +308,9 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
             for j in range(m):
                 t[j, lane] = Nb[j, 0, lane] * ca + Nb[j, 1, lane] * sa
     # the proof (:func:`cablespan.cone.kernel._check_null`), in lanes
-    tmin = np.full(L, np.inf)
+    tmin = np.zeros(L)
+    for lane in range(L):
+        tmin[lane] = np.inf
     tsum = np.zeros(L)
     for j in range(m):
         for lane in range(L):

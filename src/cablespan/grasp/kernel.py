@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 
 from ..cone import tolerances as tol
-from ..cone.basis import pivoted_basis
+from ..cone.basis import pivoted_basis, symmetric_pinv
 from ..cone.closure import regular_simplex, simplex_inradius
 from ..jit import njit, prange
 from .contacts import KINDS, contact_list, moment_length
@@ -272,7 +272,7 @@ def _drop(C, k, n, i, M, Atb, c, keys, x, nx, b, r, QA, qb):
         _compact_matrix(M, k, i)
     else:  # rounding destroyed positive definiteness: rebuild M = (A_iᵀA_i)⁻¹
         # The reference takes pinv(A_iᵀA_i); for independent columns that is R⁻¹R⁻ᵀ from A_i = QR
-        # (Householder, no allocation beyond R⁻¹), used here; pinv only if R is singular.
+        # (Householder, no allocation beyond R⁻¹), used here; pinv (Jacobi) only if R is singular.
         _compact_rows(C, k, i, n)
         _compact_vec(Atb, k, i)
         _compact_vec(c, k, i)
@@ -287,16 +287,14 @@ def _drop(C, k, n, i, M, Atb, c, keys, x, nx, b, r, QA, qb):
         if ok:
             return
         G = np.empty((k - 1, k - 1))
+        V = np.empty((k - 1, k - 1))
         for p in range(k - 1):
             for q in range(k - 1):
                 s = 0.0
                 for d in range(n):
                     s += C[p, d] * C[q, d]
                 G[p, q] = s
-        P = np.linalg.pinv(G)
-        for p in range(k - 1):
-            for q in range(k - 1):
-                M[p, q] = P[p, q]
+        symmetric_pinv(G, k - 1, V, M)
         return
     _compact_rows(C, k, i, n)
     _compact_vec(Atb, k, i)
