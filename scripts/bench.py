@@ -204,6 +204,61 @@ def _stage_kernel():
     return _STAGES
 
 
+_LANE_STAGES = None
+
+
+def _lane_stage_kernel():
+    """The same harness over the SIMD-lane certificates (:mod:`cablespan.cone.lanes`), blocks of
+    ``LANES`` poses as in :func:`cablespan.cone.kernel._chunk_lanes`: stage 0 builds the blocks'
+    structure matrices, 1 adds the open proof from ``−Σ w``, 2 the Gram matrix and Cholesky factor
+    of the lanes still undecided, 3 the whole closure certificate (Cholesky, null basis,
+    half-plane arc, proof) instead. Returns how many poses the stage's steps decide."""
+    global _LANE_STAGES
+    if _LANE_STAGES is None:
+        from numba import njit
+
+        from cablespan.cone import kernel as K
+        from cablespan.cone import lanes as Ln
+
+        @njit(cache=True)
+        def stages(code, A, B, P, Rm, prm, n, level):
+            m = A.shape[0]
+            L = Ln.LANES
+            U = np.zeros((m, n))
+            Ub, S8, z8, Nb8, t8, sig8, state = Ln.lanes_scratch(m, n)
+            ok8 = np.zeros(L, dtype=np.bool_)
+            fl = prm[K._P_ROUNDING] * n * prm[K._P_UNIT]
+            decided = 0
+            for p0 in range(0, P.shape[0], L):
+                nb = min(L, P.shape[0] - p0)
+                for lane in range(L):
+                    state[lane] = 2
+                for lane in range(nb):
+                    ok, _ = K._wrenches(code, A, B, P[p0 + lane], Rm, U, n, prm)
+                    if ok:
+                        state[lane] = -1
+                        for j in range(m):
+                            for d in range(n):
+                                Ub[j, d, lane] = U[j, d]
+                if level >= 1:
+                    Ln.lanes_open(Ub, m, n, fl, state, z8)
+                todo = False  # as the kernel: no undecided lane, no closure certificate
+                for lane in range(L):
+                    todo = todo or state[lane] == -1
+                if level == 2 and todo:
+                    for lane in range(L):
+                        ok8[lane] = state[lane] < 0
+                    Ln._cholesky(Ub, m, n, S8, z8, sig8, ok8)
+                if level == 3 and todo:
+                    Ln.lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8)
+                for lane in range(nb):
+                    decided += state[lane] == 0 or state[lane] == 1
+            return decided
+
+        _LANE_STAGES = stages
+    return _LANE_STAGES
+
+
 def cpu_us(fn, N: int, repeat: int = KERNEL_REPEAT) -> tuple[float, object]:
     """CPU microseconds per pose of ``fn()`` on one thread (best of ``repeat``): CPU time is
     steadier than wall time on a shared machine."""
@@ -266,6 +321,22 @@ def breakdown(motion, A, B, P, R, n) -> None:
             f"Cholesky +{costs[1] - costs[0]:.3f} µs; the whole certificate (null basis, both "
             f"verdicts) "
             f"+{costs[2] - costs[0]:.3f} µs"
+        )
+        if not 1 <= len(A) - n <= 2:
+            return
+        lanes = _lane_stage_kernel()
+        lanes(code, A_, B_, P_[:10], Rm, prm, n, 3)
+        runs = [cpu_us(lambda lv=lv: lanes(code, A_, B_, P_, Rm, prm, n, lv), N) for lv in range(4)]
+        lc = [u for u, _ in runs]
+        after_open, after_all = runs[1][1] / N, runs[3][1] / N
+        print(
+            f"  steps alone, in lanes of 8 (the kernel's path here): structure matrices "
+            f"{lc[0]:.3f} µs; open proof from −Σw +{lc[1] - lc[0]:.3f} µs (decides "
+            f"{after_open:.1%}); Gram matrix and Cholesky +{lc[2] - lc[1]:.3f} µs; the whole "
+            f"closure certificate (Cholesky, null basis, arc, proof) +{lc[3] - lc[1]:.3f} µs "
+            f"(with the open proof, decides {after_all:.1%}); the rest of the kernel's "
+            f"{us:.3f} µs ({us - lc[3]:+.3f} µs) is the leftovers' per-pose steps, rotations "
+            f"and the threads' set-up"
         )
     finally:
         numba.set_num_threads(threads)
