@@ -225,8 +225,7 @@ def _lane_stage_kernel():
             m = A.shape[0]
             L = Ln.LANES
             U = np.zeros((m, n))
-            Ub, S8, z8, Nb8, t8, sig8, state = Ln.lanes_scratch(m, n)
-            ok8 = np.zeros(L, dtype=np.bool_)
+            Ub, S8, z8, Nb8, t8, sig8, state, wk8, ok8, got8 = Ln.lanes_scratch(m, n)
             fl = prm[K._P_ROUNDING] * n * prm[K._P_UNIT]
             decided = 0
             for p0 in range(0, P.shape[0], L):
@@ -241,16 +240,16 @@ def _lane_stage_kernel():
                             for d in range(n):
                                 Ub[j, d, lane] = U[j, d]
                 if level >= 1:
-                    Ln.lanes_open(Ub, m, n, fl, state, z8)
+                    Ln.lanes_open(Ub, m, n, fl, state, z8, wk8)
                 todo = False  # as the kernel: no undecided lane, no closure certificate
                 for lane in range(L):
                     todo = todo or state[lane] == -1
                 if level == 2 and todo:
                     for lane in range(L):
                         ok8[lane] = state[lane] < 0
-                    Ln._cholesky(Ub, m, n, S8, z8, sig8, ok8)
+                    Ln._cholesky(Ub, m, n, S8, z8, sig8, ok8, wk8)
                 if level == 3 and todo:
-                    Ln.lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8)
+                    Ln.lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8, wk8, ok8, got8)
                 for lane in range(nb):
                     decided += state[lane] == 0 or state[lane] == 1
             return decided

@@ -953,9 +953,8 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
         floor = max(rounding * (la + lp + lb), prm[_P_MINLEN])
         if not (ln > floor and ln < np.inf):
             return False, 0
-        e0 /= ln
-        e1 /= ln
-        e2 /= ln
+        # w = [e ; (R b) × e / L] / |[e ; (R b) × e / L]|: the unit wrench of u = e/|e| in one
+        # normalisation (one square root and one division, not two and nine)
         if code == 0:
             U[j, 0] = e0
             U[j, 1] = e1
@@ -977,9 +976,9 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
         acc = 0.0
         for d in range(n):
             acc += U[j, d] * U[j, d]
-        nw = math.sqrt(acc)
+        inv = 1.0 / math.sqrt(acc)
         for d in range(n):
-            U[j, d] /= nw
+            U[j, d] *= inv
     return True, m  # every cable has a nonzero wrench here: rows 0 … m − 1
 
 
@@ -1064,7 +1063,7 @@ def _chunk_lanes(
     U = np.zeros((m, n))
     Rm = _identity3()
     have_prev = np.bool_(False)
-    Ub, S8, z8, Nb8, t8, sig8, state = lanes_scratch(m, n)
+    Ub, S8, z8, Nb8, t8, sig8, state, wk8, ok8, got8 = lanes_scratch(m, n)
     fl = prm[_P_ROUNDING] * n * prm[_P_UNIT]
     p = lo
     while p < hi:
@@ -1086,13 +1085,13 @@ def _chunk_lanes(
                     for d in range(n):
                         Ub[j, d, lane] = U[j, d]
         if not want_dist:  # an open pose's distances need the iteration anyway
-            lanes_open(Ub, m, n, fl, state, z8)
+            lanes_open(Ub, m, n, fl, state, z8, wk8)
         todo = False
         for lane in range(LANES):
             if state[lane] == -1:
                 todo = True
         if todo:
-            lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8)
+            lanes_closed(Ub, m, n, fl, state, S8, z8, Nb8, t8, sig8, wk8, ok8, got8)
         for lane in range(nb):  # in pose order: the per-pose state runs along the chunk
             q = p + lane
             verdict = state[lane]

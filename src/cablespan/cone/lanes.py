@@ -13,8 +13,11 @@ A lane is decided here only where the per-pose code would decide it the same way
 choice: "open" when ``−Σ w_j`` separates, "closed" when the null basis from ``P e_0`` (and
 ``P e_1``) gives a positive null vector that passes the proof. Every other lane (a Gram matrix
 that is not positive definite, a projection that the per-pose code would skip, an empty
-half-plane intersection, a failed check) is left undecided, and the caller runs the per-pose
-code on it, which then proves what it can and iterates where it must.
+half-plane intersection, a failed check) is left undecided, and the caller
+(:func:`cablespan.cone.kernel._chunk_lanes`) tries the per-pose open proof from the lane's null
+basis where it has no positive null vector, and otherwise iterates the targets.
+
+Every temporary lives in :func:`lanes_scratch`'s arrays: nothing is allocated per block.
 
 (numba's on-disk cache checks only a function's own source file: the cached kernels of
 :mod:`cablespan.cone.kernel` hold this module's code compiled in, so after editing this file
@@ -50,11 +53,14 @@ def lanes_scratch(m, n):
         np.zeros(L),  # sigma
         np.zeros(L, dtype=np.int64),  # state: 1 closed, 0 open, −1 undecided, −2 no positive
         # null vector (the per-pose open proof's turn), 2 no pose or an invalid one
+        np.zeros((4, L)),  # wk: rows of per-lane temporaries (no allocation per block)
+        np.zeros(L, dtype=np.bool_),  # ok: lanes still in play
+        np.zeros(L, dtype=np.int64),  # got: null-basis columns found
     )
 
 
 @njit(**_JIT)
-def lanes_open(Ub, m, n, fl, state, z):
+def lanes_open(Ub, m, n, fl, state, z, wk):
     """``state[l] = 0`` where ``y = −Σ w_j`` proves the undecided lane l (state −1) open:
     ``max_j w_j·y < −fl |y|`` (:func:`cablespan.cone.kernel._certify_open` with no steps; ``fl``
     the floor factor ``ROUNDING · n · u``)."""
@@ -67,30 +73,28 @@ def lanes_open(Ub, m, n, fl, state, z):
                 z[d, lane] += Ub[j, d, lane]
         for lane in range(L):
             z[d, lane] = -z[d, lane]
-    yn = np.zeros(L)
+    for lane in range(L):
+        wk[0, lane] = 0.0  # |y|²
+        wk[1, lane] = -np.inf  # max_j w_j·y
     for d in range(n):
         for lane in range(L):
-            yn[lane] += z[d, lane] * z[d, lane]
-    worst = np.zeros(L)
-    for lane in range(L):
-        worst[lane] = -np.inf
-    v = np.zeros(L)
+            wk[0, lane] += z[d, lane] * z[d, lane]
     for j in range(m):
         for lane in range(L):
-            v[lane] = 0.0
+            wk[2, lane] = 0.0
         for d in range(n):
             for lane in range(L):
-                v[lane] += Ub[j, d, lane] * z[d, lane]
+                wk[2, lane] += Ub[j, d, lane] * z[d, lane]
         for lane in range(L):
-            if v[lane] > worst[lane]:
-                worst[lane] = v[lane]
+            if wk[2, lane] > wk[1, lane]:
+                wk[1, lane] = wk[2, lane]
     for lane in range(L):
-        if state[lane] == -1 and worst[lane] < -(fl * math.sqrt(yn[lane])):
+        if state[lane] == -1 and wk[1, lane] < -(fl * math.sqrt(wk[0, lane])):
             state[lane] = 0
 
 
 @njit(**_JIT)
-def _cholesky(Ub, m, n, S, z, sigma, ok):
+def _cholesky(Ub, m, n, S, z, sigma, ok, wk):
     """:func:`cablespan.cone.kernel._gram_cholesky` in lanes; ``ok[l]`` False where ``W Wᵀ`` is
     not positive definite at working precision."""
     L = LANES
@@ -101,54 +105,48 @@ def _cholesky(Ub, m, n, S, z, sigma, ok):
             for j in range(m):
                 for lane in range(L):
                     S[d, e, lane] += Ub[j, d, lane] * Ub[j, e, lane]
-    s = np.zeros(L)
     for d in range(n):
         for e in range(d + 1):
             for lane in range(L):
-                s[lane] = S[d, e, lane]
+                wk[0, lane] = S[d, e, lane]
             for f in range(e):
                 for lane in range(L):
-                    s[lane] -= S[d, f, lane] * S[e, f, lane]
+                    wk[0, lane] -= S[d, f, lane] * S[e, f, lane]
             if d == e:
                 for lane in range(L):
-                    if not s[lane] > 0.0:
+                    if not wk[0, lane] > 0.0:
                         ok[lane] = False
-                        s[lane] = 1.0  # keeps the lane finite; it is not used
-                    S[d, d, lane] = math.sqrt(s[lane])
+                        wk[0, lane] = 1.0  # keeps the lane finite; it is not used
+                    S[d, d, lane] = math.sqrt(wk[0, lane])
                     S[n, d, lane] = 1.0 / S[d, d, lane]
             else:
                 for lane in range(L):
-                    S[d, e, lane] = s[lane] * S[n, e, lane]
-    fro = np.zeros(L)
+                    S[d, e, lane] = wk[0, lane] * S[n, e, lane]
+    for lane in range(L):
+        wk[1, lane] = 0.0  # |C⁻¹|_F²
     for col in range(n):
         for d in range(col, n):
             for lane in range(L):
-                s[lane] = 1.0 if d == col else 0.0
+                wk[0, lane] = 1.0 if d == col else 0.0
             for f in range(col, d):
                 for lane in range(L):
-                    s[lane] -= S[d, f, lane] * z[f, lane]
+                    wk[0, lane] -= S[d, f, lane] * z[f, lane]
             for lane in range(L):
-                z[d, lane] = s[lane] * S[n, d, lane]
-                fro[lane] += z[d, lane] * z[d, lane]
+                z[d, lane] = wk[0, lane] * S[n, d, lane]
+                wk[1, lane] += z[d, lane] * z[d, lane]
     for lane in range(L):
-        sigma[lane] = 1.0 / math.sqrt(fro[lane])
+        sigma[lane] = 1.0 / math.sqrt(wk[1, lane])
 
 
 @njit(**_JIT)
-def _null_basis(Ub, m, n, S, z, Nb, t, k, ok):
+def _null_basis(Ub, m, n, S, z, Nb, t, k, ok, wk, got):
     """The k orthonormal columns of the null basis from ``P e_0, P e_1, …``, each lane taking
     the projections that the per-pose code takes (:func:`cablespan.cone.kernel._certify`'s loop,
     with :func:`_project_null` and :func:`_gram_solve`, in lanes); ``ok[l]`` False where fewer
     than k are found."""
     L = LANES
-    got = np.zeros(L, dtype=np.int64)
     for lane in range(L):
-        if not ok[lane]:
-            got[lane] = k  # nothing to find
-    before = np.zeros(L)
-    after = np.zeros(L)
-    s = np.zeros(L)
-    acc = np.zeros(L)
+        got[lane] = 0 if ok[lane] else k  # k: nothing to find
     for j0 in range(m):
         need = False
         for lane in range(L):
@@ -174,36 +172,36 @@ def _null_basis(Ub, m, n, S, z, Nb, t, k, ok):
         for j in range(m):
             e = 1.0 if j == j0 else 0.0
             for lane in range(L):
-                acc[lane] = 0.0
+                wk[3, lane] = 0.0
             for d in range(n):
                 for lane in range(L):
-                    acc[lane] += Ub[j, d, lane] * z[d, lane]
+                    wk[3, lane] += Ub[j, d, lane] * z[d, lane]
             for lane in range(L):
-                t[j, lane] = e - acc[lane]
+                t[j, lane] = e - wk[3, lane]
         for lane in range(L):
-            before[lane] = 0.0
-            s[lane] = 0.0
-            after[lane] = 0.0
+            wk[0, lane] = 0.0
+            wk[2, lane] = 0.0
+            wk[1, lane] = 0.0
         for j in range(m):
             for lane in range(L):
-                before[lane] += t[j, lane] * t[j, lane]
+                wk[0, lane] += t[j, lane] * t[j, lane]
         # k ≤ 2: a second column is orthogonalised against the first (got = 1); with got = 0
         # the coefficient is 0 and t − 0·N is t exactly, as in the per-pose code's empty loop
         for j in range(m):
             for lane in range(L):
-                s[lane] += Nb[j, 0, lane] * t[j, lane]
+                wk[2, lane] += Nb[j, 0, lane] * t[j, lane]
         for lane in range(L):
             if got[lane] != 1:
-                s[lane] = 0.0
+                wk[2, lane] = 0.0
         for j in range(m):
             for lane in range(L):
-                t[j, lane] -= s[lane] * Nb[j, 0, lane]
+                t[j, lane] -= wk[2, lane] * Nb[j, 0, lane]
         for j in range(m):
             for lane in range(L):
-                after[lane] += t[j, lane] * t[j, lane]
+                wk[1, lane] += t[j, lane] * t[j, lane]
         for lane in range(L):
-            if got[lane] < k and after[lane] > 0.25 * before[lane] and after[lane] > 0.0:
-                nrm = math.sqrt(after[lane])
+            if got[lane] < k and wk[1, lane] > 0.25 * wk[0, lane] and wk[1, lane] > 0.0:
+                nrm = math.sqrt(wk[1, lane])
                 g = got[lane]
                 for j in range(m):
                     Nb[j, g, lane] = t[j, lane] / nrm
@@ -264,7 +262,7 @@ def arc(N, m):
 
 
 @njit(**_JIT)
-def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
+def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma, wk, ok, got):
     """``state[l] = 1`` where the null basis proves lane l closed (k = m − n ∈ {1, 2}); ``t``
     then holds its positive null vector (the certificate). ``state[l] = −2`` where the null
     basis has no positive vector: S and Nb then hold the lane's Cholesky factor and null basis
@@ -272,14 +270,13 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
     computed along but not changed."""
     L = LANES
     k = m - n
-    ok = np.zeros(L, dtype=np.bool_)
     for lane in range(L):
         ok[lane] = state[lane] < 0
-    _cholesky(Ub, m, n, S, z, sigma, ok)
+    _cholesky(Ub, m, n, S, z, sigma, ok, wk)
     for lane in range(L):
         if not sigma[lane] > 0.0:
             ok[lane] = False
-    _null_basis(Ub, m, n, S, z, Nb, t, k, ok)
+    _null_basis(Ub, m, n, S, z, Nb, t, k, ok, wk, got)
     for lane in range(L):
         if not ok[lane]:
             continue
@@ -308,28 +305,26 @@ def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma):
             for j in range(m):
                 t[j, lane] = Nb[j, 0, lane] * ca + Nb[j, 1, lane] * sa
     # the proof (:func:`cablespan.cone.kernel._check_null`), in lanes
-    tmin = np.zeros(L)
     for lane in range(L):
-        tmin[lane] = np.inf
-    tsum = np.zeros(L)
+        wk[0, lane] = np.inf  # min t
+        wk[1, lane] = 0.0  # Σ |t|
+        wk[2, lane] = 0.0  # |W t|²
     for j in range(m):
         for lane in range(L):
-            if t[j, lane] < tmin[lane]:
-                tmin[lane] = t[j, lane]
-            tsum[lane] += abs(t[j, lane])
-    en = np.zeros(L)
-    s = np.zeros(L)
+            if t[j, lane] < wk[0, lane]:
+                wk[0, lane] = t[j, lane]
+            wk[1, lane] += abs(t[j, lane])
     for d in range(n):
         for lane in range(L):
-            s[lane] = 0.0
+            wk[3, lane] = 0.0
         for j in range(m):
             for lane in range(L):
-                s[lane] += Ub[j, d, lane] * t[j, lane]
+                wk[3, lane] += Ub[j, d, lane] * t[j, lane]
         for lane in range(L):
-            en[lane] += s[lane] * s[lane]
+            wk[2, lane] += wk[3, lane] * wk[3, lane]
     root_m = math.sqrt(m)
     for lane in range(L):
-        if ok[lane] and tmin[lane] > 0.0:
-            floor = fl * tsum[lane]
-            if root_m * (math.sqrt(en[lane]) + floor) < sigma[lane] * tmin[lane]:
+        if ok[lane] and wk[0, lane] > 0.0:
+            floor = fl * wk[1, lane]
+            if root_m * (math.sqrt(wk[2, lane]) + floor) < sigma[lane] * wk[0, lane]:
                 state[lane] = 1
