@@ -909,7 +909,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
         have_prev = np.bool_(True)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def _wrenches(code, A, B, p, Rm, U, n, prm):
     """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
 
@@ -982,7 +982,7 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
     return True, m  # every cable has a nonzero wrench here: rows 0 … m − 1
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def pose_rotation(code, Rs, thetas, p, Rm):
     """The platform's rotation at pose p into Rm (motion codes of :data:`MOTIONS`: 3 a rotation
     per pose or one for all, 1 a θ per pose or one; Rm is left as it is for a point)."""

@@ -38,6 +38,8 @@ __all__ = ["LANES", "arc", "lanes_closed", "lanes_open", "lanes_scratch"]
 LANES = 8
 
 _JIT = dict(cache=True, fastmath=False, error_model="numpy")
+#: for the functions that allocate nothing: no reference counting of the arrays they are given
+_LEAN = dict(_JIT, _nrt=False)
 
 
 @njit(**_JIT)
@@ -59,7 +61,7 @@ def lanes_scratch(m, n):
     )
 
 
-@njit(**_JIT)
+@njit(**_LEAN)
 def lanes_open(Ub, m, n, fl, state, z, wk):
     """``state[l] = 0`` where ``y = −Σ w_j`` proves the undecided lane l (state −1) open:
     ``max_j w_j·y < −fl |y|`` (:func:`cablespan.cone.kernel._certify_open` with no steps; ``fl``
@@ -93,7 +95,7 @@ def lanes_open(Ub, m, n, fl, state, z, wk):
             state[lane] = 0
 
 
-@njit(**_JIT)
+@njit(**_LEAN)
 def _cholesky(Ub, m, n, S, z, sigma, ok, wk):
     """:func:`cablespan.cone.kernel._gram_cholesky` in lanes; ``ok[l]`` False where ``W Wᵀ`` is
     not positive definite at working precision."""
@@ -138,7 +140,7 @@ def _cholesky(Ub, m, n, S, z, sigma, ok, wk):
         sigma[lane] = 1.0 / math.sqrt(wk[1, lane])
 
 
-@njit(**_JIT)
+@njit(**_LEAN)
 def _null_basis(Ub, m, n, S, z, Nb, t, k, ok, wk, got):
     """The k orthonormal columns of the null basis from ``P e_0, P e_1, …``, each lane taking
     the projections that the per-pose code takes (:func:`cablespan.cone.kernel._certify`'s loop,
@@ -211,7 +213,7 @@ def _null_basis(Ub, m, n, S, z, Nb, t, k, ok, wk, got):
             ok[lane] = False
 
 
-@njit(**_JIT)
+@njit(**_LEAN)
 def arc(N, m):
     """A direction α with ``N_i·α > 0`` for every row of ``N[:m]`` (m × 2): (True, cos, sin) of
     the most interior one, or (False, 0, 0) if there is none. Shared by the per-pose
@@ -261,7 +263,7 @@ def arc(N, m):
     return True, lo0 / rl + hi0 / rh, lo1 / rl + hi1 / rh
 
 
-@njit(**_JIT)
+@njit(**_LEAN)
 def lanes_closed(Ub, m, n, fl, state, S, z, Nb, t, sigma, wk, ok, got):
     """``state[l] = 1`` where the null basis proves lane l closed (k = m − n ∈ {1, 2}); ``t``
     then holds its positive null vector (the certificate). ``state[l] = −2`` where the null
