@@ -1308,7 +1308,8 @@ def closure_poses(
         space of dimension 1 or 2, the certificates run on blocks of
         :data:`cablespan.cone.lanes.LANES` poses at once (:mod:`cablespan.cone.lanes`; the same
         operations in the same order, so the same proofs), and only the poses they leave
-        undecided go through the per-pose steps.
+        undecided go through the per-pose open proof from their null basis and the per-target
+        steps (no per-pose certificate, no one-query test: :func:`_chunk_lanes`).
     min_length : float
         Cables not longer than this (metres) also count as zero-length, e.g.
         ``CABLE_LENGTH_REL * robot.scale`` to match :func:`cablespan.structure.structure_matrices`.
