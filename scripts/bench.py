@@ -288,7 +288,7 @@ def breakdown(motion, A, B, P, R, n) -> None:
         paths = [
             ("closed by the certificate", cert & res.closure),
             ("open by a certificate", cert & ~res.closure),
-            ("iterated (one-query / simplex targets)", ~cert & res.valid),
+            ("iterated (cone distances)", ~cert & res.valid),
             ("invalid (a zero-length cable)", ~res.valid),
         ]
         us_off, _ = cpu_us(lambda: K.closure_poses(motion, A, B, P, **kw, lanes=False), N)

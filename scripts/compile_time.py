@@ -4,8 +4,9 @@ Runs ``cablespan sweep ROBOT`` (a coarse grid, store only) in a fresh process wh
 directory is empty, then again with that cache warm, and prints both wall times and, for the
 empty-cache run, the compile time of every compiled function (numba's ``numba:compile`` events;
 nested compilations are included in their caller's time, so the top-level rows add up to the
-total), and when the first kernel starts computing: the process's start to the end of the first
-top-level compile (imports, the sweep's set-up and that compile).
+total), and when the first kernel starts computing: from the interpreter's start to the end of the
+earliest top-level compile (imports, the sweep's set-up and that compile; the sweep calls nothing
+compiled before its kernel).
 
     python scripts/compile_time.py                       # IPAnema 1
     python scripts/compile_time.py --robot robots/planar_basic.toml --top 25
@@ -128,7 +129,7 @@ def main() -> None:
         began = first["start"] + first["seconds"] - cold["wall0"]
         print(
             f"empty cache: the first kernel ({first['name'].rsplit('.', 1)[-1]}) starts "
-            f"computing {began:.1f} s after the process started"
+            f"computing {began:.1f} s after the interpreter started"
         )
     print(f"compiled at top level: {len(top)} signatures, {total:.1f} s:")
     for s in sorted(top, key=lambda s: -s["seconds"]):

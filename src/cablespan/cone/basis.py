@@ -112,7 +112,7 @@ def symmetric_pinv(G, k, V, M):
                     continue
                 gpp = G[p, p]
                 gqq = G[q, q]
-                if abs(gpq) <= 1.1102230246251565e-16 * math.sqrt(abs(gpp * gqq)):
+                if abs(gpq) <= 1.1102230246251565e-16 * math.sqrt(abs(gpp)) * math.sqrt(abs(gqq)):
                     G[p, q] = 0.0
                     G[q, p] = 0.0
                     continue

@@ -18,7 +18,12 @@ reported distance ``|b − A c⁺|`` is at the rounding floor; the best state on
 decision is the reference's (:func:`cablespan.closure.closure_test`): a target passes iff its
 distance is exactly 0 or below ``ρ/2``, ρ the inradius of the targets' simplex.
 
-Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`closure_batch`):
+Speed-ups, each a flag, each a proof or the reference's own step (reasons in
+:func:`closure_batch`). Wherever the reference's iteration converges they leave its labels
+unchanged. Close to the workspace boundary (a closure margin below about 1e-8 for IPAnema 1)
+the reference can stall and call a closed pose open; a certificate or the one-query test then
+proves closure, and agrees with HiGHS instead (``tests/test_lanes.py``). Only at rounding
+distance (an LP margin within 1e-9) can two paths, e.g. lanes on and off, differ:
 
 ``certificates``
     decide a pose before any cone distance: a strictly positive null vector with a proven margin
@@ -27,8 +32,9 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     pose then goes on to the steps below;
 ``lanes`` (:func:`closure_poses` only)
     run those certificates, for a null space of dimension 1 or 2, on blocks of poses at once in
-    SIMD lanes (:mod:`cablespan.cone.lanes`), the per-target steps only for what they leave open
-    (no per-pose certificate, no one-query test). A compiled entry point of its own
+    SIMD lanes (:mod:`cablespan.cone.lanes`); what they leave undecided gets the per-pose open
+    proof from its null basis (:func:`_open_from_null`), then the per-target steps (no per-pose
+    certificate, no one-query test). A compiled entry point of its own
     (:func:`_chunk_lanes`; :func:`_chunk_poses` for every other case), so that a sweep of such
     a robot compiles only what it runs: about a quarter less compile in a first run;
 ``one_query``
@@ -853,8 +859,8 @@ def _invalid(T, want_dist, drow):
             drow[tv] = _norm(T[tv], T.shape[1])
 
 
-# The two per-chunk loops, _chunk_matrices (structure matrices given) and _chunk_poses (geometry
-# fused in), are kept apart on purpose, each with its own ~12-line tail that labels a pose
+# The per-chunk loops, _chunk_matrices (structure matrices given), _chunk_poses and _chunk_lanes
+# (geometry fused in), are kept apart on purpose, each with its own ~12-line tail that labels a pose
 # (closure, iterations, distances, warm start). Sharing that tail as one inlined _label step
 # measured 25 % slower (IPAnema 1, 1.03 M poses: 1.55 M against 2.03 M poses/s, old and new
 # processes alternated three times), and was reverted in commit 3761e39. Do not fold them
