@@ -77,6 +77,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..jit import njit
+from . import project
 from . import tolerances as tol
 from .basis import pivoted_basis
 from .batch import BatchClosure
@@ -98,6 +99,7 @@ MOTIONS: dict[str, tuple[int, int]] = {
 _EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES, _LANES = range(7)
 # Indices into the parameters array.
 _P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN, _P_INVLEVER = range(7)
+assert (project.P_ANGLE, project.P_ROUNDING, project.P_UNIT) == (_P_ANGLE, _P_ROUNDING, _P_UNIT)
 
 
 def _params(rho: float, min_length: float = 0.0, moment_length: float = 1.0) -> np.ndarray:
@@ -663,7 +665,7 @@ def _minus_sum(U, mz, n, y):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
+def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps):
     """Closure of one pose (generators = rows of ``U[:mz]``): (closed, iterations).
 
     ``warm[v, :nwarm[v]]`` and ``wc[v, :nwarm[v]]`` are the final active set of target v at the
@@ -678,7 +680,11 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
        target closer than ``ρ/2``. When distances are asked it must instead be at the rounding
        floor (the reference's "interior": distance 0);
     2. else, with no carried state, the one-query test;
-    3. else the target's own iteration, warm-started from the carried set.
+    3. with distances (``ps``, the scratch of :mod:`cablespan.cone.project`; None for labels,
+       and numba then prunes the branch, so a labels-only run never compiles that module), the
+       lean projection of :func:`cablespan.cone.project.target_distance`, warm-started from the
+       carried set, used only where it proves its answer;
+    4. else the target's own iteration, warm-started from the carried set.
     """
     E, Q, R, qv, seed, G, S, Nb, t0, tt, yv, last, tw, rows = aux
     act = st[0]
@@ -731,12 +737,29 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
     first = nwarm[k_t] if warm_ok else -1
     nwarm[k_t] = -1
     prev_k = -1
+    if ps is not None:
+        project.pose_setup(U, mz, n, T, ps)
     for step in range(k_t):
         if first >= 0:  # the target that failed at the previous pose goes first
             tv = first if step == 0 else (step - 1 if step - 1 < first else step)
         else:
             tv = step
         k = nwarm[tv]
+        if ps is not None:
+            k0 = k if warm_ok else np.int64(0)
+            proven, dp, it, kk = project.target_distance(
+                U, mz, n, T, tv, ps, warm, wc, k0, prm
+            )
+            if proven:
+                total += it
+                nwarm[tv] = kk
+                prev_k = -1
+                drow[tv] = dp
+                if not (dp == 0.0 or dp < 0.5 * rho):
+                    if closed:
+                        nwarm[k_t] = tv
+                    closed = False
+                continue
         if warm_ok and k > 0:
             b = T[tv]
             floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * _norm(b, n)
@@ -833,7 +856,7 @@ def _invalid(T, want_dist, drow):
 # processes alternated three times), and was reverted in commit 3761e39. Do not fold them
 # without an A/B of scripts/bench.py.
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
-def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist):
+def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist, ps):
     n = W.shape[1]
     m = W.shape[2]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
@@ -875,7 +898,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             for tv in range(nwarm.shape[0] - 1):  # early exit skips keep none
                 nwarm[tv] = 0
         c, it = _pose(
-            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
         )
         closure[p] = c
         iters[p] = it
@@ -977,8 +1000,9 @@ def pose_rotation(code, Rs, thetas, p, Rm):
 
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
-    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
-):
+    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist,
+    ps,
+):  # fmt: skip
     """Poses ``lo … hi − 1``. For robots with a null space of dimension 1 or 2 the certificates
     run on blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways;
     with distances only the closure proof, which makes every distance 0); a lane they leave
@@ -1017,8 +1041,9 @@ def _chunk_poses(
                 have_prev = np.bool_(False)
             else:
                 c, it = _pose(
-                    U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
-                )
+                    U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist,
+                    drow, ps,
+                )  # fmt: skip
                 closure[p] = c
                 iters[p] = it
                 have_prev = np.bool_(True)
@@ -1085,8 +1110,9 @@ def _chunk_poses(
                         continue
                 dq = dist[q]  # what the lanes could not prove, without the certificates again
                 c, it = _pose(
-                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, rest, prm, want_dist, dq
-                )
+                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, rest, prm, want_dist, dq,
+                    ps,
+                )  # fmt: skip
                 closure[q] = c
                 iters[q] = it
             have_prev = np.bool_(True)
@@ -1103,6 +1129,16 @@ def _flags(
         [early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates, lanes],
         dtype=np.bool_,
     )
+
+
+def _with_scratch(kernel, distances: bool, m: int, n: int, k_t: int):
+    """``kernel`` with its last argument: None for labels (numba prunes the distance projection,
+    which is then never compiled), else fresh :mod:`cablespan.cone.project` scratch for each
+    range (its arrays hold nothing from one pose to the next: results stay independent of the
+    threads)."""
+    if not distances:
+        return lambda lo, hi, chunk, *args: kernel(lo, hi, chunk, *args, None)
+    return lambda lo, hi, chunk, *args: kernel(lo, hi, chunk, *args, project.scratch(m, n, k_t))
 
 
 def _targets(targets, n: int) -> np.ndarray:
@@ -1198,7 +1234,7 @@ def closure_batch(
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
         run_chunks(
-            _chunk_matrices,
+            _with_scratch(_chunk_matrices, distances, m, n, T.shape[0]),
             N,
             chunk,
             (W, valid, T, flags, prm, bool(distances), closure, iters, dist),
@@ -1340,7 +1376,8 @@ def closure_poses(
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
         args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
-        run_chunks(_chunk_poses, N, chunk, (*args, closure, valid, iters, dist))
+        kernel = _with_scratch(_chunk_poses, distances, m, n, T.shape[0])
+        run_chunks(kernel, N, chunk, (*args, closure, valid, iters, dist))
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
     )
