@@ -99,7 +99,8 @@ MOTIONS: dict[str, tuple[int, int]] = {
 _EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES, _LANES = range(7)
 # Indices into the parameters array.
 _P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN, _P_INVLEVER = range(7)
-assert (project.P_ANGLE, project.P_ROUNDING, project.P_UNIT) == (_P_ANGLE, _P_ROUNDING, _P_UNIT)
+_SHARED = (_P_ANGLE, _P_ROUNDING, _P_UNIT, _P_RHO)  # the entries cone.project reads
+assert (project.P_ANGLE, project.P_ROUNDING, project.P_UNIT, project.P_RHO) == _SHARED
 
 
 def _params(rho: float, min_length: float = 0.0, moment_length: float = 1.0) -> np.ndarray:
@@ -747,9 +748,7 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
         k = nwarm[tv]
         if ps is not None:
             k0 = k if warm_ok else np.int64(0)
-            proven, dp, it, kk = project.target_distance(
-                U, mz, n, T, tv, ps, warm, wc, k0, prm
-            )
+            proven, dp, it, kk = project.target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm)
             if proven:
                 total += it
                 nwarm[tv] = kk
@@ -1062,8 +1061,7 @@ def _chunk_poses(
                 for j in range(m):
                     for d in range(n):
                         Ub[j, d, lane] = U[j, d]
-        if not want_dist:  # an open pose's distances need the iteration anyway
-            lanes_open(Ub, m, n, fl, state, z8)
+        lanes_open(Ub, m, n, fl, state, z8)  # with distances: spares the closure proof
         todo = False
         for lane in range(LANES):
             if state[lane] == -1:
@@ -1087,7 +1085,7 @@ def _chunk_poses(
                 if want_dist:  # closed: every target is in the cone
                     for tv in range(T.shape[0]):
                         dist[q, tv] = 0.0
-            elif verdict == 0:
+            elif verdict == 0 and not want_dist:  # an open pose's distances: _pose below
                 closure[q] = False
                 last[0] = 0
             else:
@@ -1109,6 +1107,15 @@ def _chunk_poses(
                         have_prev = np.bool_(True)
                         continue
                 dq = dist[q]  # what the lanes could not prove, without the certificates again
+                if ps is not None:  # distances: cone.project where it proves all (else _pose)
+                    done, c, it = project.pose_distances(
+                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, dq
+                    )
+                    if done:
+                        closure[q] = c
+                        iters[q] = it
+                        have_prev = np.bool_(True)
+                        continue
                 c, it = _pose(
                     U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, rest, prm, want_dist, dq,
                     ps,

@@ -49,10 +49,10 @@ import numpy as np
 
 from ..jit import njit
 
-__all__ = ["pose_setup", "scratch", "target_distance"]
+__all__ = ["pose_distances", "pose_setup", "scratch", "target_distance"]
 
 # Indices into the kernel's parameters array (cablespan.cone.kernel._params; asserted there).
-P_ANGLE, P_ROUNDING, P_UNIT = 0, 2, 3
+P_ANGLE, P_ROUNDING, P_UNIT, P_RHO = 0, 2, 3, 4
 
 
 def scratch(m: int, n: int, k_t: int) -> tuple:
@@ -72,7 +72,7 @@ def scratch(m: int, n: int, k_t: int) -> tuple:
     )
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def pose_setup(U, mz, n, T, ps):
     """``g_v = U t_v`` for every target; marks G as not yet computed for this pose."""
     g = ps[1]
@@ -85,7 +85,7 @@ def pose_setup(U, mz, n, T, ps):
     ps[9][0] = 0
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def _gram(U, mz, n, G):
     for i in range(mz):
         for j in range(i + 1):
@@ -96,7 +96,7 @@ def _gram(U, mz, n, G):
             G[j, i] = s
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def _factor(G, S, k, L, valid):
     """Extend the Cholesky factor of ``G_SS`` (L lower, its diagonal stored as reciprocals) from
     row ``valid`` (rows before it are already that of S's prefix) to row k − 1; False if
@@ -116,7 +116,7 @@ def _factor(G, S, k, L, valid):
     return True
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def _chol_solve(L, k, g, tv, S, z):
     """``z = (L Lᵀ)⁻¹ g[tv, S]``, L lower with its reciprocal diagonal (:func:`_factor`)."""
     for i in range(k):
@@ -131,7 +131,7 @@ def _chol_solve(L, k, g, tv, S, z):
         z[i] = s * L[i, i]
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def _residual(U, S, k, n, T, tv, x, r):
     """``r = t − Σ x_i u_{S_i}`` (t = ``T[tv]``), computed directly; returns |r|."""
     for d in range(n):
@@ -147,7 +147,7 @@ def _residual(U, S, k, n, T, tv, x, r):
     return math.sqrt(s)
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def _verify(U, mz, S, k, n, T, tv, bnorm, x, r, y, L, prm):
     """Refine once and prove optimality (the module docstring's proof). Returns the distance,
     or −1 if the proof fails. L must hold the Cholesky factor of ``G_SS``."""
@@ -200,7 +200,7 @@ def _verify(U, mz, S, k, n, T, tv, bnorm, x, r, y, L, prm):
     return rn
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
     """Distance from target ``T[tv]`` to the cone of ``U[:mz]``, proven, or a failure.
 
@@ -316,7 +316,7 @@ def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
     return False, 0.0, iterations, 0
 
 
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def _defect_ok(U, S, k, n, r, eps):
     """``|u_i·r| ≤ eps`` for every generator of S."""
     for i in range(k):
@@ -327,3 +327,36 @@ def _defect_ok(U, S, k, n, r, eps):
         if not abs(s) <= eps:
             return False
     return True
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
+def pose_distances(U, mz, n, T, ps, warm, wc, nwarm, warm_ok, prm, drow):
+    """Every target's distance at one pose by :func:`target_distance`, the closure label from
+    them (the reference's rule: closed iff each distance is 0 or below ρ/2).
+
+    ``warm``, ``wc``, ``nwarm`` are the kernel's warm state (:func:`cablespan.cone.kernel._pose`;
+    ``nwarm[k]``, k the number of targets, is the first target that fails). Returns ``(done,
+    closed, iterations)``; ``done`` is False, and the caller runs the kernel's per-target steps
+    on the pose, if a target's answer was not proven (the targets proven before it have their
+    distances and warm state written; they come out the same again).
+    """
+    k_t = T.shape[0]
+    rho = prm[P_RHO]
+    pose_setup(U, mz, n, T, ps)
+    closed = True
+    total = 0
+    failed = np.int64(-1)
+    for tv in range(k_t):
+        k0 = nwarm[tv] if warm_ok else np.int64(0)
+        proven, dist, it, kk = target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm)
+        total += it
+        if not proven:
+            return False, False, total
+        nwarm[tv] = kk
+        drow[tv] = dist
+        if not (dist == 0.0 or dist < 0.5 * rho):
+            if closed:
+                failed = tv
+            closed = False
+    nwarm[k_t] = failed
+    return True, closed, total
