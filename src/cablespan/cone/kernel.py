@@ -47,6 +47,13 @@ Speed-ups, each a flag, each leaving the labels unchanged (reasons in :func:`clo
     tolerance stop reached only through the state's defect) is recomputed cold, the reference's
     own path.
 
+With ``distances=True`` a pose the certificates leave open gets its distances from
+:mod:`cablespan.cone.project` first (not a flag: always on): Lawson–Hanson in Gram form per pose,
+each target warm-started from its previous final set, every answer proven by the seed's clean
+stop test on the directly computed residual; the seed iteration above runs on a target only
+where that proof fails. Labels-only runs pass ``None`` for its scratch, numba prunes the calls,
+and that module is never compiled for them.
+
 **Compile once.** An integer or boolean constant passed to another compiled function, or the
 first value of a variable that is, is written ``np.int64(0)`` / ``np.bool_(False)``: numba
 compiles a callee once per argument type, and a bare ``0`` or ``False`` is typed
@@ -1004,8 +1011,11 @@ def _chunk_poses(
 ):  # fmt: skip
     """Poses ``lo … hi − 1``. For robots with a null space of dimension 1 or 2 the certificates
     run on blocks of :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways;
-    with distances only the closure proof, which makes every distance 0); a lane they leave
-    undecided goes to :func:`_pose`. Everything else goes pose by pose."""
+    with distances a closure proof makes every distance 0, and an open one only spares the
+    closure proof); a lane they leave undecided, or open with distances, goes to
+    :func:`cablespan.cone.project.pose_distances` (distances; ``ps`` its scratch, None for
+    labels) and, where that cannot prove every target, to :func:`_pose`. Everything else goes
+    pose by pose."""
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
