@@ -16,15 +16,17 @@ first tries this module on each target, and runs the seed iteration
   starting from the previous pose's final set and coefficients for the same target (carried by
   the kernel; a feasible start), with ``λ_S`` solved from the Cholesky factor of ``G_SS`` and the
   gradient ``u_j·r`` taken on the residual ``r = t − U_Sᵀ λ_S`` computed directly;
-* the **proof** (:func:`_verify`): at the candidate optimum one step of iterative refinement
-  (``λ_S += G_SS⁻¹ U_S r``, r recomputed directly), then the seed's own stop test, in its strict
-  ("clean") form, on that directly computed residual: every ``λ_i ≥ 0``, and
-  ``max_j u_j·r ≤ τ|r| + floor`` and ``max_{i∈S} |u_i·r| ≤ τ|r| + floor`` (τ =
-  :data:`cablespan.tolerances.ANGLE`, floor = ``ROUNDING·n·u·(|t| + Σλ_i)``, the rounding floor
-  of :mod:`cablespan.tolerances`). By :mod:`cablespan.tolerances` this bounds the true distance
-  from below by ``|r| − τΣλ_i`` (to rounding), and ``|r|`` is the distance to a point of the cone,
-  an upper bound. The reported distance is ``|r|``, or 0 when ``|r|`` is at the floor (the
-  seed's "interior", as :func:`cablespan.cone.kernel._query` reports it).
+* the **proof**: at the candidate optimum (Lawson–Hanson's stop: no generator outside S ascends
+  on the directly computed residual r), the seed's own stop test in its strict ("clean") form,
+  on that residual: every ``λ_i ≥ 0``, ``max_j u_j·r ≤ τ|r| + floor`` and
+  ``max_{i∈S} |u_i·r| ≤ τ|r| + floor`` (τ = :data:`cablespan.tolerances.ANGLE`, floor =
+  ``ROUNDING·n·u·(|t| + Σλ_i)``, the rounding floor of :mod:`cablespan.tolerances`). If only the
+  last (the defect: r orthogonal to the active generators) fails, one step of iterative
+  refinement (``λ_S += G_SS⁻¹ U_S r``, r recomputed directly) and the whole test again
+  (:func:`_verify`). By :mod:`cablespan.tolerances` the test bounds the true distance from below
+  by ``|r| − τΣλ_i`` (to rounding), and ``|r|`` is the distance to a point of the cone, an upper
+  bound. The reported distance is ``|r|``, or 0 when ``|r|`` is at the floor (the seed's
+  "interior", as :func:`cablespan.cone.kernel._query` reports it).
 
 Nothing in the path needs to be right for the answer to be right: the Gram form squares the
 condition number, and near-parallel cables make ``G_SS`` nearly singular, but the proof is
@@ -34,6 +36,11 @@ negative, Lawson–Hanson not settling within its cap, a stop test that does not
 function says so and the kernel runs the seed iteration instead, its reference path. Every
 tolerance is a ratio (unit generators, targets of any length), so the answer does not depend on
 the robot's scale.
+
+The compiled functions here are built without numba's reference counting (``_nrt=False``: they
+allocate nothing, and they only read and write arrays their caller owns): with it, taking the
+scratch arrays out of their tuple and the per-call reference counts cost more than the
+arithmetic (measured: 1.9 → 0.6 µs for the seven targets of an IPAnema 1 pose).
 
 (numba's on-disk cache checks only a function's own source file: the cached kernels of
 :mod:`cablespan.cone.kernel` hold this module's code compiled in, so after editing this file
