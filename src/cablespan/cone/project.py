@@ -76,31 +76,42 @@ def scratch(m: int, n: int, k_t: int) -> tuple:
         np.zeros(n + 1),  # y: U_S r
         np.zeros(m, dtype=np.int64),  # mark: 1 where a generator is in S
         np.zeros(1, dtype=np.int64),  # state: 1 when G holds this pose's Gram matrix
+        np.zeros((n, m)),  # Ut: Uᵀ, so that the loops over the generators are innermost
+        np.zeros(m),  # acc: u_j·r for every generator
     )
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def pose_setup(U, mz, n, T, ps):
-    """``g_v = U t_v`` for every target; marks G as not yet computed for this pose."""
+    """``g_v = U t_v`` for every target, and ``Uᵀ``; marks G as not yet computed for this pose.
+
+    (The sums run over d = 0 … n − 1 in order, as a dot product written out would: the loops
+    over the generators are innermost only so that they vectorise.)"""
     g = ps[1]
+    Ut = ps[10]
+    for d in range(n):
+        for j in range(mz):
+            Ut[d, j] = U[j, d]
     for v in range(T.shape[0]):
         for j in range(mz):
-            s = 0.0
-            for d in range(n):
-                s += U[j, d] * T[v, d]
-            g[v, j] = s
+            g[v, j] = 0.0
+        for d in range(n):
+            td = T[v, d]
+            for j in range(mz):
+                g[v, j] += Ut[d, j] * td
     ps[9][0] = 0
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
-def _gram(U, mz, n, G):
+def _gram(Ut, mz, n, G):
+    """``G = U Uᵀ`` from ``Uᵀ`` (sums over d in order; the inner loop over generators)."""
     for i in range(mz):
-        for j in range(i + 1):
-            s = 0.0
-            for d in range(n):
-                s += U[i, d] * U[j, d]
-            G[i, j] = s
-            G[j, i] = s
+        for j in range(mz):
+            G[i, j] = 0.0
+        for d in range(n):
+            ud = Ut[d, i]
+            for j in range(mz):
+                G[i, j] += Ut[d, j] * ud
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
@@ -217,7 +228,7 @@ def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
     state);
     when not ok nothing is written and the caller runs the seed iteration.
     """
-    G, g, L, z, x, S, r, y, mark, state = ps
+    G, g, L, z, x, S, r, y, mark, state, Ut, acc = ps
     bn = 0.0
     for d in range(n):
         bn += T[tv, d] * T[tv, d]
@@ -231,7 +242,7 @@ def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
     if not h > 0.0:  # polar (or no generator): the projection is 0
         return True, bnorm, 0, 0
     if state[0] == 0:
-        _gram(U, mz, n, G)
+        _gram(Ut, mz, n, G)
         state[0] = 1
     for j in range(mz):
         mark[j] = 0
@@ -289,21 +300,23 @@ def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
             sc += x[i]
         floor = fl * (bnorm + sc)
         eps = angle * rn + floor
+        for j in range(mz):
+            acc[j] = 0.0
+        for d in range(n):
+            rd = r[d]
+            for j in range(mz):
+                acc[j] += Ut[d, j] * rd
         best = np.int64(-1)
         bval = eps
         for j in range(mz):
-            if mark[j] == 0:
-                s = 0.0
-                for d in range(n):
-                    s += U[j, d] * r[d]
-                if s > bval:
-                    bval = s
-                    best = j
+            if mark[j] == 0 and acc[j] > bval:
+                bval = acc[j]
+                best = j
         if best < 0 or k >= n:
             if best < 0:  # the stop test holds outside S: the proof needs the defect on S
                 if rn <= floor:
                     dist = 0.0  # the seed's "interior"
-                elif _defect_ok(U, S, k, n, r, eps):
+                elif _defect_ok(acc, S, k, eps):
                     dist = rn
                 else:  # refine once (L is the factor of G_SS: the last solve was on this S)
                     dist = _verify(U, mz, S, k, n, T, tv, bnorm, x, r, y, L, prm)
@@ -324,14 +337,10 @@ def target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def _defect_ok(U, S, k, n, r, eps):
-    """``|u_i·r| ≤ eps`` for every generator of S."""
+def _defect_ok(acc, S, k, eps):
+    """``|u_i·r| ≤ eps`` for every generator of S (``acc[j] = u_j·r``)."""
     for i in range(k):
-        si = S[i]
-        s = 0.0
-        for d in range(n):
-            s += U[si, d] * r[d]
-        if not abs(s) <= eps:
+        if not abs(acc[S[i]]) <= eps:
             return False
     return True
 
