@@ -56,6 +56,13 @@ distance (an LP margin within 1e-9) can two paths, e.g. lanes on and off, differ
     tolerance stop reached only through the state's defect) is recomputed cold, the reference's
     own path.
 
+With ``distances=True`` a pose the certificates leave open gets its distances from
+:mod:`cablespan.cone.project` first (not a flag: always on): Lawson–Hanson in Gram form per pose,
+each target warm-started from its previous final set, every answer proven by the seed's clean
+stop test on the directly computed residual; the seed iteration above runs on a target only
+where that proof fails. Labels-only runs pass ``None`` for its scratch, numba prunes the calls,
+and that module is never compiled for them.
+
 **Compile once.** An integer or boolean constant passed to another compiled function, or the
 first value of a variable that is, is written ``np.int64(0)`` / ``np.bool_(False)``: numba
 compiles a callee once per argument type, and a bare ``0`` or ``False`` is typed
@@ -86,6 +93,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..jit import njit
+from . import project
 from . import tolerances as tol
 from .basis import pivoted_basis, symmetric_pinv
 from .batch import BatchClosure
@@ -107,6 +115,8 @@ MOTIONS: dict[str, tuple[int, int]] = {
 _EARLY_EXIT, _WARM_TARGETS, _WARM_POSES, _ONE_QUERY, _MARGIN_CUT, _CERTIFICATES, _LANES = range(7)
 # Indices into the parameters array.
 _P_ANGLE, _P_GRAM, _P_ROUNDING, _P_UNIT, _P_RHO, _P_MINLEN, _P_INVLEVER = range(7)
+_SHARED = (_P_ANGLE, _P_ROUNDING, _P_UNIT, _P_RHO)  # the entries cone.project reads
+assert (project.P_ANGLE, project.P_ROUNDING, project.P_UNIT, project.P_RHO) == _SHARED
 
 
 def _params(rho: float, min_length: float = 0.0, moment_length: float = 1.0) -> np.ndarray:
@@ -670,7 +680,7 @@ def _minus_sum(U, mz, n, y):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
+def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps):
     """Closure of one pose (generators = rows of ``U[:mz]``): (closed, iterations).
 
     ``warm[v, :nwarm[v]]`` and ``wc[v, :nwarm[v]]`` are the final active set of target v at the
@@ -685,9 +695,13 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
        target closer than ``ρ/2``. When distances are asked it must instead be at the rounding
        floor (the reference's "interior": distance 0);
     2. else, with no carried state, the one-query test;
-    3. else the target's own iteration, warm-started from the carried set.
+    3. with distances (``ps``, the scratch of :mod:`cablespan.cone.project`; None for labels,
+       and numba then prunes the branch, so a labels-only run never compiles that module), the
+       lean projection of :func:`cablespan.cone.project.target_distance`, warm-started from the
+       carried set, used only where it proves its answer;
+    4. else the target's own iteration, warm-started from the carried set.
 
-    Steps 1 and 3 are :func:`_per_target`, all that the lanes leave to a pose
+    Steps 1, 3 and 4 are :func:`_per_target`, all that the lanes leave to a pose
     (:func:`_chunk_lanes`).
     """
     E, Q, R, qv, seed, _, S, Nb, t0, tt, yv, last, tw, rows = aux
@@ -734,15 +748,18 @@ def _pose(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_
             nwarm[k_t] = -1
             return verdict == 1, total
     closed, it = _per_target(
-        U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+        U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
     )
     return closed, total + it
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def _per_target(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow):
-    """The per-target steps of :func:`_pose` (1 and 3 there): a carried combination, else the
-    target's own iteration; (closed, iterations). No certificate and no one-query test."""
+def _per_target(
+    U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
+):
+    """The per-target steps of :func:`_pose` (1, 3 and 4 there): a carried combination, with
+    distances the lean projection, else the target's own iteration; (closed, iterations). No
+    certificate and no one-query test."""
     qv = aux[3]
     seed = aux[4]
     G = aux[5]
@@ -758,12 +775,27 @@ def _per_target(U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm,
     first = nwarm[k_t] if warm_ok else -1
     nwarm[k_t] = -1
     prev_k = -1
+    if ps is not None:
+        project.pose_setup(U, mz, n, T, ps)
     for step in range(k_t):
         if first >= 0:  # the target that failed at the previous pose goes first
             tv = first if step == 0 else (step - 1 if step - 1 < first else step)
         else:
             tv = step
         k = nwarm[tv]
+        if ps is not None:
+            k0 = k if warm_ok else np.int64(0)
+            proven, dp, it, kk = project.target_distance(U, mz, n, T, tv, ps, warm, wc, k0, prm)
+            if proven:
+                total += it
+                nwarm[tv] = kk
+                prev_k = -1
+                drow[tv] = dp
+                if not (dp == 0.0 or dp < 0.5 * rho):
+                    if closed:
+                        nwarm[k_t] = tv
+                    closed = False
+                continue
         if warm_ok and k > 0:
             b = T[tv]
             floor = prm[_P_ROUNDING] * n * prm[_P_UNIT] * _norm(b, n)
@@ -866,7 +898,7 @@ def _invalid(T, want_dist, drow):
 # processes alternated three times), and was reverted in commit 3761e39. Do not fold them
 # without an A/B of scripts/bench.py.
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
-def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist):
+def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist, ps):
     n = W.shape[1]
     m = W.shape[2]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
@@ -908,7 +940,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             for tv in range(nwarm.shape[0] - 1):  # early exit skips keep none
                 nwarm[tv] = 0
         c, it = _pose(
-            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
         )
         closure[p] = c
         iters[p] = it
@@ -1009,9 +1041,11 @@ def pose_rotation(code, Rs, thetas, p, Rm):
 
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_poses(
-    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
-):
-    """Poses ``lo … hi − 1``, one by one (:func:`_pose`): any robot, any flags."""
+    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist,
+    ps,
+):  # fmt: skip
+    """Poses ``lo … hi − 1``, one by one (:func:`_pose`): any robot, any flags (``ps``: the
+    distance projection's scratch, None for labels)."""
     m = A.shape[0]
     n = T.shape[1]
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
@@ -1035,7 +1069,7 @@ def _chunk_poses(
             have_prev = np.bool_(False)
             continue
         c, it = _pose(
-            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow
+            U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
         )
         closure[p] = c
         iters[p] = it
@@ -1052,13 +1086,16 @@ def _identity3():
 
 @njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _chunk_lanes(
-    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist
-):
+    lo, hi, chunk, code, A, B, P, Rs, thetas, T, flags, prm, want_dist, closure, valid, iters, dist,
+    ps,
+):  # fmt: skip
     """Poses ``lo … hi − 1`` of a robot with a null space of dimension 1 or 2, with the
     certificates on (:func:`_uses_lanes`): the certificates run on blocks of
-    :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways; with distances only
-    the closure proof, which makes every distance 0); a lane they leave undecided goes to the
-    per-pose open proof from its null basis, then to :func:`_per_target`.
+    :data:`cablespan.cone.lanes.LANES` poses (SIMD lanes: labels both ways; with distances a
+    closure proof makes every distance 0, and an open one only spares the closure proof); a lane
+    they leave undecided goes to the per-pose open proof from its null basis (labels), then, or
+    when open with distances, to :func:`cablespan.cone.project.pose_distances` (distances; ``ps``
+    its scratch, None for labels) and, where that cannot prove every target, :func:`_per_target`.
 
     A separate entry point from :func:`_chunk_poses` so that a sweep of such a robot compiles
     neither the per-pose certificates nor the one-query test (about 6 s of a first run)."""
@@ -1090,8 +1127,7 @@ def _chunk_lanes(
                 for j in range(m):
                     for d in range(n):
                         Ub[j, d, lane] = U[j, d]
-        if not want_dist:  # an open pose's distances need the iteration anyway
-            lanes_open(Ub, m, n, fl, state, z8, wk8)
+        lanes_open(Ub, m, n, fl, state, z8, wk8)  # with distances: spares the closure proof
         todo = False
         for lane in range(LANES):
             if state[lane] == -1:
@@ -1112,7 +1148,7 @@ def _chunk_lanes(
                 if want_dist:  # closed: every target is in the cone
                     for tv in range(T.shape[0]):
                         dist[q, tv] = 0.0
-            elif verdict == 0:
+            elif verdict == 0 and not want_dist:  # an open pose's distances: below
                 closure[q] = False
             else:
                 for j in range(m):
@@ -1132,9 +1168,19 @@ def _chunk_lanes(
                         have_prev = np.bool_(True)
                         continue
                 dq = dist[q]  # what the lanes could not prove: the targets themselves
+                if ps is not None:  # distances: cone.project where it proves all
+                    done, c, it = project.pose_distances(
+                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, dq
+                    )
+                    if done:
+                        closure[q] = c
+                        iters[q] = it
+                        have_prev = np.bool_(True)
+                        continue
                 c, it = _per_target(
-                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, dq
-                )
+                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, dq,
+                    ps,
+                )  # fmt: skip
                 closure[q] = c
                 iters[q] = it
             have_prev = np.bool_(True)
@@ -1156,6 +1202,16 @@ def _flags(
         [early_exit, warm_targets, warm_poses, one_query, margin_cut, certificates, lanes],
         dtype=np.bool_,
     )
+
+
+def _with_scratch(kernel, distances: bool, m: int, n: int, k_t: int):
+    """``kernel`` with its last argument: None for labels (numba prunes the distance projection,
+    which is then never compiled), else fresh :mod:`cablespan.cone.project` scratch for each
+    range (its arrays hold nothing from one pose to the next: results stay independent of the
+    threads)."""
+    if not distances:
+        return lambda lo, hi, chunk, *args: kernel(lo, hi, chunk, *args, None)
+    return lambda lo, hi, chunk, *args: kernel(lo, hi, chunk, *args, project.scratch(m, n, k_t))
 
 
 def _targets(targets, n: int) -> np.ndarray:
@@ -1251,7 +1307,7 @@ def closure_batch(
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
         run_chunks(
-            _chunk_matrices,
+            _with_scratch(_chunk_matrices, distances, m, n, T.shape[0]),
             N,
             chunk,
             (W, valid, T, flags, prm, bool(distances), closure, iters, dist),
@@ -1394,7 +1450,8 @@ def closure_poses(
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
         args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
-        kernel = _chunk_lanes if _uses_lanes(flags, prm, m, n) else _chunk_poses
+        entry = _chunk_lanes if _uses_lanes(flags, prm, m, n) else _chunk_poses
+        kernel = _with_scratch(entry, distances, m, n, T.shape[0])
         run_chunks(kernel, N, chunk, (*args, closure, valid, iters, dist))
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
