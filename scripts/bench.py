@@ -190,7 +190,7 @@ def _stage_kernel():
             yv = np.zeros(n)
             decided = 0
             for p in range(P.shape[0]):
-                ok, mz = K._wrenches(code, A, B, P[p], Rm, U, n, prm)
+                ok, mz = K._wrenches(code, A, B, P, p, Rm, U, n, prm)
                 if not ok:
                     continue
                 if level == 1:
@@ -233,7 +233,7 @@ def _lane_stage_kernel():
                 for lane in range(L):
                     state[lane] = 2
                 for lane in range(nb):
-                    ok, _ = K._wrenches(code, A, B, P[p0 + lane], Rm, U, n, prm)
+                    ok, _ = K._wrenches(code, A, B, P, p0 + lane, Rm, U, n, prm)
                     if ok:
                         state[lane] = -1
                         for j in range(m):

@@ -948,8 +948,11 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
-def _wrenches(code, A, B, p, Rm, U, n, prm):
-    """Unit cable wrenches of one pose into the rows of U; (valid, number of nonzero rows).
+def _wrenches(code, A, B, P, q, Rm, U, n, prm):
+    """Unit cable wrenches of pose ``q`` (position ``P[q]``) into the rows of U; (valid, number
+    of nonzero rows). It takes the index, not the row ``P[q]``: a view would count a reference
+    to ``P``, which every thread shares, twice per pose (atomic operations on one cache line
+    that the cores then pass back and forth: 11–32 % more CPU per pose on two threads).
 
     ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u / L]`` (planar:
     ``[ux, uy, (Rb)×u|_z / L]``), L the moment length (``1/prm[_P_INVLEVER]``, see
@@ -961,9 +964,9 @@ def _wrenches(code, A, B, p, Rm, U, n, prm):
     il = prm[_P_INVLEVER]
     rounding = prm[_P_ROUNDING] * dims * prm[_P_UNIT]
     rotated = code == 1 or code == 3
-    p0 = p[0]
-    p1 = p[1]
-    p2 = p[2] if dims == 3 else 0.0
+    p0 = P[q, 0]
+    p1 = P[q, 1]
+    p2 = P[q, 2] if dims == 3 else 0.0
     lp = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
     for j in range(m):  # scalars only: no per-pose allocation
         b0 = B[j, 0]
@@ -1059,7 +1062,7 @@ def _chunk_poses(
             st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
             have_prev = np.bool_(False)
         pose_rotation(code, Rs, thetas, p, Rm)
-        ok, mz = _wrenches(code, A, B, P[p], Rm, U, n, prm)
+        ok, mz = _wrenches(code, A, B, P, p, Rm, U, n, prm)
         valid[p] = ok
         drow = dist[p]
         if not ok:
@@ -1120,7 +1123,7 @@ def _chunk_lanes(
         for lane in range(nb):
             q = p + lane
             pose_rotation(code, Rs, thetas, q, Rm)
-            ok, _ = _wrenches(code, A, B, P[q], Rm, U, n, prm)
+            ok, _ = _wrenches(code, A, B, P, q, Rm, U, n, prm)
             valid[q] = ok
             if ok:
                 state[lane] = -1
