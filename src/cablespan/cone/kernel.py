@@ -1170,16 +1170,16 @@ def _chunk_lanes(
                         closure[q] = False
                         have_prev = np.bool_(True)
                         continue
-                dq = dist[q]  # what the lanes could not prove: the targets themselves
                 if ps is not None:  # distances: cone.project where it proves all
                     done, c, it = project.pose_distances(
-                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, dq
+                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, dist, q
                     )
                     if done:
                         closure[q] = c
                         iters[q] = it
                         have_prev = np.bool_(True)
                         continue
+                dq = dist[q]  # what the lanes could not prove: the targets themselves
                 c, it = _per_target(
                     U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, dq,
                     ps,
