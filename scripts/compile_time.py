@@ -70,6 +70,18 @@ def run(argv: list[str], cache: str) -> dict:
     return result
 
 
+def machine_reference() -> float:
+    """Seconds of a fixed pure-Python loop in a fresh process: numba's compiler is mostly Python,
+    so on a shared machine whose speed drifts (by half over an hour, seen here, with a flat load
+    average) compile times compare only beside this."""
+    code = (
+        "import time; t = time.perf_counter(); sum(i * i for i in range(3_000_000)); "
+        "print(time.perf_counter() - t)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return float(out.stdout)
+
+
 def _exclusive(spans: list[dict]) -> dict[str, float]:
     """Each function's compile time without the compilations nested in it, summed over its
     signatures: where the time goes (a span's children start and end inside it, one level
@@ -103,6 +115,7 @@ def main() -> None:
         help="also list every function compiled for more than one signature, with its signatures",
     )
     args = parser.parse_args()
+    before = machine_reference()
     with tempfile.TemporaryDirectory() as tmp:
         cache = str(Path(tmp) / "numba-cache")
         argv = ["sweep", args.robot, "--resolution", str(args.resolution), "--no-rrd", "--no-plots"]
@@ -114,8 +127,13 @@ def main() -> None:
         start = time.perf_counter()
         warm = run([*argv, "--out", str(Path(tmp) / "warm.zarr")], cache)
         warm_wall = time.perf_counter() - start
+    after = machine_reference()
     print(
         f"load average {os.getloadavg()[0]:.2f}, {os.cpu_count()} CPUs; cablespan {' '.join(argv)}"
+    )
+    print(
+        f"machine reference (a fixed pure-Python loop, before and after): {before:.3f} s, "
+        f"{after:.3f} s"
     )
     for label, r, wall in (("empty cache", cold, cold_wall), ("warm cache", warm, warm_wall)):
         print(
