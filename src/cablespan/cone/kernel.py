@@ -891,6 +891,23 @@ def _invalid(T, want_dist, drow):
             drow[tv] = _norm(T[tv], T.shape[1])
 
 
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _thread_local(T):
+    """A chunk function's own copy of the targets and its distance row. The per-pose steps take
+    views (``T[tv]``, the distance row): a view counts a reference to its array, and on an array
+    every thread shares those counts pass one cache line between the cores, every pose (measured
+    on ``P[q]``: a third more CPU per pose on two threads). Results reach ``dist`` through
+    :func:`_store_row`, by index."""
+    return T.copy(), np.zeros(T.shape[0])
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
+def _store_row(dist, p, drow, want_dist):
+    if want_dist:
+        for tv in range(drow.shape[0]):
+            dist[p, tv] = drow[tv]
+
+
 # The per-chunk loops, _chunk_matrices (structure matrices given), _chunk_poses and _chunk_lanes
 # (geometry fused in), are kept apart on purpose, each with its own ~12-line tail that labels a pose
 # (closure, iterations, distances, warm start). Sharing that tail as one inlined _label step
@@ -901,6 +918,7 @@ def _invalid(T, want_dist, drow):
 def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, iters, dist, ps):
     n = W.shape[1]
     m = W.shape[2]
+    T, drow = _thread_local(T)
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
@@ -911,7 +929,6 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             fresh += chunk
             st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
             have_prev = np.bool_(False)
-        drow = dist[p]
         ok = valid[p]
         mz = np.int64(0)
         if ok:
@@ -931,6 +948,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
             closure[p] = False
             iters[p] = 0
             _invalid(T, want_dist, drow)
+            _store_row(dist, p, drow, want_dist)
             have_prev = np.bool_(False)
             continue
         if mz != prev_mz:  # fewer rows: a carried index could point past them (a stale row)
@@ -942,6 +960,7 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
         c, it = _pose(
             U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
         )
+        _store_row(dist, p, drow, want_dist)
         closure[p] = c
         iters[p] = it
         have_prev = np.bool_(True)
@@ -950,9 +969,8 @@ def _chunk_matrices(lo, hi, chunk, W, valid, T, flags, prm, want_dist, closure, 
 @njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
 def _wrenches(code, A, B, P, q, Rm, U, n, prm):
     """Unit cable wrenches of pose ``q`` (position ``P[q]``) into the rows of U; (valid, number
-    of nonzero rows). It takes the index, not the row ``P[q]``: a view would count a reference
-    to ``P``, which every thread shares, twice per pose (atomic operations on one cache line
-    that the cores then pass back and forth: 11–32 % more CPU per pose on two threads).
+    of nonzero rows). It takes the index, not the row ``P[q]``: a view of an array that every
+    thread shares costs a contended reference count per pose (see :func:`_thread_local`).
 
     ``u = (a − p − R b)/|a − p − R b|``, ``w = [u ; (R b) × u / L]`` (planar:
     ``[ux, uy, (Rb)×u|_z / L]``), L the moment length (``1/prm[_P_INVLEVER]``, see
@@ -1051,6 +1069,7 @@ def _chunk_poses(
     distance projection's scratch, None for labels)."""
     m = A.shape[0]
     n = T.shape[1]
+    T, drow = _thread_local(T)
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
@@ -1064,16 +1083,17 @@ def _chunk_poses(
         pose_rotation(code, Rs, thetas, p, Rm)
         ok, mz = _wrenches(code, A, B, P, p, Rm, U, n, prm)
         valid[p] = ok
-        drow = dist[p]
         if not ok:
             closure[p] = False
             iters[p] = 0
             _invalid(T, want_dist, drow)
+            _store_row(dist, p, drow, want_dist)
             have_prev = np.bool_(False)
             continue
         c, it = _pose(
             U, mz, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, drow, ps
         )
+        _store_row(dist, p, drow, want_dist)
         closure[p] = c
         iters[p] = it
         have_prev = np.bool_(True)
@@ -1104,6 +1124,7 @@ def _chunk_lanes(
     neither the per-pose certificates nor the one-query test (about 6 s of a first run)."""
     m = A.shape[0]
     n = T.shape[1]
+    T, drow = _thread_local(T)
     st, aux, warm, wc, nwarm = _scratch(m, n, T.shape[0])
     fresh = lo + chunk  # where the next chunk starts (lo is a multiple of chunk)
     U = np.zeros((m, n))
@@ -1143,7 +1164,8 @@ def _chunk_lanes(
             iters[q] = 0
             if verdict == 2:
                 closure[q] = False
-                _invalid(T, want_dist, dist[q])
+                _invalid(T, want_dist, drow)
+                _store_row(dist, q, drow, want_dist)
                 have_prev = np.bool_(False)
                 continue
             if verdict == 1:
@@ -1172,18 +1194,19 @@ def _chunk_lanes(
                         continue
                 if ps is not None:  # distances: cone.project where it proves all
                     done, c, it = project.pose_distances(
-                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, dist, q
+                        U, m, n, T, ps, warm, wc, nwarm, have_prev, prm, drow
                     )
                     if done:
+                        _store_row(dist, q, drow, want_dist)
                         closure[q] = c
                         iters[q] = it
                         have_prev = np.bool_(True)
                         continue
-                dq = dist[q]  # what the lanes could not prove: the targets themselves
-                c, it = _per_target(
-                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist, dq,
-                    ps,
+                c, it = _per_target(  # what the lanes could not prove: the targets themselves
+                    U, m, m, n, T, st, aux, warm, wc, nwarm, have_prev, flags, prm, want_dist,
+                    drow, ps,
                 )  # fmt: skip
+                _store_row(dist, q, drow, want_dist)
                 closure[q] = c
                 iters[q] = it
             have_prev = np.bool_(True)

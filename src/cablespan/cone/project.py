@@ -346,13 +346,12 @@ def _defect_ok(acc, S, k, eps):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", _nrt=False)
-def pose_distances(U, mz, n, T, ps, warm, wc, nwarm, warm_ok, prm, D, q):
+def pose_distances(U, mz, n, T, ps, warm, wc, nwarm, warm_ok, prm, drow):
     """Every target's distance at one pose by :func:`target_distance`, the closure label from
     them (the reference's rule: closed iff each distance is 0 or below ρ/2).
 
-    The distances go to row ``q`` of ``D`` (the index, not the row: a view of ``D`` would count
-    a reference to an array every thread shares). ``warm``, ``wc``, ``nwarm`` are the kernel's
-    warm state (:func:`cablespan.cone.kernel._pose`;
+    The distances go to ``drow``. ``warm``, ``wc``, ``nwarm`` are the kernel's warm state
+    (:func:`cablespan.cone.kernel._pose`;
     ``nwarm[k]``, k the number of targets, is the first target that fails). Returns ``(done,
     closed, iterations)``; ``done`` is False, and the caller runs the kernel's per-target steps
     on the pose, if a target's answer was not proven (the targets proven before it have their
@@ -371,7 +370,7 @@ def pose_distances(U, mz, n, T, ps, warm, wc, nwarm, warm_ok, prm, D, q):
         if not proven:
             return False, False, total
         nwarm[tv] = kk
-        D[q, tv] = dist
+        drow[tv] = dist
         if not (dist == 0.0 or dist < 0.5 * rho):
             if closed:
                 failed = tv
