@@ -8,6 +8,11 @@ total), and when the first kernel starts computing: from the interpreter's start
 earliest top-level compile (imports, the sweep's set-up and that compile; the sweep calls nothing
 compiled before its kernel).
 
+The empty-cache run is made twice, side by side: as a user gets it (the per-target steps compiled
+in a helper process meanwhile, :mod:`cablespan.cone.precompile`), and with
+``CABLESPAN_PRECOMPILE=0`` (all on one core), each from its own empty cache; the table is the
+first one's. CPU seconds include the helper's.
+
     python scripts/compile_time.py                       # IPAnema 1
     python scripts/compile_time.py --robot robots/planar_basic.toml --top 25
 """
@@ -36,6 +41,7 @@ from cablespan.cli import main
 t_import = time.perf_counter() - t0
 code = main(sys.argv[1:])
 total = time.perf_counter() - t0
+from cablespan.cone import precompile
 spans, open_ = [], {}
 for ts, ev in events.buffer:
     key = id(ev.data["dispatcher"]), str(ev.data["args"])
@@ -48,12 +54,12 @@ for ts, ev in events.buffer:
         spans.append({"name": f"{mod}.{name}", "args": str(ev.data["args"]), "seconds": ts - start,
                       "depth": depth, "start": start})
 print(json.dumps({"code": code, "import": t_import, "total": total, "spans": spans,
-                  "wall0": wall0}))
+                  "wall0": wall0, "helper": precompile.stats}))
 """
 
 
-def run(argv: list[str], cache: str) -> dict:
-    env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+def run(argv: list[str], cache: str, helper: bool = True) -> dict:
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache, "CABLESPAN_PRECOMPILE": "1" if helper else "0"}
     with tempfile.TemporaryFile("w+") as stdout, tempfile.TemporaryFile("w+") as stderr:
         proc = subprocess.Popen(
             [sys.executable, "-c", CHILD, *argv], cwd=ROOT, env=env, stdout=stdout, stderr=stderr
@@ -122,6 +128,9 @@ def main() -> None:
         if args.criterion:
             argv += ["--criterion", args.criterion]
         start = time.perf_counter()
+        alone = run([*argv, "--out", str(Path(tmp) / "alone.zarr")], cache + "-alone", False)
+        alone_wall = time.perf_counter() - start
+        start = time.perf_counter()
         cold = run([*argv, "--out", str(Path(tmp) / "cold.zarr")], cache)
         cold_wall = time.perf_counter() - start
         start = time.perf_counter()
@@ -135,20 +144,36 @@ def main() -> None:
         f"machine reference (a fixed pure-Python loop, before and after): {before:.3f} s, "
         f"{after:.3f} s"
     )
-    for label, r, wall in (("empty cache", cold, cold_wall), ("warm cache", warm, warm_wall)):
+    runs = (
+        ("empty cache", cold, cold_wall),
+        ("empty, alone", alone, alone_wall),
+        ("warm cache", warm, warm_wall),
+    )
+    for label, r, wall in runs:
         print(
-            f"{label + ':':12s} {wall:6.1f} s wall, {r['cpu']:6.1f} CPU-s "
+            f"{label + ':':13s} {wall:6.1f} s wall, {r['cpu']:6.1f} CPU-s "
             f"(imports {r['import']:.1f} s)"
         )
+    h = cold["helper"]
+    print(
+        f"empty cache: {h['started']} helper process(es) started, {h['loaded']} result(s) "
+        f"loaded, {h['waited']:.1f} s waited for"
+    )
     top = [s for s in cold["spans"] if s["depth"] == 0]
     total = sum(s["seconds"] for s in top)
-    if top:  # the first compiled kernel runs as soon as its compile ends
-        first = min(top, key=lambda s: s["start"])
-        began = first["start"] + first["seconds"] - cold["wall0"]
-        print(
-            f"empty cache: the first kernel ({first['name'].rsplit('.', 1)[-1]}) starts "
-            f"computing {began:.1f} s after the interpreter started"
-        )
+    began = {}
+    for label, r in (("with the helper", cold), ("alone (CABLESPAN_PRECOMPILE=0)", alone)):
+        tops = [s for s in r["spans"] if s["depth"] == 0]
+        if tops:  # the first compiled kernel runs as soon as its compile ends
+            first = min(tops, key=lambda s: s["start"])
+            began[label] = first["start"] + first["seconds"] - r["wall0"]
+            print(
+                f"empty cache, {label}: the first kernel ({first['name'].rsplit('.', 1)[-1]}) "
+                f"starts computing {began[label]:.1f} s after the interpreter started"
+            )
+    if len(began) == 2:
+        a, b = began.values()
+        print(f"the helper's gain: {b / a:.2f}× sooner ({b - a:.1f} s)")
     print(f"compiled at top level: {len(top)} signatures, {total:.1f} s:")
     for s in sorted(top, key=lambda s: -s["seconds"]):
         print(f"  {s['seconds']:6.1f} s  {s['name']}  {s['args'][:110]}")

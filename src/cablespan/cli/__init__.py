@@ -87,7 +87,8 @@ def announce_compiles(stream=None) -> None:
                     self.said = True
                     print(
                         "cablespan: compiling the numerical kernels (the first run after an "
-                        "install or upgrade; cached on disk for later runs; up to a minute) ...",
+                        "install or upgrade; cached on disk for later runs; about 20 s on two "
+                        "cores) ...",
                         file=out,
                         flush=True,
                     )

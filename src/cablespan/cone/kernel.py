@@ -93,7 +93,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..jit import njit
-from . import project
+from . import precompile, project
 from . import tolerances as tol
 from .basis import pivoted_basis, symmetric_pinv
 from .batch import BatchClosure
@@ -1240,6 +1240,36 @@ def _with_scratch(kernel, distances: bool, m: int, n: int, k_t: int):
     return lambda lo, hi, chunk, *args: kernel(lo, hi, chunk, *args, project.scratch(m, n, k_t))
 
 
+def per_target_types(m: int, n: int, k_t: int, distances: bool) -> tuple:
+    """The numba types of the arguments that the chunk functions pass to :func:`_per_target`
+    (m cables, wrench dimension n, k_t targets, with or without distances): objects built as
+    they build theirs (:func:`_scratch` run as Python, ``np.zeros``, ``project.scratch``), typed
+    as numba types a Python value."""
+    import numba
+
+    scratch = getattr(_scratch, "py_func", _scratch)
+    st, aux, warm, wc, nwarm = scratch(m, n, k_t)
+    flags = _flags(True, False, True, True, True, True)
+    ps = project.scratch(m, n, k_t) if distances else None
+    U, T, drow = np.zeros((m, n)), np.zeros((k_t, n)), np.zeros(k_t)
+    args = (U, m, m, n, T, st, aux, warm, wc, nwarm, np.bool_(False), flags, _params(1.0),
+            bool(distances), drow, ps)  # fmt: skip
+    return tuple(numba.typeof(a) for a in args)
+
+
+def compile_per_target(spec: dict) -> None:
+    """The helper process's job (:mod:`cablespan.cone.precompile`): compile :func:`_per_target`
+    for ``spec`` (``m``, ``n``, ``k_t``, ``distances``) into numba's disk cache."""
+    _per_target.compile(per_target_types(spec["m"], spec["n"], spec["k_t"], spec["distances"]))
+
+
+def _compiled(entry, args: tuple, m: int, n: int, k_t: int, distances: bool) -> None:
+    """Compile a chunk function for ``args`` before the threads call it; from an empty cache,
+    with :func:`_per_target` compiled in a helper process (:mod:`cablespan.cone.precompile`)."""
+    spec = {"m": m, "n": n, "k_t": k_t, "distances": bool(distances)}
+    precompile.compiled(entry, args, _per_target, f"{__name__}:compile_per_target", spec)
+
+
 def _targets(targets, n: int) -> np.ndarray:
     T = regular_simplex(n) if targets is None else np.asarray(targets, dtype=float)
     if T.ndim != 2 or T.shape[1] != n or T.shape[0] < n + 1 or not np.all(np.isfinite(T)):
@@ -1332,12 +1362,10 @@ def closure_batch(
     iters = np.zeros(N, dtype=np.int32)
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
-        run_chunks(
-            _with_scratch(_chunk_matrices, distances, m, n, T.shape[0]),
-            N,
-            chunk,
-            (W, valid, T, flags, prm, bool(distances), closure, iters, dist),
-        )
+        args = (W, valid, T, flags, prm, bool(distances), closure, iters, dist)
+        ps = project.scratch(m, n, T.shape[0]) if distances else None
+        _compiled(_chunk_matrices, (0, N, chunk, *args, ps), m, n, T.shape[0], distances)
+        run_chunks(_with_scratch(_chunk_matrices, distances, m, n, T.shape[0]), N, chunk, args)
     return BatchClosure(closure=closure, iterations=iters, distances=dist if distances else None)
 
 
@@ -1477,8 +1505,11 @@ def closure_poses(
     if N:
         args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
         entry = _chunk_lanes if _uses_lanes(flags, prm, m, n) else _chunk_poses
+        out = (closure, valid, iters, dist)
+        ps = project.scratch(m, n, T.shape[0]) if distances else None
+        _compiled(entry, (0, N, chunk, *args, *out, ps), m, n, T.shape[0], distances)
         kernel = _with_scratch(entry, distances, m, n, T.shape[0])
-        run_chunks(kernel, N, chunk, (*args, closure, valid, iters, dist))
+        run_chunks(kernel, N, chunk, (*args, *out))
     return PoseClosure(
         closure=closure, iterations=iters, distances=dist if distances else None, valid=valid
     )

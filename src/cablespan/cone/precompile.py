@@ -1,0 +1,168 @@
+"""A first run compiles on two cores: a big callee in a helper process, the rest here.
+
+numba compiles on one thread, and a sweep's entry point (:func:`cablespan.cone.kernel._chunk_lanes`
+or ``_chunk_poses``) is one call tree: about 24 s from an empty cache, of which its per-target
+steps (``kernel._per_target`` with the cone-distance iteration under it) are 11 s and are typed
+last (``scripts/compile_time.py``). :func:`compiled` therefore starts, when the entry point is
+not in numba's disk cache, a helper process that compiles that callee for the argument types the
+entry point will pass it, into the shared disk cache, while this process compiles everything
+else; when this process's compiler reaches the callee it waits for the helper and loads the
+helper's result from the cache.
+
+Nothing depends on the helper for correctness: if it fails, hangs (it is killed after
+:data:`WAIT` seconds), or its result does not match (another numba cache directory, another
+source tree, other argument types), this process compiles the callee itself, as it would without
+the helper. Set ``CABLESPAN_PRECOMPILE=0`` to turn it off; it is also off with one CPU, in
+interpreted mode (:mod:`cablespan.jit`) and, since it only starts on a cache miss, with a warm
+cache.
+
+It reaches into two private parts of numba (pinned below 0.70 in ``pyproject.toml``): a
+dispatcher's ``_cache``, whose ``load_overload`` it wraps for the duration of one compilation
+(under numba's global compiler lock), and the cache's re-reading of its index file on every
+lookup (which is how the helper's result becomes visible here).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["ENV", "WAIT", "compiled", "stats"]
+
+#: Environment variable: ``0`` turns the helper off.
+ENV = "CABLESPAN_PRECOMPILE"
+#: The longest this process waits for the helper (seconds) before compiling by itself.
+WAIT = 300.0
+#: This process's helpers: how many started, how many of their results were loaded, and the
+#: seconds spent waiting for them (read by the tests and ``scripts/compile_time.py``).
+stats = {"started": 0, "loaded": 0, "waited": 0.0}
+
+
+def _enabled() -> bool:
+    from ..jit import interpreted
+
+    if os.environ.get(ENV, "").strip() == "0" or interpreted():
+        return False
+    try:
+        return len(os.sched_getaffinity(0)) >= 2
+    except AttributeError:  # not Linux
+        return (os.cpu_count() or 1) >= 2
+
+
+def _start_helper(job: dict) -> subprocess.Popen | None:
+    """The helper, importing this very source tree (its directory first on the path); None if
+    it cannot be started."""
+    src = str(Path(__file__).resolve().parents[2])
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([src, *filter(None, [env.get("PYTHONPATH")])])
+    env[ENV] = "0"  # the helper starts no helper of its own
+    code = "import sys; from cablespan.cone.precompile import _helper; _helper(sys.argv[1])"
+    try:
+        return subprocess.Popen(
+            [sys.executable, "-c", code, json.dumps(job)],
+            env=env,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    except (OSError, ValueError):
+        return None
+
+
+def _helper(job: str) -> None:
+    """In the helper process: ``module.function(spec)``, if ``module`` is the source file the
+    caller compiles from (else its cache would not be the caller's)."""
+    j = json.loads(job)
+    module = importlib.import_module(j["module"])
+    if str(Path(module.__file__).resolve()) != j["file"]:
+        raise SystemExit(3)
+    getattr(module, j["function"])(j["spec"])
+
+
+class _Lookup:
+    """A dispatcher's disk cache whose ``load_overload`` goes through ``load``."""
+
+    def __init__(self, cache, load):
+        self._real = cache
+        self._load = load
+
+    def load_overload(self, sig, target_context):
+        return self._load(self._real, sig, target_context)
+
+    def __getattr__(self, name):
+        return getattr(self._real, name)
+
+
+@contextlib.contextmanager
+def _swapped(dispatcher, load):
+    real = dispatcher._cache
+    dispatcher._cache = _Lookup(real, load)
+    try:
+        yield
+    finally:
+        dispatcher._cache = real
+
+
+def _caches(*dispatchers) -> bool:
+    """Whether each is a numba dispatcher with a disk cache that this module knows how to wrap."""
+    from numba.core.caching import Cache
+
+    return all(isinstance(getattr(d, "_cache", None), Cache) for d in dispatchers)
+
+
+def compiled(entry, args: tuple, callee, helper: str, spec: dict) -> None:
+    """Compile ``entry`` for ``args`` (the arguments of a call about to be made) before that
+    call: loaded from the disk cache if it is there; else compiled here, with ``callee`` (a
+    function that ``entry`` calls, once, with one signature) from a helper process that runs
+    ``helper`` (``"module:function"``, called with ``spec``, which is JSON) to compile it.
+
+    Without a helper (see the module's docstring) this is what the call itself would do."""
+    if not _enabled() or not _caches(entry, callee):
+        return
+    from numba.core.compiler_lock import global_compiler_lock
+
+    argtypes = tuple(entry.typeof_pyval(a) for a in args)
+    module, function = helper.split(":")
+    job = {"module": module, "function": function, "spec": spec}
+    job["file"] = str(Path(callee.py_func.__code__.co_filename).resolve())
+    with global_compiler_lock:  # no other thread compiles while the caches are wrapped
+        if argtypes in entry.overloads:
+            return
+        started = []
+
+        def entry_load(real, sig, ctx):
+            hit = real.load_overload(sig, ctx)
+            if hit is None and tuple(sig) == argtypes and not started:
+                proc = _start_helper(job)
+                if proc is not None:
+                    started.append(proc)
+                    stats["started"] += 1
+            return hit
+
+        def callee_load(real, sig, ctx):
+            if started and started[0].poll() is None:
+                t0 = time.perf_counter()
+                try:
+                    started[0].wait(WAIT)
+                except subprocess.TimeoutExpired:
+                    pass
+                stats["waited"] += time.perf_counter() - t0
+            hit = real.load_overload(sig, ctx)
+            if hit is not None and started:
+                stats["loaded"] += 1
+            return hit
+
+        try:
+            with _swapped(entry, entry_load), _swapped(callee, callee_load):
+                entry.compile(argtypes)
+        finally:
+            for proc in started:
+                if proc.poll() is None:
+                    proc.kill()
+                proc.wait()

@@ -1,0 +1,83 @@
+"""A first run compiles on two cores (cablespan.cone.precompile): from an empty numba cache, the
+per-target steps come from a helper process, and a helper that hangs (or fails: the same path,
+sooner) changes nothing but the time.
+
+Each test is a fresh process with its own empty cache (the helper only starts on a cache miss),
+so each compiles the closure kernel from nothing: about 15–30 s.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+pytestmark = pytest.mark.skipif(
+    len(os.sched_getaffinity(0)) < 2, reason="the helper runs only with two CPUs or more"
+)
+
+# A planar point mass between anchors at (±1, ±1): closed exactly strictly inside the square.
+CHILD = r"""
+import json, sys, time
+import numpy as np
+from cablespan.cone import kernel, precompile
+
+mode = sys.argv[1]
+if mode == "hangs":  # a helper that never ends: waited for WAIT seconds, then killed
+    import subprocess
+    precompile.WAIT = 2.0
+    helpers = []
+
+    def start(spec):
+        helpers.append(subprocess.Popen([sys.executable, "-c", "import time; time.sleep(600)"]))
+        return helpers[-1]
+
+    precompile._start_helper = start
+anchors = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
+g = np.linspace(-1.45, 1.45, 30)  # no grid line on the square's sides
+P = np.array([(x, y) for x in g for y in g])
+t0 = time.perf_counter()
+res = kernel.closure_poses("planar_point", anchors, None, P)
+seconds = time.perf_counter() - t0
+truth = (np.abs(P[:, 0]) < 1.0) & (np.abs(P[:, 1]) < 1.0)
+killed = mode == "real" or all(h.returncode is not None for h in helpers)
+print(json.dumps({"stats": precompile.stats, "agree": bool(np.array_equal(res.closure, truth)),
+                  "closed": int(truth.sum()), "seconds": seconds, "killed": killed}))
+"""
+
+
+def _first_run(tmp_path, mode: str) -> dict:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba-cache")}
+    env.pop("CABLESPAN_PRECOMPILE", None)
+    env.pop("CABLESPAN_JIT", None)
+    out = subprocess.run(
+        [sys.executable, "-c", CHILD, mode],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_a_first_run_takes_the_per_target_steps_from_the_helper(tmp_path):
+    r = _first_run(tmp_path, "real")
+    assert r["closed"] > 0
+    assert r["agree"], "labels differ from the analytic square"
+    # one helper, and its result loaded: the types it compiled for are the ones the entry point
+    # passes (per_target_types), or this process would have compiled _per_target itself
+    assert r["stats"]["started"] == 1
+    assert r["stats"]["loaded"] == 1
+
+
+def test_a_helper_that_hangs_is_killed_and_changes_nothing_but_time(tmp_path):
+    r = _first_run(tmp_path, "hangs")
+    assert r["agree"], "labels differ from the analytic square"
+    assert r["stats"]["started"] == 1
+    assert r["stats"]["loaded"] == 0  # compiled here instead
+    assert r["killed"], "the helper outlived the compile"
+    assert 1.5 < r["stats"]["waited"] < 60.0  # waited WAIT = 2 s for it, not its 600 s
