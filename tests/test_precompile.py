@@ -40,12 +40,15 @@ anchors = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]])
 g = np.linspace(-1.45, 1.45, 30)  # no grid line on the square's sides
 P = np.array([(x, y) for x in g for y in g])
 t0 = time.perf_counter()
-res = kernel.closure_poses("planar_point", anchors, None, P)
+# "again": another entry point (lanes off: _chunk_poses) whose _per_target is on disk already
+res = kernel.closure_poses("planar_point", anchors, None, P, lanes=mode != "again")
 seconds = time.perf_counter() - t0
 truth = (np.abs(P[:, 0]) < 1.0) & (np.abs(P[:, 1]) < 1.0)
-killed = mode == "real" or all(h.returncode is not None for h in helpers)
+killed = mode != "hangs" or all(h.returncode is not None for h in helpers)
+hits = sum(kernel._per_target.stats.cache_hits.values())  # _per_target loaded, not compiled
 print(json.dumps({"stats": precompile.stats, "agree": bool(np.array_equal(res.closure, truth)),
-                  "closed": int(truth.sum()), "seconds": seconds, "killed": killed}))
+                  "closed": int(truth.sum()), "seconds": seconds, "killed": killed,
+                  "hits": hits}))
 """
 
 
@@ -71,13 +74,18 @@ def test_a_first_run_takes_the_per_target_steps_from_the_helper(tmp_path):
     # one helper, and its result loaded: the types it compiled for are the ones the entry point
     # passes (per_target_types), or this process would have compiled _per_target itself
     assert r["stats"]["started"] == 1
-    assert r["stats"]["loaded"] == 1
+    assert r["stats"]["loaded"] == 1 and r["hits"] == 1
+    # a new entry point over the same cache: _per_target is on disk, so no helper is started
+    r = _first_run(tmp_path, "again")
+    assert r["agree"], "labels differ from the analytic square"
+    assert r["stats"] == {"started": 0, "loaded": 0, "waited": 0.0}
+    assert r["hits"] == 1
 
 
 def test_a_helper_that_hangs_is_killed_and_changes_nothing_but_time(tmp_path):
     r = _first_run(tmp_path, "hangs")
     assert r["agree"], "labels differ from the analytic square"
     assert r["stats"]["started"] == 1
-    assert r["stats"]["loaded"] == 0  # compiled here instead
+    assert r["stats"]["loaded"] == 0 and r["hits"] == 0  # compiled here instead
     assert r["killed"], "the helper outlived the compile"
     assert 1.5 < r["stats"]["waited"] < 60.0  # waited WAIT = 2 s for it, not its 600 s

@@ -1267,7 +1267,14 @@ def _compiled(entry, args: tuple, m: int, n: int, k_t: int, distances: bool) -> 
     """Compile a chunk function for ``args`` before the threads call it; from an empty cache,
     with :func:`_per_target` compiled in a helper process (:mod:`cablespan.cone.precompile`)."""
     spec = {"m": m, "n": n, "k_t": k_t, "distances": bool(distances)}
-    precompile.compiled(entry, args, _per_target, f"{__name__}:compile_per_target", spec)
+    precompile.compiled(
+        entry,
+        args,
+        _per_target,
+        lambda: per_target_types(m, n, k_t, distances),
+        f"{__name__}:compile_per_target",
+        spec,
+    )
 
 
 def _targets(targets, n: int) -> np.ndarray:

@@ -116,11 +116,13 @@ def _caches(*dispatchers) -> bool:
     return all(isinstance(getattr(d, "_cache", None), Cache) for d in dispatchers)
 
 
-def compiled(entry, args: tuple, callee, helper: str, spec: dict) -> None:
+def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) -> None:
     """Compile ``entry`` for ``args`` (the arguments of a call about to be made) before that
     call: loaded from the disk cache if it is there; else compiled here, with ``callee`` (a
-    function that ``entry`` calls, once, with one signature) from a helper process that runs
-    ``helper`` (``"module:function"``, called with ``spec``, which is JSON) to compile it.
+    function that ``entry`` calls with the one signature ``callee_types()``) taken from this
+    process's memory or the disk cache if it is there, else from a helper process that runs
+    ``helper`` (``"module:function"`` of the callee's own module, called with ``spec``, which is
+    JSON) to compile it.
 
     Without a helper (see the module's docstring) this is what the call itself would do."""
     if not _enabled() or not _caches(entry, callee):
@@ -134,35 +136,49 @@ def compiled(entry, args: tuple, callee, helper: str, spec: dict) -> None:
     with global_compiler_lock:  # no other thread compiles while the caches are wrapped
         if argtypes in entry.overloads:
             return
-        started = []
+        state: dict = {}  # want: the callee's types; found: its cache entry; helper: the process
 
         def entry_load(real, sig, ctx):
             hit = real.load_overload(sig, ctx)
-            if hit is None and tuple(sig) == argtypes and not started:
+            if hit is None and tuple(sig) == argtypes and not state:
+                state["want"] = want = tuple(callee_types())
+                if want in callee.overloads:
+                    return hit
+                found = callee_cache.load_overload(want, callee.targetctx)
+                if found is not None:  # handed over below: loaded once
+                    state["found"] = found
+                    return hit
                 proc = _start_helper(job)
                 if proc is not None:
-                    started.append(proc)
+                    state["helper"] = proc
                     stats["started"] += 1
             return hit
 
         def callee_load(real, sig, ctx):
-            if started and started[0].poll() is None:
+            if tuple(sig) != state.get("want"):
+                return real.load_overload(sig, ctx)
+            if "found" in state:
+                return state.pop("found")
+            proc = state.get("helper")
+            if proc is not None and proc.poll() is None:
                 t0 = time.perf_counter()
                 try:
-                    started[0].wait(WAIT)
+                    proc.wait(WAIT)
                 except subprocess.TimeoutExpired:
                     pass
                 stats["waited"] += time.perf_counter() - t0
             hit = real.load_overload(sig, ctx)
-            if hit is not None and started:
+            if hit is not None and proc is not None:
                 stats["loaded"] += 1
             return hit
 
+        callee_cache = callee._cache
         try:
             with _swapped(entry, entry_load), _swapped(callee, callee_load):
                 entry.compile(argtypes)
         finally:
-            for proc in started:
+            proc = state.get("helper")
+            if proc is not None:
                 if proc.poll() is None:
                     proc.kill()
                 proc.wait()
