@@ -16,7 +16,8 @@ import sys
 import pytest
 
 pytestmark = pytest.mark.skipif(
-    len(os.sched_getaffinity(0)) < 2, reason="the helper runs only with two CPUs or more"
+    not hasattr(os, "sched_getaffinity") or len(os.sched_getaffinity(0)) < 2,
+    reason="the helper runs only with two CPUs or more (as the affinity mask shows them)",
 )
 
 # A planar point mass between anchors at (±1, ±1): closed exactly strictly inside the square.
@@ -44,11 +45,19 @@ t0 = time.perf_counter()
 res = kernel.closure_poses("planar_point", anchors, None, P, lanes=mode != "again")
 seconds = time.perf_counter() - t0
 truth = (np.abs(P[:, 0]) < 1.0) & (np.abs(P[:, 1]) < 1.0)
-killed = mode != "hangs" or all(h.returncode is not None for h in helpers)
-hits = sum(kernel._per_target.stats.cache_hits.values())  # _per_target loaded, not compiled
-print(json.dumps({"stats": precompile.stats, "agree": bool(np.array_equal(res.closure, truth)),
-                  "closed": int(truth.sum()), "seconds": seconds, "killed": killed,
-                  "hits": hits}))
+out = {"stats": dict(precompile.stats), "agree": bool(np.array_equal(res.closure, truth)),
+       "closed": int(truth.sum()), "seconds": seconds,
+       "killed": mode != "hangs" or all(h.returncode is not None for h in helpers),
+       "hits": sum(kernel._per_target.stats.cache_hits.values()),  # loaded, not compiled
+       "types": kernel.per_target_types(4, 2, 3, False) in kernel._per_target.overloads}
+if mode == "again":  # then with distances: _per_target's other signature, from a helper again
+    d = kernel.closure_poses("planar_point", anchors, None, P, distances=True)
+    zero = np.all(d.distances == 0.0, axis=1)
+    out["distances"] = {
+        "stats": dict(precompile.stats), "agree": bool(np.array_equal(d.closure, truth)),
+        "zero_iff_closed": bool(np.array_equal(zero, truth)),
+        "types": kernel.per_target_types(4, 2, 3, True) in kernel._per_target.overloads}
+print(json.dumps(out))
 """
 
 
@@ -74,12 +83,16 @@ def test_a_first_run_takes_the_per_target_steps_from_the_helper(tmp_path):
     # one helper, and its result loaded: the types it compiled for are the ones the entry point
     # passes (per_target_types), or this process would have compiled _per_target itself
     assert r["stats"]["started"] == 1
-    assert r["stats"]["loaded"] == 1 and r["hits"] == 1
+    assert r["stats"]["loaded"] == 1 and r["hits"] == 1 and r["types"]
     # a new entry point over the same cache: _per_target is on disk, so no helper is started
     r = _first_run(tmp_path, "again")
     assert r["agree"], "labels differ from the analytic square"
     assert r["stats"] == {"started": 0, "loaded": 0, "waited": 0.0}
-    assert r["hits"] == 1
+    assert r["hits"] == 1 and r["types"]
+    # with distances, _per_target's other signature (the projection's scratch): a helper again
+    d = r["distances"]
+    assert d["agree"] and d["zero_iff_closed"]
+    assert d["stats"]["started"] == 1 and d["stats"]["loaded"] == 1 and d["types"]
 
 
 def test_a_helper_that_hangs_is_killed_and_changes_nothing_but_time(tmp_path):

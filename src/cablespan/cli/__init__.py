@@ -88,7 +88,7 @@ def announce_compiles(stream=None) -> None:
                     print(
                         "cablespan: compiling the numerical kernels (the first run after an "
                         "install or upgrade; cached on disk for later runs; about 20 s on two "
-                        "cores) ...",
+                        "cores, up to a minute on one) ...",
                         file=out,
                         flush=True,
                     )

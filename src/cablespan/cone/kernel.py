@@ -1243,8 +1243,8 @@ def _with_scratch(kernel, distances: bool, m: int, n: int, k_t: int):
 def per_target_types(m: int, n: int, k_t: int, distances: bool) -> tuple:
     """The numba types of the arguments that the chunk functions pass to :func:`_per_target`
     (m cables, wrench dimension n, k_t targets, with or without distances): objects built as
-    they build theirs (:func:`_scratch` run as Python, ``np.zeros``, ``project.scratch``), typed
-    as numba types a Python value."""
+    they build theirs (:func:`_scratch` run as Python, ``np.zeros``, ``project.scratch``), then
+    typed by ``numba.typeof``."""
     import numba
 
     scratch = getattr(_scratch, "py_func", _scratch)
@@ -1369,6 +1369,7 @@ def closure_batch(
     iters = np.zeros(N, dtype=np.int32)
     dist = np.zeros((N, T.shape[0]) if distances else (N, 0))
     if N:
+        chunk = max(1, int(chunk))  # as run_chunks passes it: the signature compiled ahead
         args = (W, valid, T, flags, prm, bool(distances), closure, iters, dist)
         ps = project.scratch(m, n, T.shape[0]) if distances else None
         _compiled(_chunk_matrices, (0, N, chunk, *args, ps), m, n, T.shape[0], distances)
@@ -1499,7 +1500,7 @@ def closure_poses(
         certificates=True,
         lanes=True,
     )
-    chunk = int(speedups.pop("chunk", 256))
+    chunk = max(1, int(speedups.pop("chunk", 256)))
     unknown = set(speedups) - set(opts)
     if unknown:
         raise TypeError(f"closure_poses: unexpected keyword arguments {sorted(unknown)}")

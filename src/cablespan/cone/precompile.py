@@ -9,12 +9,14 @@ entry point will pass it, into the shared disk cache, while this process compile
 else; when this process's compiler reaches the callee it waits for the helper and loads the
 helper's result from the cache.
 
-Nothing depends on the helper for correctness: if it fails, hangs (it is killed after
-:data:`WAIT` seconds), or its result does not match (another numba cache directory, another
-source tree, other argument types), this process compiles the callee itself, as it would without
-the helper. Set ``CABLESPAN_PRECOMPILE=0`` to turn it off; it is also off with one CPU, in
-interpreted mode (:mod:`cablespan.jit`) and, since it only starts on a cache miss, with a warm
-cache.
+Nothing depends on the helper for correctness: if it fails, hangs (this process stops waiting
+after :data:`WAIT` seconds and kills it), or its result does not match (another source tree,
+other argument types, or a numba cache directory changed inside this process after numba was
+imported: the helper inherits ``NUMBA_CACHE_DIR`` from the environment), this process compiles
+the callee itself, as it would without the helper. Set ``CABLESPAN_PRECOMPILE=0`` to turn it
+off; it is also off with one CPU (as this process's affinity mask shows it: a cgroup CPU quota is
+not seen), in interpreted mode (:mod:`cablespan.jit`), in a frozen application, and, since it
+only starts on a cache miss, with a warm cache.
 
 It reaches into two private parts of numba (pinned below 0.70 in ``pyproject.toml``): a
 dispatcher's ``_cache``, whose ``load_overload`` it wraps for the duration of one compilation
@@ -37,8 +39,9 @@ __all__ = ["ENV", "WAIT", "compiled", "stats"]
 
 #: Environment variable: ``0`` turns the helper off.
 ENV = "CABLESPAN_PRECOMPILE"
-#: The longest this process waits for the helper (seconds) before compiling by itself.
-WAIT = 300.0
+#: The longest this process waits for the helper (seconds; its job takes about 11 s on a quiet
+#: 2-core machine) before it kills the helper and compiles by itself.
+WAIT = 120.0
 #: This process's helpers: how many started, how many of their results were loaded, and the
 #: seconds spent waiting for them (read by the tests and ``scripts/compile_time.py``).
 stats = {"started": 0, "loaded": 0, "waited": 0.0}
@@ -49,6 +52,8 @@ def _enabled() -> bool:
 
     if os.environ.get(ENV, "").strip() == "0" or interpreted():
         return False
+    if not sys.executable or getattr(sys, "frozen", False):  # no interpreter to start
+        return False
     try:
         return len(os.sched_getaffinity(0)) >= 2
     except AttributeError:  # not Linux
@@ -56,22 +61,29 @@ def _enabled() -> bool:
 
 
 def _start_helper(job: dict) -> subprocess.Popen | None:
-    """The helper, importing this very source tree (its directory first on the path); None if
-    it cannot be started."""
+    """The helper, importing this very source tree; None if it cannot be started.
+
+    The tree's directory goes first on the helper's path unless it is a site-packages directory
+    (which the helper has anyway, and which must not come before the standard library); ``-P``
+    keeps the working directory off the path (a local ``numba/`` would shadow numba)."""
+    import site
+
     src = str(Path(__file__).resolve().parents[2])
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([src, *filter(None, [env.get("PYTHONPATH")])])
+    sites = {str(Path(d).resolve()) for d in [*site.getsitepackages(), site.getusersitepackages()]}
+    if src not in sites:
+        env["PYTHONPATH"] = os.pathsep.join([src, *filter(None, [env.get("PYTHONPATH")])])
     env[ENV] = "0"  # the helper starts no helper of its own
     code = "import sys; from cablespan.cone.precompile import _helper; _helper(sys.argv[1])"
     try:
         return subprocess.Popen(
-            [sys.executable, "-c", code, json.dumps(job)],
+            [sys.executable, "-P", "-c", code, json.dumps(job)],
             env=env,
             stdin=subprocess.DEVNULL,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
-    except (OSError, ValueError):
+    except (OSError, ValueError, TypeError):
         return None
 
 
@@ -102,8 +114,8 @@ class _Lookup:
 @contextlib.contextmanager
 def _swapped(dispatcher, load):
     real = dispatcher._cache
-    dispatcher._cache = _Lookup(real, load)
     try:
+        dispatcher._cache = _Lookup(real, load)
         yield
     finally:
         dispatcher._cache = real
@@ -116,6 +128,22 @@ def _caches(*dispatchers) -> bool:
     return all(isinstance(getattr(d, "_cache", None), Cache) for d in dispatchers)
 
 
+def _prepare(state: dict, callee, callee_cache, callee_types, job: dict) -> None:
+    """On the entry point's cache miss: the callee's types, and where its code will come from
+    (this process's memory, the disk cache, else a helper started now)."""
+    state["want"] = want = tuple(callee_types())
+    if want in callee.overloads:
+        return
+    found = callee_cache.load_overload(want, callee.targetctx)
+    if found is not None:  # handed over to numba's lookup: loaded once
+        state["found"] = found
+        return
+    proc = _start_helper(job)
+    if proc is not None:
+        state["helper"] = proc
+        stats["started"] += 1
+
+
 def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) -> None:
     """Compile ``entry`` for ``args`` (the arguments of a call about to be made) before that
     call: loaded from the disk cache if it is there; else compiled here, with ``callee`` (a
@@ -125,11 +153,17 @@ def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) 
     JSON) to compile it.
 
     Without a helper (see the module's docstring) this is what the call itself would do."""
-    if not _enabled() or not _caches(entry, callee):
-        return
-    from numba.core.compiler_lock import global_compiler_lock
+    from ..jit import interpreted
 
-    argtypes = tuple(entry.typeof_pyval(a) for a in args)
+    if interpreted() or not _caches(entry, callee):  # (interpreted: numba is not imported)
+        return
+    from numba import typeof
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.typing.typeof import Purpose
+
+    argtypes = tuple(typeof(a, Purpose.argument) for a in args)  # as a call types them
+    if argtypes in entry.overloads or not _enabled():  # compiled already: no lock to take
+        return
     module, function = helper.split(":")
     job = {"module": module, "function": function, "spec": spec}
     job["file"] = str(Path(callee.py_func.__code__.co_filename).resolve())
@@ -141,17 +175,10 @@ def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) 
         def entry_load(real, sig, ctx):
             hit = real.load_overload(sig, ctx)
             if hit is None and tuple(sig) == argtypes and not state:
-                state["want"] = want = tuple(callee_types())
-                if want in callee.overloads:
-                    return hit
-                found = callee_cache.load_overload(want, callee.targetctx)
-                if found is not None:  # handed over below: loaded once
-                    state["found"] = found
-                    return hit
-                proc = _start_helper(job)
-                if proc is not None:
-                    state["helper"] = proc
-                    stats["started"] += 1
+                try:
+                    _prepare(state, callee, callee_cache, callee_types, job)
+                except Exception:  # the helper is an optimisation: never a reason to fail
+                    state.setdefault("want", None)
             return hit
 
         def callee_load(real, sig, ctx):
@@ -164,8 +191,8 @@ def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) 
                 t0 = time.perf_counter()
                 try:
                     proc.wait(WAIT)
-                except subprocess.TimeoutExpired:
-                    pass
+                except subprocess.TimeoutExpired:  # this process compiles it: the core is free
+                    proc.kill()
                 stats["waited"] += time.perf_counter() - t0
             hit = real.load_overload(sig, ctx)
             if hit is not None and proc is not None:
