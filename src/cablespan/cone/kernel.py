@@ -1264,12 +1264,13 @@ def compile_per_target(spec: dict) -> None:
 
 
 def _compiled(entry, args: tuple, m: int, n: int, k_t: int, distances: bool) -> None:
-    """Compile a chunk function for ``args`` before the threads call it; from an empty cache,
-    with :func:`_per_target` compiled in a helper process (:mod:`cablespan.cone.precompile`)."""
+    """Compile a chunk function for ``args`` (all but the projection's scratch, which
+    :func:`_with_scratch` adds) before the threads call it; from an empty cache, with
+    :func:`_per_target` compiled in a helper process (:mod:`cablespan.cone.precompile`)."""
     spec = {"m": m, "n": n, "k_t": k_t, "distances": bool(distances)}
     precompile.compiled(
         entry,
-        args,
+        (*args, project.scratch(m, n, k_t) if distances else None),
         _per_target,
         lambda: per_target_types(m, n, k_t, distances),
         f"{__name__}:compile_per_target",
@@ -1371,8 +1372,7 @@ def closure_batch(
     if N:
         chunk = max(1, int(chunk))  # as run_chunks passes it: the signature compiled ahead
         args = (W, valid, T, flags, prm, bool(distances), closure, iters, dist)
-        ps = project.scratch(m, n, T.shape[0]) if distances else None
-        _compiled(_chunk_matrices, (0, N, chunk, *args, ps), m, n, T.shape[0], distances)
+        _compiled(_chunk_matrices, (0, N, chunk, *args), m, n, T.shape[0], distances)
         run_chunks(_with_scratch(_chunk_matrices, distances, m, n, T.shape[0]), N, chunk, args)
     return BatchClosure(closure=closure, iterations=iters, distances=dist if distances else None)
 
@@ -1514,8 +1514,7 @@ def closure_poses(
         args = (code, A, B, P, np.ascontiguousarray(Rs), th, T, flags, prm, bool(distances))
         entry = _chunk_lanes if _uses_lanes(flags, prm, m, n) else _chunk_poses
         out = (closure, valid, iters, dist)
-        ps = project.scratch(m, n, T.shape[0]) if distances else None
-        _compiled(entry, (0, N, chunk, *args, *out, ps), m, n, T.shape[0], distances)
+        _compiled(entry, (0, N, chunk, *args, *out), m, n, T.shape[0], distances)
         kernel = _with_scratch(entry, distances, m, n, T.shape[0])
         run_chunks(kernel, N, chunk, (*args, *out))
     return PoseClosure(

@@ -45,12 +45,15 @@ WAIT = 120.0
 #: This process's helpers: how many started, how many of their results were loaded, and the
 #: seconds spent waiting for them (read by the tests and ``scripts/compile_time.py``).
 stats = {"started": 0, "loaded": 0, "waited": 0.0}
+#: (entry point, argument fingerprints) that :func:`compiled` has seen compiled (None: a value
+#: numba cannot fingerprint, never looked up).
+_ready: set = set()
 
 
 def _enabled() -> bool:
     from ..jit import interpreted
 
-    if os.environ.get(ENV, "").strip() == "0" or interpreted():
+    if interpreted() or os.environ.get(ENV, "").strip() == "0":
         return False
     if not sys.executable or getattr(sys, "frozen", False):  # no interpreter to start
         return False
@@ -155,14 +158,25 @@ def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) 
     Without a helper (see the module's docstring) this is what the call itself would do."""
     from ..jit import interpreted
 
-    if interpreted() or not _caches(entry, callee):  # (interpreted: numba is not imported)
+    if interpreted():  # numba is not imported
+        return
+    from numba._dispatcher import compute_fingerprint
+
+    try:  # numba's own key for a value's type (dtype, dimensions, layout, writeable): 2 µs
+        key = (entry, tuple(compute_fingerprint(a) for a in args))
+    except (TypeError, ValueError, NotImplementedError):
+        key = None
+    if key is not None and key in _ready:  # called for every batch: no typeof, no syscall
+        return
+    if not _enabled() or not _caches(entry, callee):
         return
     from numba import typeof
     from numba.core.compiler_lock import global_compiler_lock
     from numba.core.typing.typeof import Purpose
 
-    argtypes = tuple(typeof(a, Purpose.argument) for a in args)  # as a call types them
-    if argtypes in entry.overloads or not _enabled():  # compiled already: no lock to take
+    argtypes = tuple(typeof(a, Purpose.argument) for a in args)  # as a call types them (80 µs)
+    if argtypes in entry.overloads:  # compiled already: no lock to take
+        _ready.add(key)
         return
     module, function = helper.split(":")
     job = {"module": module, "function": function, "spec": spec}
@@ -203,6 +217,7 @@ def compiled(entry, args: tuple, callee, callee_types, helper: str, spec: dict) 
         try:
             with _swapped(entry, entry_load), _swapped(callee, callee_load):
                 entry.compile(argtypes)
+            _ready.add(key)
         finally:
             proc = state.get("helper")
             if proc is not None:

@@ -135,10 +135,11 @@ def _factor(G, S, k, L, valid):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def _chol_solve(L, k, g, tv, S, z):
-    """``z = (L Lᵀ)⁻¹ g[tv, S]``, L lower with its reciprocal diagonal (:func:`_factor`)."""
+def _solve_in_place(L, k, z):
+    """``z ← (L Lᵀ)⁻¹ z`` (first k entries), L lower with its reciprocal diagonal
+    (:func:`_factor`): forward, then back substitution."""
     for i in range(k):
-        s = g[tv, S[i]]
+        s = z[i]
         for e in range(i):
             s -= L[i, e] * z[e]
         z[i] = s * L[i, i]
@@ -147,6 +148,14 @@ def _chol_solve(L, k, g, tv, S, z):
         for e in range(i + 1, k):
             s -= L[e, i] * z[e]
         z[i] = s * L[i, i]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
+def _chol_solve(L, k, g, tv, S, z):
+    """``z = (L Lᵀ)⁻¹ g[tv, S]`` (:func:`_solve_in_place`)."""
+    for i in range(k):
+        z[i] = g[tv, S[i]]
+    _solve_in_place(L, k, z)
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
@@ -177,17 +186,7 @@ def _verify(U, mz, S, k, n, T, tv, bnorm, x, r, y, L, prm):
             for d in range(n):
                 s += U[si, d] * r[d]
             y[i] = s
-        # x += G_SS⁻¹ y, in place in y
-        for i in range(k):
-            s = y[i]
-            for e in range(i):
-                s -= L[i, e] * y[e]
-            y[i] = s * L[i, i]
-        for i in range(k - 1, -1, -1):
-            s = y[i]
-            for e in range(i + 1, k):
-                s -= L[e, i] * y[e]
-            y[i] = s * L[i, i]
+        _solve_in_place(L, k, y)  # x += G_SS⁻¹ y
         for i in range(k):
             x[i] += y[i]
             if not x[i] >= 0.0:  # refinement made it negative (or NaN): no proof
