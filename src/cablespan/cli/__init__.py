@@ -75,6 +75,14 @@ def announce_compiles(stream=None) -> None:
 
     out = sys.stderr if stream is None else stream
 
+    def say(line: str) -> None:
+        bars = sys.modules.get("tqdm")  # a progress bar on the terminal: write above it
+        if bars is not None and out is sys.stderr:
+            bars.tqdm.write(line, file=out)
+            out.flush()
+        else:
+            print(line, file=out, flush=True)
+
     class _Announcer(event.Listener):
         depth = 0
         start = 0.0
@@ -85,12 +93,10 @@ def announce_compiles(stream=None) -> None:
                 self.start = time.perf_counter()
                 if not self.said:
                     self.said = True
-                    print(
+                    say(
                         "cablespan: compiling the numerical kernels (the first run after an "
                         "install or upgrade; cached on disk for later runs; about 20 s on two "
-                        "cores, up to a minute on one) ...",
-                        file=out,
-                        flush=True,
+                        "cores, up to a minute on one) ..."
                     )
             self.depth += 1
 
@@ -99,7 +105,7 @@ def announce_compiles(stream=None) -> None:
             seconds = time.perf_counter() - self.start
             if self.depth == 0 and seconds >= 1.0:
                 name = ev.data["dispatcher"].py_func.__qualname__.lstrip("_")
-                print(f"cablespan: compiled {name} in {seconds:.0f} s", file=out, flush=True)
+                say(f"cablespan: compiled {name} in {seconds:.0f} s")
 
     event.register("numba:compile", _Announcer())
 
