@@ -146,3 +146,61 @@ def test_dask_levels_equal_in_process(dask_cluster, monkeypatch):
         assert np.array_equal(a, b)
     assert there.volume_inside == here.volume_inside > 0
     assert any(r["inside_affine"] for r in there.profile)  # the affine proof ran on the workers
+
+
+def _near_faces(rng, K):
+    """Boxes of IPAnema 1 near the faces of its closure box (|x| < 1.94, |y| < 1.44,
+    0 < z < 2), on both sides, at distances 0.002–0.2 m, slab-shaped as the bisection makes
+    them (thin along the face's normal)."""
+    lo, hi = np.array([-1.94, -1.44, 0.0]), np.array([1.94, 1.44, 2.0])
+    centres, halves = [], []
+    for _ in range(K):
+        axis, side = rng.integers(3), rng.integers(2)
+        d = 10 ** rng.uniform(-2.7, -0.7) * rng.choice([-1.0, 1.0])  # < 0: outside
+        c = rng.uniform(lo + 0.05, hi - 0.05)
+        c[axis] = (hi[axis] - d) if side else (lo[axis] + d)
+        h = np.abs(d) * rng.uniform(0.2, 1.0, 3)
+        h[axis] = np.abs(d) * rng.uniform(0.05, 1.5)  # beyond 1: the box straddles the face
+        centres.append(c)
+        halves.append(h)
+    return np.array(centres), np.array(halves), lo, hi
+
+
+def _face_violations(monkeypatch, factor):
+    monkeypatch.setattr(affine, "_FACTOR", factor)
+    monkeypatch.setattr(separate, "_FACTOR", factor)
+    robot = load_robot(ROBOTS / "ipanema_1.toml")
+    centres, half, lo, hi = _near_faces(np.random.default_rng(35), 1500)
+    ins = _proven(robot, "closure", centres, half, np.eye(3), 0)
+    outs = _proven(robot, "closure", centres, half, np.eye(3), 1)
+    blo, bhi = centres - half, centres + half
+    bad_in = np.any(blo <= lo, axis=1) | np.any(bhi >= hi, axis=1)  # leaves the closure box
+    bad_out = np.all(blo < hi, axis=1) & np.all(bhi > lo, axis=1)  # meets its interior
+    return int(ins.sum()), int(outs.sum()), int((ins & bad_in).sum()), int((outs & bad_out).sum())
+
+
+def test_near_face_boxes_respect_ipanema_closure_box(monkeypatch):
+    """The analytic truth of IPAnema 1 at identity: boxes proven inside lie within its closure
+    box, boxes proven outside do not meet it; near its faces, where both proofs are tightest
+    (the positive arc of the null plane and the separating facet). Loosening both bounds by
+    0.7 is caught (46 inside and 15 outside boxes then cross a face)."""
+    n_in, n_out, wrong_in, wrong_out = _face_violations(monkeypatch, 1.0)
+    assert n_in >= 150 and n_out >= 150  # measured 257 and 255 of 1500
+    assert wrong_in == 0 and wrong_out == 0
+    _, _, wrong_in, wrong_out = _face_violations(monkeypatch, 0.7)
+    assert wrong_in > 0 and wrong_out > 0
+
+
+def test_positive_arc_matches_dense_angles():
+    """The arc of the null plane where every λ_i > 0, against 20 000 sampled angles."""
+    rng = np.random.default_rng(3)
+    N = rng.normal(size=(300, 2, 6))
+    N[:150, 0] = np.abs(N[:150, 0]) + 0.3  # a positive direction exists for half of them
+    lo, hi, arc = affine._positive_arc(N)
+    a = np.linspace(-np.pi, np.pi, 20_000, endpoint=False)
+    lam = np.cos(a)[None, :, None] * N[:, None, 0] + np.sin(a)[None, :, None] * N[:, None, 1]
+    pos = np.all(lam > 0, axis=2)  # (K, angles)
+    assert np.array_equal(arc, pos.any(axis=1)) and arc[:150].all()
+    for k in np.flatnonzero(arc):
+        inside = np.angle(np.exp(1j * (a - (lo[k] + hi[k]) / 2))) ** 2 < ((hi[k] - lo[k]) / 2) ** 2
+        assert np.sum(pos[k] != inside) <= 2  # at most the samples on the arc's two ends

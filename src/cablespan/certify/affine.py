@@ -13,8 +13,13 @@ length at the box centre p₀, as computed): the column
 ``c_i(p) = c_i(p₀) + Σ_j Δp_j g_ij`` with ``g_ij = −α_i [e_j ; (R b̃_i) × e_j / L]`` exactly. Write
 ``W(p) = W₀ + ΔW``, ``ΔW = Σ_j Δp_j G_j`` (n × m), ``|Δp_j| ≤ h_j``. The unit wrench is
 ``u_i(p) = c_i(p)/ρ_i(p)`` with ``ρ_i(p) = α_i |v_i(p)|``; since ``||v_i(p)| − |v_i(p₀)|| ≤ |Δp|``,
-``ρ_i ∈ [ρ_lo, ρ_hi] = [1 − α_i|h| − κ, 1 + α_i|h| + κ]`` (κ = 1e-12 for ``α_i |v_i(p₀)| = 1`` in
-floating point), positive when ``ℓ_i > |h|``.
+``ρ_i ∈ [1 − α_i|h| − κ, 1 + α_i|h| + κ]`` (κ = 1e-12 for ``α_i |v_i(p₀)| = 1`` in floating
+point). Per axis it is tighter (:func:`length_ratio_bounds`): with ``û = v_i(p₀)/ℓ_i`` (the
+position rows of c_i(p₀)) and ``s_i = Σ_j h_j |û_j|`` (≤ |h|), ``|v| ≥ û·v = ℓ_i − û·Δp ≥
+ℓ_i − s_i``, and ``|v|² = a² + |Δp_⊥|²`` with ``a = ℓ_i − û·Δp`` gives
+``|v| ≤ a + |Δp|²/(2a) ≤ ℓ_i + s_i + |h|²/(2(ℓ_i − s_i))``; so
+``ρ_i ∈ [ρ_lo, ρ_hi] = [1 − α_i s_i − κ, 1 + min(α_i |h|, α_i s_i + α_i |h|²/(2(ℓ_i − s_i))) + κ]``,
+positive when ``ℓ_i > s_i``.
 
 **The certificate.** At p₀ take a solution μ of ``W₀ μ ≈ b`` (b the required point, constant
 over the box at a fixed R: ``−(w_g + w_k)`` in the centred space, 0 for closure) well inside the
@@ -126,6 +131,22 @@ def affine_columns(geo, code: int, centres: np.ndarray, rotation: np.ndarray):
     return np.ascontiguousarray(C0), ell, np.ascontiguousarray(G)
 
 
+def length_ratio_bounds(C0: np.ndarray, ell: np.ndarray, half: np.ndarray):
+    """``(ρ_lo, ρ_hi)``, each (K, m): the bounds of ``ρ_i(p) = |v_i(p)|/ℓ_i`` over the box
+    (module docstring), from the position rows of the columns (``û_i``), their lengths ℓ_i and
+    the half-widths h (K, d)."""
+    h = np.abs(half)
+    d = h.shape[1]
+    radius = np.linalg.norm(h, axis=1)[:, None]
+    s = np.einsum("kj,kjm->km", h, np.abs(np.where(np.isfinite(C0[:, :d]), C0[:, :d], np.inf)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = np.minimum(radius / ell, (s + radius**2 / (2.0 * (ell - s))) / ell)
+        up = np.where(ell > s, up, radius / ell)
+        rlo = 1.0 - s / ell - 1e-12
+        rhi = 1.0 + up + 1e-12
+    return np.where(np.isfinite(rlo), rlo, -np.inf), np.where(np.isfinite(rhi), rhi, np.inf)
+
+
 def _weights(mu, t_min, t_max):
     """D of the right inverse ``P = D W₀ᵀ (W₀ D W₀ᵀ)⁻¹``: each μ_i's distance to its nearer
     limit (at least 1e-3 of the largest), so that the correction moves each tension roughly in
@@ -173,15 +194,25 @@ class _Prepared:
         good &= e < 1.0
         # rows of P E: |(P F)_i| + Σ_j h_j |(P G_j P)_i| (+ the rounding allowance)
         PEP = P[:, None] @ EP  # (K, d, m, n)
+        self.PGP = PGP = np.linalg.norm(PEP, axis=3)  # |(P G_j P)_i|, (K, d, m)
         rows = np.linalg.norm(P @ F, axis=2)
-        rows = rows + np.einsum("kj,kjm->km", h, np.linalg.norm(PEP, axis=3))
+        rows = rows + np.einsum("kj,kjm->km", h, PGP)
         rows = (rows + tiny[:, None] * self.Pn) * (1.0 + ETA)
         with np.errstate(divide="ignore", invalid="ignore"):
             self.amp = np.where(good[:, None], rows / (1.0 - e)[:, None], np.inf)  # (K, m)
+            self.damp = np.where(good[:, None], self.amp / (1.0 - e)[:, None], np.inf)
+            self.inv1e = np.where(good, 1.0 / (1.0 - e), np.inf)
+        self.spec = spec  # (K, d): the bound of ‖G_j P‖₂ in e
         self.Cn = np.linalg.norm(C, axis=1)  # |c_i|, (K, m)
-        rho = radius[:, None] / ell + 1e-12
-        self.rlo, self.rhi = 1.0 - rho, 1.0 + rho
+        self.ell, self.radius = ell, radius
+        self.rlo, self.rhi = length_ratio_bounds(C0, ell, h)
         good &= np.all(self.rlo > 0.0, axis=1)
+        d = h.shape[1]
+        self.U = np.where(np.isfinite(C0[:, :d]), C0[:, :d], 0.0)  # û_ij, (K, d, m)
+        self.slen = np.einsum("kj,kjm->km", h, np.abs(self.U))  # s_i
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rho2 = radius[:, None] ** 2 / (2.0 * ell * (ell - self.slen))
+        self.rho2 = np.where((ell > self.slen) & np.isfinite(rho2), rho2, np.inf) + 1e-12
         self.good = good
         self.t_min, self.t_max = np.asarray(t_min, float), np.asarray(t_max, float)
 
@@ -192,10 +223,12 @@ class _Prepared:
             new.__dict__[k] = v if k in ("t_min", "t_max") else v[idx]
         return new
 
-    def slack(self, mu: np.ndarray, relative: bool = False) -> np.ndarray:
+    def slack(self, mu: np.ndarray, relative: bool = False, scores: bool = False):
         """The smallest distance of the proven tension intervals to the limits, (K,): > 0 proves
         the box inside. ``relative``: divided by ``max|μ_i|`` (closure, where only μ's
-        direction counts)."""
+        direction counts). ``scores``: also ``(K, d)``, how much of the tightest tension's
+        interval each axis costs, ``h_j ∂(Δ_i + |μ_i| (ρ_hi − 1))/∂h_j`` (the axis to bisect;
+        a choice only, not part of the proof)."""
         fin = np.all(np.isfinite(mu), axis=1)
         mu = np.where(np.isfinite(mu), mu, 0.0)
         h, P = self.h, self.P
@@ -211,20 +244,64 @@ class _Prepared:
         mlo, mhi = mu - delta, mu + delta
         prods = np.stack([mlo * self.rlo, mlo * self.rhi, mhi * self.rlo, mhi * self.rhi])
         tlo, thi = prods.min(axis=0), prods.max(axis=0)
+        # "Tension to first order" (module docstring): t_i = μ_i(p) ρ_i(p) with both first
+        # orders summed before the absolute value
+        with np.errstate(invalid="ignore"):
+            lin_abs = np.einsum("kmj,kj->km", np.abs(PGmu), h) * (1.0 + ETA)
+            a = -PGmu - (mu / self.ell)[:, :, None] * self.U.transpose(0, 2, 1)  # (K, m, d)
+            rest = delta - lin_abs * _FACTOR  # |R_i|: what Δ_i holds beyond first order
+            rlin = self.slen / self.ell  # |ρ_L| ≤ s_i/ℓ_i
+            D = (
+                np.einsum("kmj,kj->km", np.abs(a), h) * _FACTOR
+                + np.maximum(rest, 0.0) * (1.0 + rlin + self.rho2)
+                + np.abs(mu) * self.rho2
+                + lin_abs * _FACTOR * (rlin + self.rho2)
+            ) * (1.0 + ETA)
+            tlo = np.maximum(tlo, mu - D)
+            thi = np.minimum(thi, mu + D)
         with np.errstate(invalid="ignore"):
             gap = np.minimum(tlo - self.t_min[None], self.t_max[None] - thi)
         s = np.min(gap, axis=1)
         if relative:
             s = s / np.maximum(np.max(np.abs(mu), axis=1), 1e-300)
         ok = self.good & fin & np.all(np.isfinite(delta), axis=1)
-        return np.where(ok & np.isfinite(s), s, -np.inf)
+        s = np.where(ok & np.isfinite(s), s, -np.inf)
+        if not scores:
+            return s
+        K = len(s)
+        crit = np.argmin(np.where(np.isfinite(gap), gap, -np.inf), axis=1)  # tightest tension
+        k = np.arange(K)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            deriv = (
+                np.abs(a[k, crit])  # first order of t_i = μ_i ρ_i
+                + self.amp[k, crit, None] * np.linalg.norm(Gmu, axis=2)  # amp · ∂z
+                + (z * self.inv1e)[:, None] * self.PGP[k, :, crit]  # ∂rows · z/(1 − e)
+                + (self.damp[k, crit] * z)[:, None] * self.spec  # ∂e
+            )
+        return s, np.where(np.isfinite(deriv), deriv * h, np.nan)
+
+
+def _positive_arc(N: np.ndarray):
+    """The angles a of the null plane where every ``λ_i(a) = N_0i cos a + N_1i sin a > 0``:
+    ``(lo, hi, nonempty)``, each (K,). λ_i > 0 on the half-circle ``|a − φ_i| < π/2``,
+    ``φ_i = atan2(N_1i, N_0i)``; relative to φ_0 the half-circles are centred at
+    ``δ_i = φ_i − φ_0`` wrapped to (−π, π], and their intersection is
+    ``(max δ − π/2, min δ + π/2)`` (no other copy of a half-circle meets φ_0's)."""
+    phi = np.arctan2(N[:, 1], N[:, 0])  # (K, m)
+    delta = np.angle(np.exp(1j * (phi - phi[:, :1])))
+    lo = phi[:, 0] + np.max(delta, axis=1) - np.pi / 2
+    hi = phi[:, 0] + np.min(delta, axis=1) + np.pi / 2
+    return lo, hi, hi > lo
 
 
 def _best_null_direction(pre: _Prepared, N: np.ndarray, angles: int = 32) -> np.ndarray:
     """Closure with a 2-dimensional null space: the unit null vector λ = N (cos a, sin a) of
     largest ``min_i (λ_i − Δ_i(λ))`` over ``angles`` directions, then as many again within a
     step of the best (Δ_i: the first-order term and the remainder of :meth:`_Prepared.slack`
-    with r₀ = 0). Only the choice of the certificate; :meth:`_Prepared.slack` proves."""
+    with r₀ = 0). Where the arc of positive λ (:func:`_positive_arc`) is known, the
+    directions are spread over it instead: near a face of the workspace it is far narrower
+    than a step of the circle. Only the choice of the certificate; :meth:`_Prepared.slack`
+    proves."""
     h = pre.h
     GN = np.einsum("kjnm,kpm->kjpn", pre.G, N)  # (K, d, 2, n)
     PGN = np.einsum("kmn,kjpn->kjpm", pre.P, GN)  # (K, d, 2, m)
@@ -243,18 +320,63 @@ def _best_null_direction(pre: _Prepared, N: np.ndarray, angles: int = 32) -> np.
     K = N.shape[0]
     best = np.full(K, -np.inf)
     arg = np.zeros(K)
-    step = 2.0 * np.pi / angles
-    for a0 in np.arange(angles) * step:
-        sc, _ = score(np.full(K, a0))
+    lo, hi, arc = _positive_arc(N)
+    width = np.where(arc, hi - lo, 2.0 * np.pi)
+    start = np.where(arc, lo, 0.0)
+    step = width / angles
+    for q in range(angles):
+        a = start + (q + 0.5) * step
+        sc, _ = score(a)
         better = sc > best
-        best[better], arg[better] = sc[better], a0
+        best[better], arg[better] = sc[better], a[better]
     centre = arg.copy()
-    for t in np.linspace(-step, step, angles // 4 + 1):
+    for t in np.linspace(-1.0, 1.0, angles // 4 + 1):
+        t = t * step
         a = centre + t
         sc, _ = score(a)
         better = sc > best
         best[better], arg[better] = sc[better], a[better]
     return score(arg)[1]
+
+
+def _centre_of_tensions(mu, N, t_min, t_max):
+    """A point well inside the tensions that supply the same wrench, (K, m): with ``x`` the
+    coordinates of the null space of W₀ (dimension q = 1 or 2), the set ``t_min ≤ μ + Nᵀx ≤
+    t_max`` is an interval or a polygon; this is the mean of its vertices (every pair of the 2m
+    lines that meet within all the limits), so inside it. The QP's μ nearest the middle of the
+    limits lies on a limit wherever the middle is not reachable, and there no box is proven.
+    NaN where μ is not finite or the set has no vertex. Only the choice of the certificate."""
+    _, q, m = N.shape
+    out = np.full(mu.shape, np.nan)
+    fin = np.all(np.isfinite(mu), axis=1)
+    if not fin.any():
+        return out
+    mu_f, Nt = mu[fin], N[fin].transpose(0, 2, 1)  # (k, m), (k, m, q)
+    L = np.concatenate([Nt, Nt], axis=1)  # line normals, (k, 2m, q)
+    c = np.concatenate([t_min[None] - mu_f, t_max[None] - mu_f], axis=1)  # L x = c
+    scale = np.maximum(np.max(np.abs(t_max)), 1.0)
+    if q == 1:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            pts = (c / L[:, :, 0])[:, :, None]  # (k, 2m, 1)
+    else:
+        a, b = np.triu_indices(2 * m, 1)
+        det = L[:, a, 0] * L[:, b, 1] - L[:, a, 1] * L[:, b, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            px = (c[:, a] * L[:, b, 1] - c[:, b] * L[:, a, 1]) / det
+            py = (L[:, a, 0] * c[:, b] - L[:, b, 0] * c[:, a]) / det
+        pts = np.stack([px, py], axis=2)  # (k, pairs, 2)
+    t = mu_f[:, None, :] + np.einsum("kpq,kmq->kpm", np.where(np.isfinite(pts), pts, 0.0), Nt)
+    tol = 1e-9 * scale
+    vertex = np.all(np.isfinite(pts), axis=2)
+    vertex &= np.all((t >= t_min - tol) & (t <= t_max + tol), axis=2)
+    count = vertex.sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        xc = np.einsum("kp,kpq->kq", vertex, np.where(vertex[:, :, None], pts, 0.0))
+        xc = xc / count[:, None]
+    centre = mu_f + np.einsum("kq,kmq->km", xc, Nt)
+    centre[count == 0] = np.nan
+    out[fin] = centre
+    return out
 
 
 def tension_certificate(
@@ -268,8 +390,11 @@ def tension_certificate(
     t_max: np.ndarray,
     min_length: float,
     search: int = SEARCH_STEPS,
-) -> np.ndarray:
-    """Which boxes the certificate proves inside (module docstring), shape (K,) bool.
+    scores: bool = False,
+):
+    """Which boxes the certificate proves inside (module docstring), shape (K,) bool; with
+    ``scores`` also each axis's cost in the final certificate, (K, d) (:meth:`_Prepared.slack`;
+    NaN where no certificate was computed), to choose the axis to bisect.
 
     Parameters
     ----------
@@ -294,10 +419,10 @@ def tension_certificate(
     mu = np.array(mu, dtype=float)
     args = (C0, G, ell, half, b, t_min, t_max, min_length)
     pre = _Prepared(*args, weights=_weights(mu, t_min, t_max))
-    best = pre.slack(mu, closure)
+    best, axis_cost = pre.slack(mu, closure, scores=True)
     todo = np.flatnonzero(~(best > 0) & pre.good)
     if not len(todo) or m <= n or (search <= 0 and not (closure and m - n == 2)):
-        return best > 0
+        return (best > 0, axis_cost) if scores else best > 0
     sub = pre.take(todo)
     Q, _ = np.linalg.qr(sub.C.transpose(0, 2, 1), mode="complete")
     N = Q[:, :, n:].transpose(0, 2, 1)  # (k', m − n, m): a basis of the null space of W₀
@@ -314,8 +439,13 @@ def tension_certificate(
         step = 0.5 * size
     else:
         bad = ~np.all(np.isfinite(x), axis=1)
+        if m - n in (1, 2) and np.all(np.isfinite(t_max)):  # the QP's μ sits on a limit
+            centred = _centre_of_tensions(x, N, t_min, t_max)
+            x = np.where(np.isfinite(centred), centred, x)
+            bad = ~np.all(np.isfinite(x), axis=1)
         x[bad] = 0.5 * (pre.t_min + pre.t_max)[None]  # a poor start; the search moves it
         step = np.full(len(todo), 0.25 * float(np.max(pre.t_max - pre.t_min)))
+        step = np.where(bad, step, 0.05 * step)  # from the centre, a finer search
     sub = _Prepared(*(a[todo] if np.ndim(a) and len(a) == len(C0) else a for a in args),
                     weights=_weights(x, t_min, t_max))  # fmt: skip
     cur = sub.slack(x, closure)
@@ -339,4 +469,7 @@ def tension_certificate(
         live[idx] = ~(cur[idx] > 0)
     out = best > 0
     out[todo] = cur > 0
-    return out
+    if not scores:
+        return out
+    axis_cost[todo] = sub.slack(x, closure, scores=True)[1]
+    return out, axis_cost

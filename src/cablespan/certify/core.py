@@ -4,8 +4,10 @@ The sweep box is bisected level by level. At each level every box still undeterm
 in **one** batched compiled call (:func:`cablespan.feasible.feasible_poses` at the box centres,
 parallel over boxes, times the orientation cells): a box whose centre margin exceeds the bound of
 :mod:`.bounds` is proven inside, one whose margin is below minus the bound is proven outside, and
-the others are bisected along their widest axis (all axes in metres) until their widest edge is
-at most ``tol`` or the box budget ``max_boxes`` is spent. Proofs are in :mod:`.bounds`.
+the others are bisected until their widest edge is at most ``tol`` or the box budget
+``max_boxes`` is spent: along the edge that costs the affine proof most (:func:`_split_axis`),
+else the widest (all axes in metres). Proofs are in :mod:`.bounds`, :mod:`.affine` and
+:mod:`.separate`.
 
 An orientation box (planar: a θ interval; spatial: roll–pitch–yaw ranges) certifies the *total*
 workspace: the poses held at every orientation of the box. It is cut once into cells of at most
@@ -29,7 +31,7 @@ from ..model.structure import CABLE_LENGTH_REL
 from . import margins as _margins
 from .affine import affine_columns, tension_certificate
 from .bounds import INFLATE, SLACK, BoxGeometry, unit_wrench_motion
-from .separate import separated, separating_direction
+from .separate import closure_direction, separated, separating_direction
 
 __all__ = ["DEFAULT_TOL", "ORIENTATION_CELL", "Certificate", "certify"]
 
@@ -208,26 +210,39 @@ def _orientation_cells(robot, orientations) -> tuple[np.ndarray, np.ndarray, flo
 def _affine_decide(
     robot, crit, geo, code, centres, half, rotation, orient, min_length, centre_in=None
 ):
-    """(inside, outside) by :func:`.affine.tension_certificate` (every required point) and
-    :func:`.separate.separated` (one required point). ``centre_in`` (K,) bool, optional: the
+    """(inside, outside, scores) by :func:`.affine.tension_certificate` (every required point)
+    and :func:`.separate.separated` (one required point). ``centre_in`` (K,) bool, optional: the
     centre's margin is > 0; only those boxes try the inside proof, only the others the outside
     one (a box holds its centre; the margin only chooses which proof to try: either proves
-    whatever it says by itself)."""
+    whatever it says by itself). ``scores`` (K, d): what each position axis costs the proof
+    that was tried (the first required point whose certificate failed; the sum over the
+    separating directions), NaN where none was computed: the axis to bisect."""
     K = len(centres)
+    d = half.shape[1]
     try_in = np.ones(K, dtype=bool) if centre_in is None else np.asarray(centre_in, dtype=bool)
     try_out = np.ones(K, dtype=bool) if centre_in is None else ~try_in
     C0, ell, G = affine_columns(geo, code, centres, rotation)
     ins = try_in.copy()
     outs = np.zeros(K, dtype=bool)
+    sc_in = np.full((K, d), np.nan)
+    sc_out = np.zeros((K, d))
     for mu, b, lo, hi, tstar in crit.targets(robot, centres, orient):
         i = np.flatnonzero(ins)
         if len(i):
-            ins[i] = tension_certificate(C0[i], G[i], ell[i], half[i], mu[i], b, lo, hi, min_length)
+            ins[i], sc = tension_certificate(
+                C0[i], G[i], ell[i], half[i], mu[i], b, lo, hi, min_length, scores=True
+            )
+            sc_in[i] = sc
         j = np.flatnonzero(try_out & ~outs)
         if len(j):
             nu = separating_direction(C0[j], tstar[j], b)
-            outs[j] = separated(C0[j], G[j], ell[j], half[j], nu, b, lo, hi)
-    return ins & ~outs, outs & ~ins
+            if crit.name == "closure":  # the most separating facet of the hull, where found
+                nf = closure_direction(C0[j])
+                nu = np.where(np.isfinite(nf[:, :1]), nf, nu)
+            outs[j], sc = separated(C0[j], G[j], ell[j], half[j], nu, b, lo, hi, scores=True)
+            sc_out[j] += sc
+    scores = np.where(try_in[:, None], sc_in, np.where(try_out[:, None], sc_out, np.nan))
+    return ins & ~outs, outs & ~ins, scores
 
 
 def _affine_inside(robot, crit, geo, code, centres, half, rotation, orient, min_length):
@@ -250,12 +265,14 @@ class _Context:
     min_length: float
     affine_ok: bool
     orient0: Any
+    adaptive: bool = True
 
 
 def _decide(ctx: _Context, active: np.ndarray):
-    """(inside, outside, stats) of the boxes ``active`` (K, 2, d): the Lipschitz bound of
-    :mod:`.bounds` at every orientation cell in one compiled call, then the affine proofs of
+    """(inside, outside, stat, scores) of the boxes ``active`` (K, 2, d): the Lipschitz bound
+    of :mod:`.bounds` at every orientation cell in one compiled call, then the affine proofs of
     :mod:`.affine` and :mod:`.separate` on the boxes it leaves undetermined (one orientation).
+    ``scores`` (K, d): each axis's cost in the affine proof (NaN: none; :func:`_split_axis`).
     Each box is decided from its own numbers only: chunks of a level give the same labels."""
     robot, crit = ctx.robot, _margins.get(ctx.criterion)
     Rs, thetas, phi, code, d = ctx.Rs, ctx.thetas, ctx.phi, ctx.code, ctx.d
@@ -301,11 +318,12 @@ def _decide(ctx: _Context, active: np.ndarray):
     outside = np.any(finite & (s < -bound), axis=1) & ~inside
     n_in, n_out = int(inside.sum()), int(outside.sum())
     t_affine = time.perf_counter()
+    scores = np.full((K, d), np.nan)
     if affine_ok:  # the tension certificate of .affine, where the bound did not decide
         und = np.flatnonzero(~inside & ~outside)
         if len(und):
             centre_in = finite[und, 0] & (s[und, 0] > 0.0)
-            ins_a, out_a = _affine_decide(
+            ins_a, out_a, scores[und] = _affine_decide(
                 robot, crit, geo, code, c3[und], half[und], Rs[0], orient0, min_length, centre_in
             )
             inside[und], outside[und] = ins_a, out_a
@@ -318,7 +336,7 @@ def _decide(ctx: _Context, active: np.ndarray):
         "inside_affine": int(inside.sum()) - n_in,
         "outside_affine": int(outside.sum()) - n_out,
     }
-    return inside, outside, stat
+    return inside, outside, stat, scores
 
 
 #: Boxes per Dask task (a level is cut into tasks of about this many boxes).
@@ -334,7 +352,20 @@ def _decide_on_dask(client, ctx_remote, active: np.ndarray):
     inside = np.concatenate([r[0] for r in results])
     outside = np.concatenate([r[1] for r in results])
     stat = {k: sum(r[2][k] for r in results) for k in results[0][2]}
-    return inside, outside, stat
+    scores = np.concatenate([r[3] for r in results])
+    return inside, outside, stat, scores
+
+
+def _split_axis(width: np.ndarray, scores: np.ndarray, tol: float) -> np.ndarray:
+    """The axis to bisect each box along, (K,): among the edges still wider than ``tol``, the
+    one the affine proof says costs it most (``scores``), else the widest. Near a flat face of
+    the workspace only the normal axis costs much, so the boxes there become slabs instead of
+    cubes. Only the choice of the cut: every box is still proven by its own numbers."""
+    open_ = width > tol
+    sc = np.where(open_ & np.isfinite(scores), scores, -1.0)
+    widest = np.argmax(np.where(open_, width, -1.0), axis=1)
+    has = np.any(sc > 0, axis=1)
+    return np.where(has, np.argmax(sc, axis=1), widest)
 
 
 def _levels(active, ctx, client, ctx_remote, C, max_boxes, tol, ins, outs, unds, profile):
@@ -357,14 +388,15 @@ def _levels(active, ctx, client, ctx_remote, C, max_boxes, tol, ins, outs, unds,
         levels += 1
         t_level = time.perf_counter()
         if client is None:
-            inside, outside, stat = _decide(ctx, active)
+            inside, outside, stat, scores = _decide(ctx, active)
         else:
-            inside, outside, stat = _decide_on_dask(client, ctx_remote, active)
+            inside, outside, stat, scores = _decide_on_dask(client, ctx_remote, active)
         evaluations += K * C
         profile.append({"boxes": K * C, **stat})
         ins.append(active[inside])
         outs.append(active[outside])
-        rest = active[~inside & ~outside]
+        keep = ~inside & ~outside
+        rest, scores = active[keep], scores[keep]
         profile[-1]["total_s"] = time.perf_counter() - t_level
         if spent:
             unds.append(rest)
@@ -376,7 +408,7 @@ def _levels(active, ctx, client, ctx_remote, C, max_boxes, tol, ins, outs, unds,
         unds.append(rest[done])
         rest = rest[~done]
         width = width[~done]
-        axis = np.argmax(width, axis=1)
+        axis = _split_axis(width, scores[~done], tol) if ctx.adaptive else np.argmax(width, 1)
         mid = (rest[np.arange(len(rest)), 0, axis] + rest[np.arange(len(rest)), 1, axis]) / 2.0
         left, right = rest.copy(), rest.copy()
         left[np.arange(len(rest)), 1, axis] = mid
@@ -397,6 +429,7 @@ def certify(
     max_boxes: int | None = None,
     use_affine: bool = True,
     scheduler: Any = None,
+    split: str = "cost",
 ) -> Certificate:
     """Certified workspace of ``robot``: boxes proven inside, outside, and undetermined.
 
@@ -423,6 +456,10 @@ def certify(
         Also try the tension certificate over affine columns (:mod:`.affine`) on the boxes the
         Lipschitz bound leaves undetermined, at one orientation (default True; False measures
         what it adds).
+    split : str
+        How an undetermined box is bisected: ``"cost"`` (default) along the edge that costs
+        its affine proof most (:func:`_split_axis`; near a flat face of the workspace the
+        boxes become slabs), ``"widest"`` along its widest edge (metres).
     scheduler : str or distributed.Client, optional
         Decide each level's boxes as Dask tasks on this cluster (an address like
         ``tcp://HOST:8786``, or a client), in chunks of :data:`DASK_CHUNK` boxes; the labels
@@ -461,7 +498,12 @@ def certify(
         orient0 = float(thetas[0])
     elif code == 3:
         orient0 = Rs[0]
-    ctx = _Context(robot, crit.name, Rs, thetas, phi, code, d, eps, min_length, affine_ok, orient0)
+    if split not in ("cost", "widest"):
+        raise ArgumentError("split", f"expected 'cost' or 'widest', got {split!r}")
+    ctx = _Context(
+        robot, crit.name, Rs, thetas, phi, code, d, eps, min_length, affine_ok, orient0,
+        adaptive=split == "cost",
+    )  # fmt: skip
     client = ctx_remote = None
     session = contextlib.ExitStack()
     if scheduler is not None:
