@@ -242,3 +242,22 @@ def test_cli_certify_writes_store_recording_figure(tmp_path, capsys):
     assert not bad.exists() and not (tmp_path / "bad.rrd").exists()
     assert main(["certify", robot, "--out", robot]) == 1  # never overwrite the input
     assert "cablespan certify: error:" in capsys.readouterr().err
+
+
+def test_spatial_recording_shows_inside_boxes_and_undetermined_dots(tmp_path):
+    """In 3-D the undetermined layer wraps the inside boxes; drawn as faces or wire edges it hid
+    them (looked at in the viewer), so it is one dot per box centre. Read back with rerun's
+    reader: the dots are the centres, the inside boxes the certificate's."""
+    from cablespan.certify import certify
+    from cablespan.outputs.certify_views import write_certificate_recording
+    from rrd_helpers import column, read_rrd
+
+    robot = load_robot(ROBOTS / "spatial_point_4cables.toml")
+    cert = certify(robot, tol=0.05, max_boxes=3000)
+    assert len(cert.undetermined) and len(cert.inside)
+    ents = read_rrd(write_certificate_recording(robot, cert, tmp_path / "c.rrd"))
+    (dots,) = column(ents["/certify/undetermined"], "Points3D:positions", True)
+    centres = (cert.undetermined[:, 0] + cert.undetermined[:, 1]) / 2
+    assert np.allclose(np.asarray(dots, dtype=float), centres, atol=1e-6)
+    (halves,) = column(ents["/certify/inside"], "Boxes3D:half_sizes", True)
+    assert len(halves) == len(cert.inside)

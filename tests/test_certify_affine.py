@@ -204,3 +204,36 @@ def test_positive_arc_matches_dense_angles():
     for k in np.flatnonzero(arc):
         inside = np.angle(np.exp(1j * (a - (lo[k] + hi[k]) / 2))) ** 2 < ((hi[k] - lo[k]) / 2) ** 2
         assert np.sum(pos[k] != inside) <= 2  # at most the samples on the arc's two ends
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"split": "longest"}, "split"),
+        ({"tol": -1.0}, "tol"),
+        ({"tol": float("nan")}, "tol"),
+        ({"max_boxes": 0}, "max_boxes"),
+        ({"bounds": [[0.0, 1.0]]}, "bounds"),
+        ({"bounds": [[1.0, 0.0], [0.0, 1.0]]}, "bounds"),
+    ],
+)
+def test_bad_arguments_name_their_field(kwargs, field):
+    from cablespan.errors import ArgumentError
+
+    robot = load_robot(ROBOTS / "point_xz_4cables.toml")
+    with pytest.raises(ArgumentError, match=field):
+        core.certify(robot, **kwargs)
+
+
+def test_both_splits_are_sound_and_cost_split_makes_slabs():
+    """The bisection rule only chooses cuts: both brackets hold the true area (1 m², the
+    anchors' square); the cost rule leaves boxes with a long and a short edge along the
+    square's sides, the widest rule only squares and 2:1 boxes."""
+    robot = load_robot(ROBOTS / "point_xz_4cables.toml")
+    for split in ("cost", "widest"):
+        c = core.certify(robot, tol=2e-3, max_boxes=20_000, split=split)
+        lo, hi = c.bracket
+        assert lo < 1.0 < hi
+        w = c.inside[:, 1] - c.inside[:, 0]
+        ratio = np.max(w, axis=1) / np.min(w, axis=1)
+        assert (ratio.max() > 2.5) == (split == "cost")  # measured: 128 and 2

@@ -48,6 +48,21 @@ exist (static, feasible: **inside**, for every required vertex, each with its ow
 Every cable must also be longer than the kernels' zero-length bound over the box:
 ``ℓ_i − |h| > min_length``.
 
+**Tension to first order.** The product of the two intervals lets μ_i and ρ_i move their
+worst ways independently; both move with the pose. Split ``μ_i(p) = μ_i + L_i + R_i`` with
+``L_i = −Σ_j Δp_j (P G_j μ)_i`` (the first-order part of ``P z``; ``|L_i| ≤ Σ_j h_j |(P G_j
+μ)_i|``) and ``|R_i| ≤ Δ_i − Σ_j h_j |(P G_j μ)_i|`` (the rest of Δ_i: ``P r₀`` and the
+remainder), and ``ρ_i(p) = 1 + ρ_L + ρ_R`` with ``ρ_L = −û·Δp/ℓ_i`` (``|ρ_L| ≤ s_i/ℓ_i``) and
+``ρ_R ∈ [0, ρ₂]``, ``ρ₂ = |h|²/(2ℓ_i(ℓ_i − s_i))`` (+κ) (the bounds of ``|v|`` above). Then
+
+    t_i(p) − μ_i = (L_i + μ_i ρ_L) + R_i (1 + ρ_L + ρ_R) + μ_i ρ_R + L_i (ρ_L + ρ_R),
+    |t_i(p) − μ_i| ≤ D_i := Σ_j h_j |a_ij| + |R_i| (1 + s_i/ℓ_i + ρ₂) + |μ_i| ρ₂
+                            + Σ_j h_j |(P G_j μ)_i| (s_i/ℓ_i + ρ₂),
+
+``a_ij = −(P G_j μ)_i − μ_i û_j/ℓ_i``: the two first orders are summed before the absolute
+value. Each tension's interval is the intersection of ``[μ_i − D_i, μ_i + D_i]`` with the
+product above (each holds t_i(p), so both do), all multiplied by ``1 + η``.
+
 **Rounding.** W₀, G_j, P, r₀ are computed in float64; the true W₀ and G_j differ from the
 computed ones by a few units in the last place of their entries (|c_i| ≈ 1, |g_ij| ≤ α_i (1 +
 |b̃_i|/L)). The bound adds ``η (1 + ‖W₀‖_F) ‖P‖_F`` to e (times |P_i| to q_i) and

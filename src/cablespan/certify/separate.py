@@ -25,11 +25,29 @@ p, ``Σ_F t*_i γ_i + Σ_j Δp_j Σ_F t*_i ν·g_ij``, so
 
 exact to first order (on CoGiRo's static workspace the corner bound grows some 16 times faster
 with the box than the distance it must beat; this one about as fast), and the smaller of the two
-bounds is used. If ``S < ν·b − ε`` the
+bounds is used (with ``η = 0`` in the tracking bound below). If ``S < ν·b − ε`` the
 required point b (constant over the box at one R) is not in Z(p) for any pose: the box is
 **outside** (static, feasible: one required vertex suffices). For **closure** (t in [0, ∞)):
 if every ``γ_i + β_i < −ε`` then ``ν·w < 0`` for every nonnegative combination w ≠ 0 of the
 columns, so ν is not one: no pose of the box is wrench-closure.
+
+**Tracking.** A direction may move with the pose: any ``ν(p)`` proves the box outside if
+``σ_Z(p)(ν(p)) < ν(p)·b`` for every pose of it. Take ``ν(p) = ν + Σ_j Δp_j η_j``. Then
+``x_i(p) = ν(p)·c_i(p) = γ_i + Σ_j Δp_j a_ij + Σ_(j,l) Δp_j Δp_l η_j·g_il`` exactly, with
+``a_ij = ν·g_ij + η_j·c_i(p₀)``, so ``x_i ∈ [γ_i − β'_i, γ_i + β'_i]``,
+``β'_i = Σ_j h_j |a_ij| + Q_i``, ``Q_i = Σ_(j,l) h_j h_l |η_j·g_il|``. With F now the columns of
+one sign under β'_i and t*_i as above,
+
+    σ_Z(p)(ν(p)) − ν(p)·b ≤ Σ_F t*_i γ_i − ν·b + Σ_j h_j |Σ_F t*_i a_ij − η_j·b|
+        + Σ_F |t*_i| (Q_i + (|γ_i| + β'_i) σ_i) + Σ_(i ∉ F) max_corners(β'_i),
+
+and the box is outside if this is < −ε (ε multiplied by ``1 + Σ_j h_j |η_j|``, the largest
+|ν(p)|). η = 0 is the signed sum. The support has a kink at every column that ν meets at 0
+(the least-violation tensions strictly within their limits): a fixed ν pays the full t_max
+there at first order, while the distance itself does not (the nearest direction turns).
+:func:`_tracking` chooses the least-norm η_j with ``η_j·c_i(p₀) = −ν·g_ij`` on those columns,
+so that they stay at 0 to first order and only ``Q_i`` (second order) is left. The smaller of
+this bound and the corner bound of the fixed ν is used: either proves the box by itself.
 
 **The direction.** ν is the centre's separating direction from the tension QP
 (:func:`cablespan.tensions`): where no tension in the limits supplies b, the QP returns the

@@ -46,6 +46,13 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         "--max-boxes", type=int, metavar="N", help="budget of box margins (default 4,000,000)"
     )
     parser.add_argument(
+        "--split",
+        choices=("cost", "widest"),
+        default="cost",
+        help="bisect an undetermined box along the edge that costs its proof most (default; "
+        "boxes near a flat face become slabs) or along its widest edge",
+    )
+    parser.add_argument(
         "--theta",
         type=float,
         nargs="+",
@@ -121,6 +128,7 @@ def run(args: argparse.Namespace) -> int:
         tol=args.tol,
         max_boxes=args.max_boxes,
         scheduler=args.scheduler,
+        split=args.split,
     )
     print(cert)
     if store is None:

@@ -5,7 +5,9 @@ recording (``world/frame/``), the inside boxes green under ``certify/inside``, t
 layer amber under ``certify/undetermined`` and the outside boxes grey under ``certify/outside``,
 hidden by default (one click on their eye in the blueprint tree shows them), and a markdown
 document ``certify/summary`` with the bracket and the counts. ``Boxes2D`` for a planar robot
-(y up), ``Boxes3D`` (wire edges) for a spatial one. Written through a temporary file and
+(y up); for a spatial one ``Boxes3D`` (inside solid, outside wire edges), and the undetermined
+layer as one dot per box centre (a thin shell around the inside boxes: as faces or wire edges it
+hid them in the viewer). Written through a temporary file and
 renamed into place (:class:`cablespan.outputs.rerun.recording.RecordingFile`).
 
 The figure (:func:`certificate_figure`): a planar robot's boxes; for a spatial robot, the boxes
@@ -68,6 +70,9 @@ def write_certificate_recording(robot: Any, cert: Any, path: str | Path) -> Path
             entities.append(entity)
             if planar:
                 arch = rr.Boxes2D(centers=centres, half_sizes=halves, colors=[COLORS[name]])
+            elif name == "undetermined":  # a thin shell around the inside boxes: as faces or
+                # wire edges it hid them, so each box is a dot at its centre (1.5 px)
+                arch = rr.Points3D(centres, radii=[-1.5], colors=[COLORS[name]])
             else:
                 arch = rr.Boxes3D(
                     centers=centres,
@@ -86,7 +91,7 @@ def write_certificate_recording(robot: Any, cert: Any, path: str | Path) -> Path
                 "| boxes | colour | label |",
                 "|---:|---|---|",
                 f"| {len(cert.inside)} | green | inside (proven) |",
-                f"| {len(cert.undetermined)} | amber | undetermined |",
+                f"| {len(cert.undetermined)} | amber{'' if planar else ' dots'} | undetermined |",
                 f"| {len(cert.outside)} | grey, hidden | outside (proven) |",
             ]
         )
