@@ -379,7 +379,10 @@ def _levels(active, ctx, client, ctx_remote, C, max_boxes, tol, ins, outs, unds,
         if evaluations + K * C > max_boxes:  # the budget: the largest boxes first, then stop
             spent = True
             take = (max_boxes - evaluations) // C
-            order = np.argsort(-np.prod(active[:, 1] - active[:, 0], axis=1), kind="stable")
+            vol = np.prod(active[:, 1] - active[:, 0], axis=1)
+            # boxes of one size tie exactly, whatever the rounding of their corners (units, a
+            # far-away origin): then the order of the level decides, not the last bits
+            order = np.argsort(-np.round(vol / np.max(vol), 9), kind="stable")
             unds.append(active[order[take:]])
             active = active[order[:take]]
             K = take
