@@ -45,13 +45,17 @@ COMMANDS = (
      "--criterion", "dynamic", "--out", "W/ipanema_2_motion.rrd"],
     ["certify", "docs/examples/sliver.toml", "--tol", "0.0005",
      "--out", "W/sliver_certified.zarr"],
+    ["certify", "robots/ipanema_1.toml", "--tol", "0.001", "--max-boxes", "300000",
+     "--out", "W/ipanema_1_certified.zarr"],
     ["design", "robots/examples/point_xz_3_design.toml", "--out", "W/design",
      "--budget", "90", "--seed", "0"],
 )  # fmt: skip
 
 #: what those commands write and would refuse to overwrite: removed first (a rerun of --work)
 FRESH = ("ipanema_2_motion.rrd", "ipanema_2_motion_tensions.csv", "ipanema_2_motion_tensions.png",
-         "sliver_certified.zarr", "sliver_certified.rrd", "sliver_certified.png")  # fmt: skip
+         "sliver_certified.zarr", "sliver_certified.rrd", "sliver_certified.png",
+         "ipanema_1_certified.zarr", "ipanema_1_certified.rrd",
+         "ipanema_1_certified.png")  # fmt: skip
 
 #: (picture, source file in the work directory, screenshot step or None for a figure, what it
 #: shows, the command that made the source)
@@ -98,6 +102,11 @@ ITEMS = (
     ("rrd_certify.png", "sliver_certified.rrd", 0,
      "a certificate: boxes proven inside (green), undetermined (amber)",
      "cablespan certify docs/examples/sliver.toml --tol 0.0005 --out W/sliver_certified.zarr"),
+    ("rrd_certify_spatial.png", "ipanema_1_certified.rrd", 0,
+     "IPAnema 1's certified closure workspace: the inside boxes green, the undetermined layer "
+     "a few millimetres thick as amber dots (one per box), the outside hidden",
+     "cablespan certify robots/ipanema_1.toml --tol 0.001 --max-boxes 300000 "
+     "--out W/ipanema_1_certified.zarr"),
     ("rrd_design.png", "design/design.rrd", 0,
      "a design run: the candidate frames of each generation, the best one orange",
      "cablespan design robots/examples/point_xz_3_design.toml --out W/design --budget 90 "
@@ -131,6 +140,9 @@ ITEMS = (
      "(written by the motion recording)"),
     ("fig_certify.png", "sliver_certified.png", None,
      "the certificate's boxes", "(written by cablespan certify)"),
+    ("fig_certify_spatial.png", "ipanema_1_certified.png", None,
+     "a spatial certificate's boxes met by three slices z = const",
+     "(written by cablespan certify of IPAnema 1)"),
     ("fig_design_convergence.png", "design/convergence.png", None,
      "the design run's convergence: every evaluation and the best so far",
      "(written by cablespan design)"),

@@ -237,3 +237,28 @@ def test_both_splits_are_sound_and_cost_split_makes_slabs():
         w = c.inside[:, 1] - c.inside[:, 0]
         ratio = np.max(w, axis=1) / np.min(w, axis=1)
         assert (ratio.max() > 2.5) == (split == "cost")  # measured: 128 and 2
+
+
+def test_tension_centres_lie_inside_the_limits():
+    """The certificate's start (cablespan.certify.centring) supplies the same wrench (it moves
+    μ in the null space only) and lies within the limits; against a dense sample of the null
+    plane, it is found wherever such tensions exist."""
+    from cablespan.certify.centring import tension_centres
+
+    rng = np.random.default_rng(11)
+    K, m, n = 400, 8, 6
+    W = rng.normal(size=(K, n, m))
+    Q, _ = np.linalg.qr(W.transpose(0, 2, 1), mode="complete")
+    N = Q[:, :, n:].transpose(0, 2, 1)
+    lo, hi = np.full(m, 100.0), np.full(m, 5000.0)
+    mu = rng.uniform(0.0, 5100.0, (K, m))  # some outside the limits: a particular solution
+    c = tension_centres(mu, N, lo, hi)
+    found = np.all(np.isfinite(c), axis=1)
+    assert np.allclose(np.einsum("knm,km->kn", W[found], c[found] - mu[found]), 0.0, atol=1e-8)
+    assert np.all(c[found] >= lo - 1e-6) and np.all(c[found] <= hi + 1e-6)
+    g = np.linspace(-6000.0, 6000.0, 241)
+    X, Y = np.meshgrid(g, g)
+    grid = np.stack([X.ravel(), Y.ravel()])  # (2, P)
+    t = mu[:, :, None] + np.einsum("kqm,qp->kmp", N, grid)
+    exists = np.any(np.all((t >= lo[None, :, None]) & (t <= hi[None, :, None]), axis=1), axis=1)
+    assert exists.sum() >= 50 and np.all(found[exists])

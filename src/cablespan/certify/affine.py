@@ -75,6 +75,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .centring import tension_centres
+
 __all__ = ["CLOSURE_SPAN", "ETA", "SEARCH_STEPS", "affine_columns", "tension_certificate"]
 
 #: Rounding allowance η (module docstring).
@@ -354,46 +356,6 @@ def _best_null_direction(pre: _Prepared, N: np.ndarray, angles: int = 32) -> np.
     return score(arg)[1]
 
 
-def _centre_of_tensions(mu, N, t_min, t_max):
-    """A point well inside the tensions that supply the same wrench, (K, m): with ``x`` the
-    coordinates of the null space of W₀ (dimension q = 1 or 2), the set ``t_min ≤ μ + Nᵀx ≤
-    t_max`` is an interval or a polygon; this is the mean of its vertices (every pair of the 2m
-    lines that meet within all the limits), so inside it. The QP's μ nearest the middle of the
-    limits lies on a limit wherever the middle is not reachable, and there no box is proven.
-    NaN where μ is not finite or the set has no vertex. Only the choice of the certificate."""
-    _, q, m = N.shape
-    out = np.full(mu.shape, np.nan)
-    fin = np.all(np.isfinite(mu), axis=1)
-    if not fin.any():
-        return out
-    mu_f, Nt = mu[fin], N[fin].transpose(0, 2, 1)  # (k, m), (k, m, q)
-    L = np.concatenate([Nt, Nt], axis=1)  # line normals, (k, 2m, q)
-    c = np.concatenate([t_min[None] - mu_f, t_max[None] - mu_f], axis=1)  # L x = c
-    scale = np.maximum(np.max(np.abs(t_max)), 1.0)
-    if q == 1:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            pts = (c / L[:, :, 0])[:, :, None]  # (k, 2m, 1)
-    else:
-        a, b = np.triu_indices(2 * m, 1)
-        det = L[:, a, 0] * L[:, b, 1] - L[:, a, 1] * L[:, b, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            px = (c[:, a] * L[:, b, 1] - c[:, b] * L[:, a, 1]) / det
-            py = (L[:, a, 0] * c[:, b] - L[:, b, 0] * c[:, a]) / det
-        pts = np.stack([px, py], axis=2)  # (k, pairs, 2)
-    t = mu_f[:, None, :] + np.einsum("kpq,kmq->kpm", np.where(np.isfinite(pts), pts, 0.0), Nt)
-    tol = 1e-9 * scale
-    vertex = np.all(np.isfinite(pts), axis=2)
-    vertex &= np.all((t >= t_min - tol) & (t <= t_max + tol), axis=2)
-    count = vertex.sum(axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        xc = np.einsum("kp,kpq->kq", vertex, np.where(vertex[:, :, None], pts, 0.0))
-        xc = xc / count[:, None]
-    centre = mu_f + np.einsum("kq,kmq->km", xc, Nt)
-    centre[count == 0] = np.nan
-    out[fin] = centre
-    return out
-
-
 def tension_certificate(
     C0: np.ndarray,
     G: np.ndarray,
@@ -455,7 +417,7 @@ def tension_certificate(
     else:
         bad = ~np.all(np.isfinite(x), axis=1)
         if m - n in (1, 2) and np.all(np.isfinite(t_max)):  # the QP's μ sits on a limit
-            centred = _centre_of_tensions(x, N, t_min, t_max)
+            centred = tension_centres(x, N, t_min, t_max)
             x = np.where(np.isfinite(centred), centred, x)
             bad = ~np.all(np.isfinite(x), axis=1)
         x[bad] = 0.5 * (pre.t_min + pre.t_max)[None]  # a poor start; the search moves it
