@@ -2,13 +2,8 @@
 ``prange``): :func:`force_closure_batch`, each grasp as
 :func:`cablespan.grasp.kernel.force_closure_compiled`.
 
-(numba's on-disk cache checks only a function's own file, and the grasp kernels compile in the
-code of five files: support, steps, distance, kernel, batch, and ``cone/basis.py``. Every compiled
-function here is decorated with :data:`cablespan.grasp.support.JIT`, whose ``sources`` list those
-files: :func:`cablespan.jit.njit` keys each cache entry on their contents too, so a change to
-any of them compiles the kernels anew instead of running stale machine code. A new file of
-compiled grasp code goes into that list. :func:`cablespan.version.kernel_fingerprint`, which the
-results stores record, covers them as well.)
+(Compiled with :data:`cablespan.grasp.support.JIT`, whose ``sources`` key numba's cache on
+every grasp kernel file: :mod:`~cablespan.grasp.support` says why.)
 """
 
 from __future__ import annotations

@@ -36,15 +36,9 @@ mapping of W), :mod:`~cablespan.grasp.steps` (the iteration's steps on the activ
 :mod:`~cablespan.grasp.distance` (one target's distance), this module (the per-grasp test:
 Proposition 2 over the targets, the one-query test) and :mod:`~cablespan.grasp.batch` (many
 grasps in parallel). Only distances, iteration counts and the convergence flag are returned (no
-active sets or coefficients); use the reference path for those.
-
-(numba's on-disk cache checks only a function's own file, and the grasp kernels compile in the
-code of five files: support, steps, distance, kernel, batch, and ``cone/basis.py``. Every compiled
-function here is decorated with :data:`cablespan.grasp.support.JIT`, whose ``sources`` list those
-files: :func:`cablespan.jit.njit` keys each cache entry on their contents too, so a change to
-any of them compiles the kernels anew instead of running stale machine code. A new file of
-compiled grasp code goes into that list. :func:`cablespan.version.kernel_fingerprint`, which the
-results stores record, covers them as well.)
+active sets or coefficients); use the reference path for those. All five are compiled with
+:data:`cablespan.grasp.support.JIT`, whose ``sources`` key numba's cache on every one of them
+(:mod:`~cablespan.grasp.support` says why).
 """
 
 from __future__ import annotations
