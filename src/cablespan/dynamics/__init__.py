@@ -8,18 +8,6 @@ motion (the dynamic-feasible workspace, tension distribution along a trajectory)
 required wrenches from here.
 """
 
-from .newton_euler import (
-    MOTION_ROWS,
-    cable_wrenches,
-    gravity_wrenches,
-    inertial_wrenches,
-    platform_inertia,
-)
+from .newton_euler import *  # noqa: F403 (the package exports its one module's names)
+from .newton_euler import __all__ as __all__
 
-__all__ = [
-    "MOTION_ROWS",
-    "cable_wrenches",
-    "gravity_wrenches",
-    "inertial_wrenches",
-    "platform_inertia",
-]

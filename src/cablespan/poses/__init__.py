@@ -6,28 +6,6 @@ planar (θ) or spatial (rotation matrices) robot. A new pose set is a new class 
 ``dims``, ``shape``, ``size``, ``block(slices)`` and ``describe()``.
 """
 
-from .sets import (
-    MAX_GRID_POINTS,
-    MAX_LENGTH,
-    MOTIONS,
-    Orientations,
-    PositionGrid,
-    PositionList,
-    csv_numbers,
-    grid_counts,
-    position_dim,
-    read_csv_lines,
-)
+from .sets import *  # noqa: F403 (the package exports its one module's names)
+from .sets import __all__ as __all__
 
-__all__ = [
-    "MAX_GRID_POINTS",
-    "MAX_LENGTH",
-    "MOTIONS",
-    "Orientations",
-    "PositionGrid",
-    "PositionList",
-    "csv_numbers",
-    "grid_counts",
-    "position_dim",
-    "read_csv_lines",
-]
