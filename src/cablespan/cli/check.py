@@ -167,31 +167,28 @@ def run(args: argparse.Namespace) -> int:
             f"{MAX_CLEARANCE_PAIRS} of cablespan check"
         )
     tf, cm = _closure_quality(robot, P, orientation, notes)  # NaN unless closed
-    out = {
-        "robot": robot.name,
-        "motion": robot.motion,
-        "criterion": crit.name,
-        "holds": bool(res.closure[0]) if holds is None else holds,
-        "position": args.position,
-        "rpy_deg": args.rpy_deg,
-        "theta_deg": args.theta_deg,
-        "closed": bool(res.closure[0]),
-        "valid": bool(res.valid[0]),
-        "distances": res.distances[0].tolist(),
-        "decision_margin": decision_margin,
-        "tension_factor": None if math.isnan(tf) else tf,
-        "closure_margin": None if math.isnan(cm) else cm,
-        "moment_length": float(robot.moment_length),
-        "iterations": int(res.iterations[0]),
-        "interference_free": clear["free"],
-        "clearance": clear["clearance"] if math.isfinite(clear["clearance"]) else None,
-        "closest_pair": clear["closest"],
-        "cables": [
+    out = _record(
+        args,
+        robot,
+        crit,
+        holds=bool(res.closure[0]) if holds is None else holds,
+        closed=bool(res.closure[0]),
+        valid=bool(res.valid[0]),
+        distances=res.distances[0].tolist(),
+        decision_margin=decision_margin,
+        tension_factor=None if math.isnan(tf) else tf,
+        closure_margin=None if math.isnan(cm) else cm,
+        moment_length=float(robot.moment_length),
+        iterations=int(res.iterations[0]),
+        interference_free=clear["free"],
+        clearance=clear["clearance"] if math.isfinite(clear["clearance"]) else None,
+        closest_pair=clear["closest"],
+        cables=[
             {"name": name, "length": float(length), "direction": u[:d].tolist()}
             for name, length, u in zip(robot.cable_names, lengths, directions, strict=True)
         ],
-        "warnings": notes,
-    }
+        warnings=notes,
+    )
     if args.json:
         print(json.dumps(out))
         return 0
@@ -266,6 +263,16 @@ def _closure_quality(robot, P, orientation, notes: list[str]) -> tuple[float, fl
     )
 
 
+def _record(args, robot, crit, **fields) -> dict:
+    """The ``--json`` record: the robot, the criterion (and ``holds``, when given), the pose as
+    given on the command line, then the criterion's own ``fields``, in this order."""
+    head = {"robot": robot.name, "motion": robot.motion, "criterion": crit.name}
+    if "holds" in fields:
+        head["holds"] = fields.pop("holds")
+    pose = {"position": args.position, "rpy_deg": args.rpy_deg, "theta_deg": args.theta_deg}
+    return head | pose | fields
+
+
 def _headline(args, robot, crit, holds: bool, valid: bool) -> str:
     """``NAME at (x, y, z) rpy (…) deg: [NOT ]<criterion>``, with the invalid-pose reason."""
     pose = "(" + ", ".join(f"{x:g}" for x in args.position) + ")"
@@ -301,27 +308,24 @@ def _feasibility(args, robot, notes, crit, part, holds, P, orientation, d) -> in
     res = wf.wrench_feasible(robot, P, orientation, wrenches, margin=True)
     pairs = wf.certificate(robot, P[0], orientation, wrenches)
     mass, _, g = wf.gravity_of(robot)
-    out = {
-        "robot": robot.name,
-        "motion": robot.motion,
-        "criterion": crit.name,
-        "holds": bool(res.feasible[0]) if holds is None else holds,
-        "position": args.position,
-        "rpy_deg": args.rpy_deg,
-        "theta_deg": args.theta_deg,
-        "feasible": bool(res.feasible[0]),
-        "valid": bool(res.valid[0]),
-        "capacity_margin": float(res.capacity_margin[0]),
-        "moment_length": float(res.moment_length),
-        "mass": mass,
-        "gravity": g.tolist() if mass else None,
-        "tension_limits": robot.tension_limits.tolist(),
-        "wrenches": [
+    out = _record(
+        args,
+        robot,
+        crit,
+        holds=bool(res.feasible[0]) if holds is None else holds,
+        feasible=bool(res.feasible[0]),
+        valid=bool(res.valid[0]),
+        capacity_margin=float(res.capacity_margin[0]),
+        moment_length=float(res.moment_length),
+        mass=mass,
+        gravity=g.tolist() if mass else None,
+        tension_limits=robot.tension_limits.tolist(),
+        wrenches=[
             {"external": we.tolist(), "tensions": None if t is None else t.tolist()}
             for we, t in pairs
         ],
-        "warnings": notes,
-    }
+        warnings=notes,
+    )
     if args.json:
         print(json.dumps(out, allow_nan=True))
         return 0
@@ -359,30 +363,27 @@ def _dynamic(args, robot, notes, crit, P, orientation, d) -> int:
     res = dynamic_feasible(robot, P, orientation, margin=True)
     worst = worst_combination(robot, P[0], orientation)
     t = worst["tensions"]
-    out = {
-        "robot": robot.name,
-        "motion": robot.motion,
-        "criterion": crit.name,
-        "position": args.position,
-        "rpy_deg": args.rpy_deg,
-        "theta_deg": args.theta_deg,
-        "feasible": bool(res.feasible[0]),
-        "valid": bool(res.valid[0]),
-        "capacity_margin": float(res.capacity_margin[0]),
-        "moment_length": float(res.moment_length),
-        "acceleration_box": None if res.box is None else res.box.tolist(),
-        "velocity": res.velocity.tolist(),
-        "combinations": worst["combinations"],
-        "worst": {
+    out = _record(
+        args,
+        robot,
+        crit,
+        feasible=bool(res.feasible[0]),
+        valid=bool(res.valid[0]),
+        capacity_margin=float(res.capacity_margin[0]),
+        moment_length=float(res.moment_length),
+        acceleration_box=None if res.box is None else res.box.tolist(),
+        velocity=res.velocity.tolist(),
+        combinations=worst["combinations"],
+        worst={
             "acceleration": worst["acceleration"].tolist(),
             "wrench": worst["wrench"].tolist(),
             "capacity_margin": worst["capacity_margin"],
             "supply": worst["supply"].tolist(),
             "tensions": None if t is None else t.tolist(),
         },
-        "tension_limits": robot.tension_limits.tolist(),
-        "warnings": notes,
-    }
+        tension_limits=robot.tension_limits.tolist(),
+        warnings=notes,
+    )
     if args.json:
         print(json.dumps(out, allow_nan=True))
         return 0

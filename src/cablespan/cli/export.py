@@ -13,7 +13,6 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         parser,
         "caspr",
         _run_caspr,
-        help="CASPR's bodies and cables XML (darwinlau/CASPR)",
         description="Write FILE.toml as CASPR's <stem>_bodies.xml and <stem>_cables.xml in DIR "
         "(created if needed; the stem is [source].file's, else the robot's name). Attachments "
         "are written relative to the joint frame; the joint range is the default sweep's.",

@@ -15,21 +15,24 @@ from pathlib import Path
 from ..errors import OutputError
 from .paths import Output, check_inputs, check_outputs, check_readable
 
+#: The file formats of ``cablespan import`` and ``export``: name -> one line of help.
+FORMATS = {"caspr": "CASPR's bodies and cables XML (darwinlau/CASPR)"}
+
 
 def format_parser(
     parser: argparse.ArgumentParser,
     name: str,
     run: Callable[[argparse.Namespace], int],
     *,
-    help: str,
     description: str,
 ) -> argparse.ArgumentParser:
-    """Add the sub-subcommand ``name`` (a file format) to ``parser``; it runs ``run(args)``."""
+    """Add the sub-subcommand ``name`` (a file format) to ``parser``; it runs ``run(args)``. Its
+    one-line help is the format's, in :data:`FORMATS` (the same for import and export)."""
     sub = getattr(parser, "_formats", None)
     if sub is None:
         sub = parser.add_subparsers(dest="format", metavar="FORMAT", required=True)
         parser._formats = sub
-    p = sub.add_parser(name, help=help, description=description)
+    p = sub.add_parser(name, help=FORMATS[name], description=description)
     p.set_defaults(_format_run=run)
     return p
 
@@ -55,7 +58,6 @@ def add_args(parser: argparse.ArgumentParser) -> None:
         parser,
         "caspr",
         _run_caspr,
-        help="CASPR's bodies and cables XML (darwinlau/CASPR)",
         description="Import a single-link CASPR model (its *_bodies.xml and *_cables.xml) as a "
         "validated cablespan robot file: motion, cables (anchors, attachments, tension limits), "
         "platform mass, com and inertia, a default sweep from the joint range, and [source].",
