@@ -41,12 +41,19 @@ import rerun.blueprint as rrb
 from ..results.views import LABEL_OPEN, grid_spacing
 from .breakdown import breakdown_codes, breakdown_grid
 from .registry import register_writer
-from .rerun.blueprint import eye_on_robot
+from .rerun.blueprint import eye_on_robot, world_view
 from .rerun.panels import color_name
 from .rerun.recording import RecordingFile
-from .rerun.robot import box_edges, log_anchors, log_obstacles, robot_span, y_up_2d
+from .rerun.robot import (
+    box_edges,
+    log_anchors,
+    log_obstacles,
+    robot_span,
+    triangle_mesh,
+    y_up_2d,
+)
 from .shape_rrd import SURFACE_ALPHA
-from .surface import grid_outline, grid_surface, vertex_normals
+from .surface import grid_outline, grid_surface
 
 __all__ = ["write_breakdown_recording"]
 
@@ -91,12 +98,7 @@ def _log_shape(rec, planar, cells, axes, k, color) -> str | None:
             name = f"/workspace/surface/{_entity(color[0])}"
             rec.log(
                 name,
-                rr.Mesh3D(
-                    vertex_positions=V.astype(np.float32),
-                    triangle_indices=F.astype(np.uint32),
-                    vertex_normals=vertex_normals(V, F).astype(np.float32),
-                    albedo_factor=(*[int(c) for c in color[1][:3]], SURFACE_ALPHA),
-                ),
+                triangle_mesh(V, F, (*[int(c) for c in color[1][:3]], SURFACE_ALPHA)),
                 static=True,
             )
     return name
@@ -176,17 +178,11 @@ def _log_breakdown(rec, robot, ds, P, codes, crit) -> rrb.Blueprint:
         rr.TextDocument("\n".join(lines), media_type=rr.MediaType.MARKDOWN),
         static=True,
     )
-    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
     contents = [*world, *shapes, *shown, *hidden]
+    eye = None if planar else eye_on_robot(robot)
     return rrb.Blueprint(
         rrb.Horizontal(
-            Space(
-                name="breakdown",
-                origin="/",
-                contents=[f"+ {e}" for e in contents],
-                overrides={e: rrb.EntityBehavior(visible=False) for e in hidden},
-                **({} if planar else {"eye_controls": eye_on_robot(robot)}),
-            ),
+            world_view(planar, "breakdown", contents, hidden, eye),
             rrb.TextDocumentView(name="counts", origin="/breakdown", contents=["+ /breakdown"]),
             column_shares=[3, 1],
         ),

@@ -72,15 +72,20 @@ def plot_workspace(
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     if legend:
-        point_mass = not np.any(np.asarray(robot.attachments))
-        handles = legend_handles(c, drawn, show_robot, point_mass, ds)
-        if own:
-            ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
-        else:
-            ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
+        _legend(ax, own, robot, ds, c, drawn, show_robot)
     if title:
         ax.set_title(figure_title(robot, ds, what), fontsize=10)
     return ax
+
+
+def _legend(ax: Any, own: bool, robot: Any, ds: Any, codes: Any, drawn: Any, show_robot: bool):
+    """The labels' legend: outside the axes on a figure of its own, inside them otherwise."""
+    point_mass = not np.any(np.asarray(robot.attachments))
+    handles = legend_handles(codes, drawn, show_robot, point_mass, ds)
+    if own:
+        ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
+    else:
+        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
 
 
 def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
@@ -105,12 +110,7 @@ def plot_poses(robot: Any, ds: Any, *, ax: Any = None) -> Any:
         ax.set_zlabel("z [m]")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
-    point_mass = not np.any(np.asarray(robot.attachments))
-    handles = legend_handles(codes, False, True, point_mass, ds)
-    if own:
-        ax.figure.legend(handles=handles, loc="outside right upper", fontsize=8, frameon=False)
-    else:
-        ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.85)
+    _legend(ax, own, robot, ds, codes, False, True)
     ax.set_title(figure_title(robot, ds), fontsize=10)
     return ax
 

@@ -10,7 +10,7 @@ import rerun.blueprint as rrb
 
 from .robot import ROBOT_ENTITIES
 
-__all__ = ["eye_on_robot", "sky_corner", "sweep_blueprint"]
+__all__ = ["eye_on_robot", "sky_corner", "sweep_blueprint", "world_view"]
 
 
 def sweep_blueprint(
@@ -36,7 +36,6 @@ def sweep_blueprint(
     and every point layer is in the view but hidden (one click on its eye). 2-D: the label
     cells, above them the margin inside (``inside``) or the first quality metric; the other
     layers one click away."""
-    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
     world = [*ROBOT_ENTITIES, "/workspace/orientation", *extra_world]
     if has_attachment_labels:
         world.append("/world/platform/attachment_labels")
@@ -45,7 +44,6 @@ def sweep_blueprint(
     layers = ["/workspace/closure", "/workspace/open"]
     if has_metric:
         layers.append("/workspace/distance")
-    extra = {} if planar else {"eye_controls": eye}
 
     def space(name: str, base: str, refined: str | None) -> Any:
         ents = [f"{base}/{e.rsplit('/', 1)[1]}" for e in layers]
@@ -62,15 +60,8 @@ def sweep_blueprint(
                 hidden += surface
         if has_attachment_labels:  # the platform's attachments unlabelled: one click away
             hidden.append("/world/platform/attachment_labels")
-        return Space(
-            name=name,
-            origin="/",
-            contents=[
-                f"+ {e}" for e in (*world, "/workspace/box", *shapes, *surface, *ents, *metrics)
-            ],
-            overrides={e: rrb.EntityBehavior(visible=False) for e in hidden},
-            **extra,
-        )
+        contents = (*world, "/workspace/box", *shapes, *surface, *ents, *metrics)
+        return world_view(planar, name, contents, hidden, eye)
 
     views: list[Any] = [
         space(
@@ -110,6 +101,21 @@ def sweep_blueprint(
         ),
         rrb.SelectionPanel(state="collapsed"),
         collapse_panels=False,
+    )
+
+
+def world_view(
+    planar: bool, name: str, entities: Any, hidden: Any = (), eye: rrb.EyeControls3D | None = None
+) -> Any:
+    """A 2-D or 3-D view of the world from its root: ``entities`` listed one by one, the
+    ``hidden`` ones one click away (their eye), the 3-D camera at ``eye``."""
+    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
+    return Space(
+        name=name,
+        origin="/",
+        contents=[f"+ {e}" for e in entities],
+        overrides={e: rrb.EntityBehavior(visible=False) for e in hidden},
+        **({} if planar else {"eye_controls": eye}),
     )
 
 

@@ -1,5 +1,6 @@
 """The robot in a recording: anchors and their labels, the platform (attachments, outline, body),
-the cables, the obstacles, box edges, and the planar y-up flip."""
+the cables, the obstacles, box edges, and the planar y-up flip; and the triangle mesh that the
+obstacles and the workspace surfaces are logged as (:func:`triangle_mesh`)."""
 
 from __future__ import annotations
 
@@ -33,6 +34,7 @@ __all__ = [
     "points_archetype",
     "robot_span",
     "strips_archetype",
+    "triangle_mesh",
     "y_up_2d",
 ]
 
@@ -275,6 +277,17 @@ def obstacle_meshes(robot: Any) -> list[tuple[str, np.ndarray, np.ndarray]]:
     return out
 
 
+def triangle_mesh(V: np.ndarray, F: np.ndarray, rgba: Any) -> rr.Mesh3D:
+    """A triangle mesh of one colour (vertices ``V``, faces ``F``), with the per-vertex normals of
+    :func:`cablespan.outputs.surface.vertex_normals` so that the viewer shades it smoothly."""
+    return rr.Mesh3D(
+        vertex_positions=V.astype(np.float32),
+        triangle_indices=F.astype(np.uint32),
+        vertex_normals=vertex_normals(V, F).astype(np.float32),
+        albedo_factor=rgba,
+    )
+
+
 def log_obstacles(rec: rr.RecordingStream, robot: Any, planar: bool) -> list[str]:
     """Static: each obstacle as a mesh (3-D) or its outline in the plane (2-D), under
     ``world/obstacles/<name>``; the entities logged."""
@@ -302,12 +315,7 @@ def log_obstacles(rec: rr.RecordingStream, robot: Any, planar: bool) -> list[str
         else:
             rec.log(
                 entity,
-                rr.Mesh3D(
-                    vertex_positions=V.astype(np.float32),
-                    triangle_indices=F.astype(np.uint32),
-                    vertex_normals=vertex_normals(V, F).astype(np.float32),
-                    albedo_factor=OBSTACLE_FILL,
-                ),
+                triangle_mesh(V, F, OBSTACLE_FILL),
                 static=True,
             )
         entities.append(f"/{entity}")

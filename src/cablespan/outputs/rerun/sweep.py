@@ -41,7 +41,7 @@ from ..palette import (
 )
 from ..registry import register_writer
 from ..shape_rrd import SURFACE_ALPHA, log_stored_shape
-from ..surface import grid_surface, vertex_normals
+from ..surface import grid_surface
 from .blueprint import eye_on_robot, sky_corner, sweep_blueprint
 from .colors import BOX_COLOR, PLATFORM_COLOR, cable_palette
 from .panels import legend_markdown, summary_markdown
@@ -57,6 +57,7 @@ from .robot import (
     platform_shape,
     points_archetype,
     robot_span,
+    triangle_mesh,
     y_up_2d,
 )
 from .text import num, orientation_text, vector
@@ -244,12 +245,7 @@ def _log_sweep(rec: rr.RecordingStream, robot: Any, ds: Any) -> rrb.Blueprint:
                 V, F = mesh
                 rec.log(
                     f"{base}/surface",
-                    rr.Mesh3D(
-                        vertex_positions=V.astype(np.float32),
-                        triangle_indices=F.astype(np.uint32),
-                        vertex_normals=vertex_normals(V, F).astype(np.float32),
-                        albedo_factor=surface_rgba,
-                    ),
+                    triangle_mesh(V, F, surface_rgba),
                     static=static,
                 )
                 surfaces.add(f"/{base}")

@@ -19,7 +19,7 @@ from ...results.views import (
     is_planar,
     label_colors,
 )
-from .blueprint import eye_on_robot
+from .blueprint import eye_on_robot, world_view
 from .colors import readable_label_colors
 from .recording import RecordingFile, properties
 from .robot import (
@@ -190,7 +190,6 @@ def _log_trajectory(
         indexes=timeline,
         columns=rr.TextLog.columns(text=texts, level=levels),
     )
-    Space = rrb.Spatial2DView if planar else rrb.Spatial3DView
     world = [*ROBOT_ENTITIES, "/trajectory/path"]
     if attachment_label_groups(robot, planar) is not None:
         world.append("/world/platform/attachment_labels")
@@ -210,19 +209,11 @@ def _log_trajectory(
             name="verdict", origin="/trajectory/verdict", contents="+ /trajectory/verdict"
         )
     )
+    hidden = [e for e in world if e == "/world/platform/attachment_labels"]
+    eye = None if planar else eye_on_robot(robot)
     return rrb.Blueprint(
         rrb.Horizontal(
-            Space(
-                name="trajectory",
-                origin="/",
-                contents=[f"+ {e}" for e in world],
-                overrides={
-                    e: rrb.EntityBehavior(visible=False)
-                    for e in world
-                    if e == "/world/platform/attachment_labels"
-                },
-                **({} if planar else {"eye_controls": eye_on_robot(robot)}),
-            ),
+            world_view(planar, "trajectory", world, hidden, eye),
             rrb.Vertical(*side),
             column_shares=[3, 2],
         ),
