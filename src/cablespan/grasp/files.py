@@ -12,9 +12,9 @@ import math
 import tomllib
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 from ..errors import ConfigError
+from ..model.schema import describe
 from ..poses import MAX_LENGTH
 from .contacts import (
     CONTACT_KINDS,
@@ -124,7 +124,7 @@ def parse_grasp(
     raw = data["contacts"]
     if not isinstance(raw, list) or not all(isinstance(c, Mapping) for c in raw):
         raise ConfigError(
-            path, "contacts", f"expected an array of tables [[contacts]], got {_describe(raw)}"
+            path, "contacts", f"expected an array of tables [[contacts]], got {describe(raw)}"
         )
     if not raw:
         raise ConfigError(path, "contacts", "expected at least one contact, got none")
@@ -193,16 +193,6 @@ def parse_grasp(
     )
 
 
-def _describe(value: Any) -> str:
-    if isinstance(value, str):
-        return f"the string {value!r}"
-    if isinstance(value, list):
-        return f"a list of {len(value)}"
-    if isinstance(value, Mapping):
-        return "a table"
-    return repr(value)
-
-
 def _reject_unknown(table: Mapping, allowed: set[str], path, where: str | None) -> None:
     unknown = sorted(set(table) - allowed)
     if unknown:
@@ -216,7 +206,7 @@ def _get_str(table: Mapping, key: str, path, where: str | None, *, default: str)
     value = table[key]
     if not isinstance(value, str):
         loc = key if where is None else f"{where}.{key}"
-        raise ConfigError(path, loc, f"expected a string, got {_describe(value)}")
+        raise ConfigError(path, loc, f"expected a string, got {describe(value)}")
     return value
 
 
@@ -226,7 +216,7 @@ def _get_coefficient(table: Mapping, key: str, path, where: str | None) -> float
     value = table[key]
     loc = key if where is None else f"{where}.{key}"
     if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ConfigError(path, loc, f"expected a number > 0, got {_describe(value)}")
+        raise ConfigError(path, loc, f"expected a number > 0, got {describe(value)}")
     try:
         x = float(value)
     except OverflowError:
@@ -255,12 +245,12 @@ def _get_vector3(table: Mapping, key: str, path, where: str) -> list[float]:
         raise ConfigError(path, loc, "missing key: expected 3 numbers")
     value = table[key]
     if not isinstance(value, list):
-        raise ConfigError(path, loc, f"expected 3 numbers, got {_describe(value)}")
+        raise ConfigError(path, loc, f"expected 3 numbers, got {describe(value)}")
     if len(value) != 3:
         raise ConfigError(path, loc, f"expected 3 numbers, got {len(value)}")
     for j, x in enumerate(value):
         if isinstance(x, bool) or not isinstance(x, int | float):
-            raise ConfigError(path, f"{loc}[{j}]", f"expected a number, got {_describe(x)}")
+            raise ConfigError(path, f"{loc}[{j}]", f"expected a number, got {describe(x)}")
         if isinstance(x, int) and abs(x) >= 2**1024:  # beyond the floats: not converted
             raise ConfigError(
                 path, f"{loc}[{j}]", f"expected a number within ±{MAX_LENGTH:g}, got {_shown(x)}"

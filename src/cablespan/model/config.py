@@ -97,7 +97,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, Field, ValidationError
 
 from ..errors import ArgumentError, ConfigError
 from ..poses import MAX_LENGTH, grid_counts
@@ -105,7 +105,7 @@ from .design_table import check_design
 from .orientation import OrientationSet
 from .requirements import FORCE_MOMENT, Requirements, default_gravity
 from .robot import MOTIONS, CableRobot, DefaultSweep, PlatformInertia
-from .schema import pydantic_message
+from .schema import STRICT, GridBox, Int, Num, pydantic_message
 from .shapes import load_geometry
 
 __all__ = ["MAX_LOAD", "MAX_MOTION", "identity_hash", "load_robot"]
@@ -117,13 +117,10 @@ MAX_LOAD = 1e12
 # --------------------------------------------------------------------------------------------------
 # pydantic schema (types only; cross-field rules are checked by hand afterwards)
 # --------------------------------------------------------------------------------------------------
-Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-Int = Annotated[int, Field(strict=True)]
-_STRICT = ConfigDict(extra="forbid", strict=True)
 
 
 class _Source(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     repository: str | None = None
     commit: str | None = None
     file: str | None = None
@@ -133,14 +130,14 @@ class _Source(BaseModel):
 
 
 class _Platform(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     mass: Num | None = None
     com: list[Num] | None = None
     inertia: list[list[Num]] | None = None
 
 
 class _Cable(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     name: str
     anchor: list[Num]
     attachment: list[Num] | None = None
@@ -148,7 +145,7 @@ class _Cable(BaseModel):
 
 
 class _RpyGrid(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     kind: Literal["rpy_grid"]
     roll_deg: list[Num]
     pitch_deg: list[Num]
@@ -157,21 +154,21 @@ class _RpyGrid(BaseModel):
 
 
 class _ThetaRange(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     kind: Literal["theta_range"]
     theta_deg: list[Num]
     count: Int
 
 
 class _UniformSO3(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     kind: Literal["uniform_so3"]
     count: Int
     seed: Int = 0
 
 
 class _TiltCone(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     kind: Literal["tilt_cone"]
     max_tilt_deg: Num
     count: Int
@@ -185,12 +182,7 @@ _Orientations = Annotated[
 _ORIENTATION_TAGS = ("rpy_grid", "theta_range", "uniform_so3", "tilt_cone")
 
 
-class _Sweep(BaseModel):
-    model_config = _STRICT
-    x: list[Num]
-    y: list[Num]
-    z: list[Num] | None = None
-    resolution: Num
+class _Sweep(GridBox):
     rpy_deg: list[Num] | None = None
     theta_deg: Num | None = None
     orientations: _Orientations | None = None
@@ -198,7 +190,7 @@ class _Sweep(BaseModel):
 
 
 class _Requirements(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     force: list[Num] | None = None
     moment: list[Num] | None = None
     wrenches: list[list[Num]] | None = None
@@ -209,7 +201,7 @@ class _Requirements(BaseModel):
 
 
 class _Config(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     name: str
     description: str = ""
     motion: Literal["planar-point", "planar", "spatial-point", "spatial"]

@@ -54,14 +54,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, Field, ValidationError
 
 from ..errors import ConfigError
 from ..poses import MAX_LENGTH
-from .schema import pydantic_message
+from .schema import STRICT, GridBox, Int, Num, pydantic_message
 
 __all__ = ["FIELDS", "OBJECTIVES", "DesignTable", "Tie", "Vary", "check_design"]
 
@@ -70,60 +70,48 @@ FIELDS = ("anchor", "attachment", "tension")
 #: The objectives, each maximised.
 OBJECTIVES = ("volume", "fraction", "margin")
 
-_Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-_Int = Annotated[int, Field(strict=True)]
-_STRICT = ConfigDict(extra="forbid", strict=True)
-
 
 class _Vary(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     cable: str
     field: Literal["anchor", "attachment", "tension"]
-    lower: list[_Num]
-    upper: list[_Num]
+    lower: list[Num]
+    upper: list[Num]
 
 
 class _Tie(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     cable: str
     field: Literal["anchor", "attachment", "tension"]
     to: str
     mirror: list[Literal["x", "y", "z"]] = []
-    rotate_deg: _Num = 0.0
-    centre: list[_Num] | None = None
-
-
-class _Task(BaseModel):
-    model_config = _STRICT
-    x: list[_Num]
-    y: list[_Num]
-    z: list[_Num] | None = None
-    resolution: _Num
+    rotate_deg: Num = 0.0
+    centre: list[Num] | None = None
 
 
 class _Footprint(BaseModel):
-    model_config = _STRICT
-    x: list[_Num] | None = None
-    y: list[_Num] | None = None
-    z: list[_Num] | None = None
+    model_config = STRICT
+    x: list[Num] | None = None
+    y: list[Num] | None = None
+    z: list[Num] | None = None
 
 
 class _Constraints(BaseModel):
-    model_config = _STRICT
-    min_length: _Num | None = None
+    model_config = STRICT
+    min_length: Num | None = None
     footprint: _Footprint | None = None
 
 
 class _Design(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     objective: Literal["volume", "fraction", "margin"]
     criterion: str
-    resolution: _Num | None = None
+    resolution: Num | None = None
     points: Literal["grid", "lattice"] = "grid"
     optimiser: Literal["cma", "differential_evolution"] = "cma"
-    population: _Int | None = None
-    sigma: _Num = 0.25
-    task: _Task | None = None
+    population: Int | None = None
+    sigma: Num = 0.25
+    task: GridBox | None = None
     vary: list[_Vary] = Field(min_length=1)
     tie: list[_Tie] = []
     constraints: _Constraints | None = None

@@ -1,16 +1,40 @@
-"""One-line messages for pydantic validation errors of the config files (robot, geometry).
+"""The config files' schema pieces: one-line messages for pydantic validation errors (robot,
+geometry, design table), and the types and tables the schemas share (:data:`Num`, :data:`Int`,
+:data:`STRICT`, :class:`GridBox`).
 
 Both schemas (:mod:`cablespan.model.config`, :mod:`cablespan.model.shapes`) are strict pydantic
 models; their first validation error becomes ``(location, message)`` here, worded the same way
-for every file: ``missing required key 'z'``, ``expected a number, got the string 'x'``.
+for every file: ``missing required key 'z'``, ``expected a number, got the string 'x'``. The
+grasp files (:mod:`cablespan.grasp.files`, read by hand) name a wrong value with the same
+:func:`describe`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Annotated, Any
 
-__all__ = ["describe", "pydantic_message"]
+from pydantic import BaseModel, ConfigDict, Field
+
+__all__ = ["STRICT", "GridBox", "Int", "Num", "describe", "pydantic_message"]
+
+#: The schemas' number: a float (TOML's integers too), finite.
+Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
+#: The schemas' integer (no float, no string).
+Int = Annotated[int, Field(strict=True)]
+#: Every table of every schema: no unknown key, no coercion.
+STRICT = ConfigDict(extra="forbid", strict=True)
+
+
+class GridBox(BaseModel):
+    """A box of positions on a grid: x, y (and z) as [min, max] (m) and the grid's resolution
+    (m). A robot file's ``[sweep]`` starts with it, a design table's ``[design.task]`` is it."""
+
+    model_config = STRICT
+    x: list[Num]
+    y: list[Num]
+    z: list[Num] | None = None
+    resolution: Num
 
 
 def describe(value: Any) -> str:

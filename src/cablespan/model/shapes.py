@@ -66,11 +66,11 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, Field, ValidationError
 
 from ..errors import ConfigError
 from .orientation import from_rpy
-from .schema import pydantic_message
+from .schema import STRICT, Num, pydantic_message
 
 __all__ = [
     "CYLINDER_SIDES",
@@ -88,13 +88,11 @@ CYLINDER_SIDES = 64
 #: The default attachment exclusion, relative to the robot's moment length (not the body's size).
 EXCLUSION_REL = 0.05
 
-Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-_STRICT = ConfigDict(extra="forbid", strict=True)
 _SHAPES = ("box", "cylinder", "hull", "mesh")
 
 
 class _Placed(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     name: str | None = None
     origin: list[Num] = [0.0, 0.0, 0.0]
     rpy_deg: list[Num] = [0.0, 0.0, 0.0]
@@ -112,7 +110,7 @@ class _Cylinder(_Placed):
 
 
 class _Hull(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     name: str | None = None
     shape: Literal["hull"]
     points: list[list[Num]]
@@ -128,7 +126,7 @@ _ShapeCfg = Annotated[_Box | _Cylinder | _Hull | _Mesh, Field(discriminator="sha
 
 
 class _Geometry(BaseModel):
-    model_config = _STRICT
+    model_config = STRICT
     cable_diameter: Num = 0.0
     cable_diameters: dict[str, Num] = {}
     attachment_exclusion: Num | None = None
