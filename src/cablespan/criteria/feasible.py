@@ -50,6 +50,7 @@ from ..deprecation import renamed_attribute
 from ..errors import ConfigError
 from ..feasible import feasible_poses, feasible_tensions, gravity_wrench
 from ..model.orientation import rotation_about_z
+from ..model.robot import check_finite_limits
 from ..model.structure import CABLE_LENGTH_REL, structure_matrices
 from ..model.structure import KERNEL_MOTION as _KERNEL_MOTION
 from ..model.structure import pose_positions as _positions
@@ -104,20 +105,6 @@ class WrenchFeasible:
     moment_length: float
 
     margin = renamed_attribute("capacity_margin")
-
-
-def check_finite_limits(robot: CableRobot, criterion: str = "wrench feasibility") -> None:
-    """Raise a one-line :class:`ConfigError` if some cable has no finite upper tension limit."""
-    hi = np.asarray(robot.tension_limits)[:, 1]
-    bad = np.flatnonzero(~np.isfinite(hi))
-    if bad.size:
-        i = int(bad[0])
-        raise ConfigError(
-            getattr(robot, "path", None),
-            f"cables[{i}] ({robot.cable_names[i]!r}).tension",
-            f"{criterion} needs finite tension limits [min, max] (N) on every cable, got "
-            f"[{robot.tension_limits[i, 0]:g}, inf]",
-        )
 
 
 def require(criterion: Any, robot: CableRobot) -> None:

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..errors import ConfigError
 from ..poses import MAX_LENGTH, PositionGrid, grid_counts
 from .orientation import OrientationSet
 from .requirements import Requirements, default_gravity
@@ -29,7 +30,7 @@ from .requirements import Requirements, default_gravity
 if TYPE_CHECKING:
     import pinocchio as pin
 
-__all__ = ["MOTIONS", "CableRobot", "DefaultSweep", "PlatformInertia"]
+__all__ = ["MOTIONS", "CableRobot", "DefaultSweep", "PlatformInertia", "check_finite_limits"]
 
 #: motion class -> (wrench dimension n, position dimension d, rigid platform?)
 MOTIONS: dict[str, tuple[int, int, bool]] = {
@@ -451,3 +452,19 @@ def _gravity3(g: Any, d: int) -> tuple[float, float, float]:
     out = np.zeros(3)
     out[: v.size] = v
     return (float(out[0]), float(out[1]), float(out[2]))
+
+
+def check_finite_limits(robot: Any, what: str = "wrench feasibility") -> None:
+    """Raise a one-line :class:`~cablespan.errors.ConfigError` naming the file's field if some
+    cable has no finite tension limits [min, max], which ``what`` (a criterion, the tension
+    distribution) needs."""
+    lim = np.asarray(robot.tension_limits, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(lim).all(axis=1))
+    if bad.size:
+        i = int(bad[0])
+        raise ConfigError(
+            getattr(robot, "path", None),
+            f"cables[{i}] ({robot.cable_names[i]!r}).tension",
+            f"{what} needs finite tension limits [min, max] (N) on every cable, "
+            f"got [{lim[i, 0]:g}, {lim[i, 1]:g}]",
+        )

@@ -15,9 +15,9 @@ from ..cone.columns import MOTIONS, centred_attachments
 from ..cone.threads import run_chunks
 from ..cone.tolerances import CABLE_LENGTH_REL
 from ..dynamics import cable_wrenches
-from ..errors import ConfigError
 from ..feasible.kernel import feasible_batch
 from ..feasible.params import feasible_params
+from ..model.robot import check_finite_limits
 from ..model.structure import KERNEL_MOTION as _KERNEL_MOTION
 from ..model.structure import pose_positions, pose_rotations, pose_thetas, structure_matrices
 from .kernel import chunk_tensions
@@ -142,16 +142,8 @@ def tensions(
     """
     if method not in METHODS:
         raise ValueError(f"method: expected one of {list(METHODS)}, got {method!r}")
+    check_finite_limits(robot, "tension distribution")
     lim = np.asarray(robot.tension_limits, dtype=float)
-    bad = np.flatnonzero(~np.isfinite(lim).all(axis=1))
-    if bad.size:
-        i = int(bad[0])
-        raise ConfigError(
-            getattr(robot, "path", None),
-            f"cables[{i}] ({robot.cable_names[i]!r}).tension",
-            f"tension distribution needs finite tension limits [min, max] (N) on every cable, "
-            f"got [{lim[i, 0]:g}, {lim[i, 1]:g}]",
-        )
     lo, hi = np.ascontiguousarray(lim[:, 0]), np.ascontiguousarray(lim[:, 1])
     r = _reference(reference, lo, hi)
     P = pose_positions(robot, positions)
