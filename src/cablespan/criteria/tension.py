@@ -47,6 +47,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..cone.threads import run_chunks
+from ..feasible.zonotope import check_valid
 from ..jit import njit
 
 __all__ = ["METHOD_NAMES", "TensionFactorBatch", "tension_factor", "tension_factor_batch"]
@@ -404,9 +405,7 @@ def tension_factor_batch(W, valid=None, *, method: str = "auto") -> TensionFacto
     if W.ndim != 3 or W.shape[1] < 1 or W.shape[2] < 1:
         raise ValueError(f"W: expected an array of shape (N, n, m), got shape {W.shape}")
     N = W.shape[0]
-    v = np.ones(N, dtype=np.bool_) if valid is None else np.asarray(valid, dtype=np.bool_)
-    if v.shape != (N,):
-        raise ValueError(f"valid: expected shape ({N},), got {v.shape}")
+    v = check_valid(valid, N)
     out = np.zeros(N)
     code = np.zeros(N, dtype=np.int8)
     if N:

@@ -16,7 +16,7 @@ from ..cone import tolerances as tol
 from ..cone.threads import run_chunks
 from ..jit import njit
 from .params import P_ROUNDING, P_UNIT, SOURCES, feasible_params
-from .zonotope import check_limits
+from .zonotope import check_limits, check_pose_rows, check_valid
 
 __all__ = ["DISTANCE_STATUS", "DistanceBatch", "aws_distance_batch"]
 
@@ -292,14 +292,8 @@ def aws_distance_batch(W, t_min, t_max, points, valid=None, *, chunk: int = 256)
         raise ValueError(f"W: expected an array of shape (N, n ≤ 6, m ≥ 1), got {W.shape}")
     N, n, m = W.shape
     lo, hi = check_limits(t_min, t_max, m)
-    X = np.asarray(points, dtype=np.float64)
-    if X.ndim == 1:
-        X = X[None]
-    if X.ndim != 2 or X.shape[1] != n or X.shape[0] not in (1, N):
-        raise ValueError(f"points: expected shape ({N}, {n}) or ({n},), got {X.shape}")
-    v = np.ones(N, dtype=np.bool_) if valid is None else np.asarray(valid, dtype=np.bool_)
-    if v.shape != (N,):
-        raise ValueError(f"valid: expected shape ({N},), got {v.shape}")
+    X = check_pose_rows(points, N, n, "points")
+    v = check_valid(valid, N)
     dist = np.zeros(N)
     low = np.zeros(N)
     iters = np.zeros(N, dtype=np.int32)

@@ -74,7 +74,7 @@ from ..cone.columns import MOTIONS, centred_attachments, pose_arrays, wrenches_a
 from ..cone.threads import run_chunks
 from .chunks import chunk_matrices, chunk_poses
 from .params import feasible_params
-from .zonotope import check_limits
+from .zonotope import check_limits, check_pose_rows, check_valid
 
 __all__ = ["MOTIONS", "FeasibleBatch", "feasible_batch", "feasible_poses"]
 
@@ -174,14 +174,8 @@ def feasible_batch(
     N, n, m = W.shape
     gen, combos, tlo, thi, X = _setup(n, m, t_min, t_max, wrenches)
     half, tc = (thi - tlo) / 2.0, (thi + tlo) / 2.0
-    B = np.zeros((1, n)) if offsets is None else np.asarray(offsets, dtype=np.float64)
-    if B.ndim == 1:
-        B = B[None]
-    if B.ndim != 2 or B.shape[1] != n or B.shape[0] not in (1, N):
-        raise ValueError(f"offsets: expected shape ({N}, {n}) or ({n},), got {B.shape}")
-    v = np.ones(N, dtype=np.bool_) if valid is None else np.asarray(valid, dtype=np.bool_)
-    if v.shape != (N,):
-        raise ValueError(f"valid: expected shape ({N},), got {v.shape}")
+    B = check_pose_rows(np.zeros(n) if offsets is None else offsets, N, n, "offsets")
+    v = check_valid(valid, N)
     feas = np.zeros(N, dtype=np.bool_)
     marg = np.zeros(N if margin else 0)
     nfac = np.zeros(N, dtype=np.int32)

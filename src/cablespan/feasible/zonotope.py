@@ -87,6 +87,8 @@ __all__ = [
     "aws_vertices",
     "capacity_margin",
     "check_limits",
+    "check_pose_rows",
+    "check_valid",
     "feasible",
     "gravity_wrench",
     "margin_floor",
@@ -149,6 +151,25 @@ def check_limits(t_min, t_max, m: int) -> tuple[np.ndarray, np.ndarray]:
         j = int(np.flatnonzero(lo > hi)[0])
         raise ValueError(f"tension limits: expected t_min ≤ t_max, cable {j} has {lo[j]} > {hi[j]}")
     return lo, hi
+
+
+def check_pose_rows(values, N: int, n: int, name: str) -> np.ndarray:
+    """One n-vector per pose, or one for all: a float array of shape (N, n) or (1, n) (a shape
+    (n,) is taken as (1, n)); ValueError naming ``name`` otherwise."""
+    X = np.asarray(values, dtype=np.float64)
+    if X.ndim == 1:
+        X = X[None]
+    if X.ndim != 2 or X.shape[1] != n or X.shape[0] not in (1, N):
+        raise ValueError(f"{name}: expected shape ({N}, {n}) or ({n},), got {X.shape}")
+    return X
+
+
+def check_valid(valid, N: int) -> np.ndarray:
+    """The poses' validity mask, shape (N,) (all valid when None); ValueError otherwise."""
+    v = np.ones(N, dtype=np.bool_) if valid is None else np.asarray(valid, dtype=np.bool_)
+    if v.shape != (N,):
+        raise ValueError(f"valid: expected shape ({N},), got {v.shape}")
+    return v
 
 
 def check_structure(W) -> np.ndarray:
