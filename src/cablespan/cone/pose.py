@@ -15,7 +15,7 @@ import numpy as np
 from ..jit import njit
 from . import project
 from .active import CUT, INSIDE, OUTSIDE, norm, query
-from .basis import pivoted_basis
+from .basis import cholesky, cholesky_solve, pivoted_basis
 from .certificates import certify, certify_open
 from .params import (
     CERTIFICATES,
@@ -129,27 +129,9 @@ def _refit(U, S, cS, k, n, b, G, y):
         for d in range(n):
             s += U[S[i], d] * b[d]
         y[i] = s
-    for i in range(k):  # G = C Cᵀ, C lower triangular, in place
-        for l2 in range(i + 1):
-            s = G[i, l2]
-            for e in range(l2):
-                s -= G[i, e] * G[l2, e]
-            if i == l2:
-                if not s > 0.0:
-                    return False
-                G[i, i] = math.sqrt(s)
-            else:
-                G[i, l2] = s / G[l2, l2]
-    for i in range(k):
-        s = y[i]
-        for e in range(i):
-            s -= G[i, e] * y[e]
-        y[i] = s / G[i, i]
-    for i in range(k - 1, -1, -1):
-        s = y[i]
-        for e in range(i + 1, k):
-            s -= G[e, i] * y[e]
-        y[i] = s / G[i, i]
+    if not cholesky(G, k, 0.0):  # G = C Cᵀ, C lower triangular, in place
+        return False
+    cholesky_solve(G, k, y)
     for i in range(k):
         cS[i] = y[i] if y[i] > 0.0 else 0.0
     return True

@@ -10,4 +10,3 @@ required wrenches from here.
 
 from .newton_euler import *  # noqa: F403 (the package exports its one module's names)
 from .newton_euler import __all__ as __all__
-

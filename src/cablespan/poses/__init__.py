@@ -8,4 +8,3 @@ planar (θ) or spatial (rotation matrices) robot. A new pose set is a new class 
 
 from .sets import *  # noqa: F403 (the package exports its one module's names)
 from .sets import __all__ as __all__
-

@@ -55,12 +55,14 @@ import math
 
 import numpy as np
 
+from ..cone.basis import cholesky_solve
 from ..cone.columns import cable_columns, pose_rotation, wrenches_about_centroid
 from ..jit import njit
 
 #: The files this kernel compiles in (numba's cache checks only a function's own file):
-#: the cable geometry of :mod:`cablespan.cone.columns`, and this file.
-SOURCES = ("cone/columns.py", "tensions/kernel.py")
+#: the cable geometry of :mod:`cablespan.cone.columns`, the Cholesky solve of
+#: :mod:`cablespan.cone.basis`, and this file.
+SOURCES = ("cone/basis.py", "cone/columns.py", "tensions/kernel.py")
 
 __all__ = ["CANDIDATE_REL", "FEASIBLE_REL", "ITERATION_CAP", "MULTIPLIER_REL", "chunk_tensions"]
 
@@ -113,19 +115,11 @@ def _psd_solve(A, k, c, y, perm):
                 A[i, q] -= A[i, j] * A[q, j]
         rank += 1
     # forward (L z = c_perm) and back (Lᵀ x = z) substitution on the leading rank × rank block
-    z = y  # z, then x, in permuted order (the caller unpermutes)
-    for i in range(rank):
-        s = c[perm[i]]
-        for q in range(i):
-            s -= A[i, q] * z[q]
-        z[i] = s / A[i, i]
-    for i in range(rank - 1, -1, -1):
-        s = z[i]
-        for q in range(i + 1, rank):
-            s -= A[q, i] * z[q]
-        z[i] = s / A[i, i]
+    for i in range(rank):  # c_perm, then z, then x, in permuted order (the caller unpermutes)
+        y[i] = c[perm[i]]
+    cholesky_solve(A, rank, y)
     for i in range(rank, k):
-        z[i] = 0.0
+        y[i] = 0.0
     return rank
 
 
