@@ -13,7 +13,8 @@ Two ramps, chosen so that a closed pose never looks like an open one:
   :data:`METRIC_RAMP`.
 
 Each ramp is a list of RGB anchors evenly spaced over its scale, interpolated linearly in sRGB
-(:func:`ramp_colors`); the figures build a matplotlib colormap from the same anchors.
+(:func:`cablespan.results.views.ramp_colors`, re-exported here); the figures build a matplotlib
+colormap from the same anchors.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..criteria import METRICS
+from ..results.views import ramp_colors
 
 __all__ = [
     "METRIC_RAMP",
@@ -37,23 +39,6 @@ METRIC_RAMP = np.array([[235, 90, 10], [196, 110, 150], [150, 150, 165]], dtype=
 
 #: Quality of closed poses (tension factor, closure margin): RGB anchors at 0, 0.5, 1.
 QUALITY_RAMP = np.array([[160, 190, 20], [44, 160, 44], [30, 100, 200]], dtype=float)
-
-
-def ramp_colors(values: np.ndarray, lo: float, hi: float, ramp: np.ndarray) -> np.ndarray:
-    """RGBA ``uint8`` colours, shape (..., 4), of ``values`` on ``ramp`` over ``[lo, hi]``.
-
-    Values outside the scale take its end colours; NaN takes the low end.
-    """
-    width = hi - lo if hi > lo else 1.0
-    t = np.clip((np.asarray(values, dtype=float) - lo) / width, 0.0, 1.0)
-    t = np.nan_to_num(t) * (len(ramp) - 1)
-    i = np.minimum(t.astype(np.intp), len(ramp) - 2)
-    f = (t - i)[..., None]
-    rgb = ramp[i] * (1 - f) + ramp[i + 1] * f
-    out = np.empty((*rgb.shape[:-1], 4), dtype=np.uint8)
-    out[..., :3] = np.rint(rgb).astype(np.uint8)
-    out[..., 3] = 255
-    return out
 
 
 def metric_colors(values: np.ndarray, vmax: float) -> np.ndarray:

@@ -41,6 +41,7 @@ __all__ = [
     "outline_order",
     "platform_points",
     "position_dims",
+    "ramp_colors",
     "reduce_orientations",
     "reduction_kind",
     "reference_pose",
@@ -265,17 +266,27 @@ def label_colors(codes: np.ndarray, palette: np.ndarray | None = None) -> np.nda
     return palette[np.asarray(codes, dtype=np.intp)]
 
 
-def distance_colors(d: np.ndarray, vmax: float) -> np.ndarray:
-    """RGBA ``uint8`` colours of distances on a viridis ramp over ``[0, vmax]``."""
-    t = np.clip(np.asarray(d, dtype=float) / (vmax if vmax > 0 else 1.0), 0.0, 1.0)
-    t = np.nan_to_num(t) * (len(_VIRIDIS) - 1)
-    i = np.minimum(t.astype(np.intp), len(_VIRIDIS) - 2)
+def ramp_colors(values: np.ndarray, lo: float, hi: float, ramp: np.ndarray) -> np.ndarray:
+    """RGBA ``uint8`` colours, shape (..., 4), of ``values`` on ``ramp`` (RGB anchors, evenly
+    spaced) over ``[lo, hi]``.
+
+    Values outside the scale take its end colours; NaN takes the low end.
+    """
+    width = hi - lo if hi > lo else 1.0
+    t = np.clip((np.asarray(values, dtype=float) - lo) / width, 0.0, 1.0)
+    t = np.nan_to_num(t) * (len(ramp) - 1)
+    i = np.minimum(t.astype(np.intp), len(ramp) - 2)
     f = (t - i)[..., None]
-    rgb = _VIRIDIS[i] * (1 - f) + _VIRIDIS[i + 1] * f
+    rgb = ramp[i] * (1 - f) + ramp[i + 1] * f
     out = np.empty((*rgb.shape[:-1], 4), dtype=np.uint8)
     out[..., :3] = np.rint(rgb).astype(np.uint8)
     out[..., 3] = 255
     return out
+
+
+def distance_colors(d: np.ndarray, vmax: float) -> np.ndarray:
+    """RGBA ``uint8`` colours of distances on a viridis ramp over ``[0, vmax]``."""
+    return ramp_colors(d, 0.0, vmax, _VIRIDIS)
 
 
 # ---------------------------------------------------------------------------------------------
