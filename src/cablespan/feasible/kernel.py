@@ -67,6 +67,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from itertools import combinations
+from typing import Any
 
 import numpy as np
 
@@ -192,6 +193,17 @@ def feasible_batch(
     )
 
 
+def _vector3(value: Any, name: str) -> np.ndarray:
+    """A vector of 2 or 3 finite numbers as 3 (z = 0 for 2); zeros for None."""
+    out = np.zeros(3)
+    if value is not None:
+        v = np.asarray(value, dtype=np.float64).ravel()
+        if v.shape not in ((2,), (3,)) or not np.all(np.isfinite(v)):
+            raise ValueError(f"{name}: expected a finite vector of 2 or 3, got {v.tolist()}")
+        out[: v.size] = v
+    return out
+
+
 def feasible_poses(
     motion: str,
     anchors,
@@ -264,21 +276,10 @@ def feasible_poses(
         raise ValueError(f"min_length: expected a finite number ≥ 0, got {min_length!r}")
     if not (np.isfinite(mass) and mass >= 0.0):
         raise ValueError(f"mass: expected a finite number ≥ 0, got {mass!r}")
-    g = np.zeros(3)
-    if gravity is not None:
-        gg = np.asarray(gravity, dtype=np.float64).ravel()
-        if gg.shape not in ((2,), (3,)) or not np.all(np.isfinite(gg)):
-            raise ValueError(f"gravity: expected a finite vector of 2 or 3, got {gg.tolist()}")
-        g[: gg.size] = gg
-    elif code >= 2:
+    g = _vector3(gravity, "gravity")
+    if gravity is None and code >= 2:
         g[2] = -9.81
-    c3 = np.zeros(3)
-    if com is not None:
-        cc = np.asarray(com, dtype=np.float64).ravel()
-        if cc.shape not in ((2,), (3,)) or not np.all(np.isfinite(cc)):
-            raise ValueError(f"com: expected a finite vector of 2 or 3, got {cc.tolist()}")
-        c3[: cc.size] = cc
-    c3 = c3 - centre  # the centre of mass relative to the moment reference point
+    c3 = _vector3(com, "com") - centre  # the centre of mass relative to the moment reference point
     gen, combos, tlo, thi, X = _setup(n, m, t_min, t_max, wrenches)
     half, tc = (thi - tlo) / 2.0, (thi + tlo) / 2.0
     H = np.zeros((0, n)) if generators is None else np.asarray(generators, dtype=np.float64)
