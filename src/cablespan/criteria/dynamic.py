@@ -66,8 +66,9 @@ from ..model.structure import CABLE_LENGTH_REL, KERNEL_MOTION
 from ..model.structure import pose_positions as _positions
 from ..model.structure import pose_rotations as _rotations
 from ..model.structure import pose_thetas as _thetas
-from .base import Criterion, Label, Variable, register
+from .base import Criterion, Variable, register
 from .feasible import (
+    CAPACITY_FIELDS,
     certificate,
     check_finite_limits,
     gravity_of,
@@ -261,7 +262,7 @@ def dynamic_feasible(
     Raises
     ------
     ConfigError
-        No platform mass, or a cable without a finite upper tension limit.
+        No platform mass, or a cable without finite tension limits [min, max].
     ValueError
         Shapes that do not fit the robot, NaN or infinity.
     """
@@ -381,7 +382,6 @@ DYNAMIC = register(
                 "tensions within the limits"
             },
         ),
-        valid=Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"}),
         metric=Variable(
             "capacity_margin",
             "float64",
@@ -394,14 +394,7 @@ DYNAMIC = register(
                 "units": "N",
             },
         ),
-        metric_kind="margin",
-        metric_always=True,
-        metric_name="capacity margin [N]",
-        labels=(
-            Label("invalid", (214, 39, 40, 255)),
-            Label("infeasible", (205, 205, 205, 255)),
-            Label("feasible", (44, 160, 44, 255)),
-        ),
+        **CAPACITY_FIELDS,
         aliases=("dynamic_feasible",),
         describe=_describe,
     )

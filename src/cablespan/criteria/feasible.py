@@ -62,6 +62,7 @@ if TYPE_CHECKING:
     from ..model.robot import CableRobot
 
 __all__ = [
+    "CAPACITY_FIELDS",
     "STATIC",
     "WRENCH_FEASIBLE",
     "WrenchFeasible",
@@ -232,7 +233,7 @@ def wrench_feasible(
     Raises
     ------
     ConfigError
-        A cable without a finite upper tension limit.
+        A cable without finite tension limits [min, max].
     ValueError
         Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
     """
@@ -398,13 +399,19 @@ def _margin_variable(what: str) -> Variable:
     )
 
 
-_LABELS = (
-    Label("invalid", (214, 39, 40, 255)),
-    Label("infeasible", (205, 205, 205, 255)),
-    Label("feasible", (44, 160, 44, 255)),
+#: What every capacity-margin criterion (wrench_feasible, static, dynamic) declares alike: the
+#: valid flag, the metric's kind and name (the margin itself is each one's own), the labels.
+CAPACITY_FIELDS: dict[str, Any] = dict(
+    valid=Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"}),
+    metric_kind="margin",
+    metric_always=True,
+    metric_name="capacity margin [N]",
+    labels=(
+        Label("invalid", (214, 39, 40, 255)),
+        Label("infeasible", (205, 205, 205, 255)),
+        Label("feasible", (44, 160, 44, 255)),
+    ),
 )
-
-_VALID = Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"})
 
 WRENCH_FEASIBLE = register(
     Criterion(
@@ -420,12 +427,8 @@ WRENCH_FEASIBLE = register(
                 "by tensions within the limits"
             },
         ),
-        valid=_VALID,
         metric=_margin_variable("the required wrench set"),
-        metric_kind="margin",
-        metric_always=True,
-        metric_name="capacity margin [N]",
-        labels=_LABELS,
+        **CAPACITY_FIELDS,
         aliases=("feasible",),
         describe=_describe(static=False),
     )
@@ -442,12 +445,8 @@ STATIC = register(
             "bool",
             {"long_name": "static: gravity balanced by tensions within the limits"},
         ),
-        valid=_VALID,
         metric=_margin_variable("gravity alone"),
-        metric_kind="margin",
-        metric_always=True,
-        metric_name="capacity margin [N]",
-        labels=_LABELS,
+        **CAPACITY_FIELDS,
         aliases=("static_workspace",),
         describe=_describe(static=True),
     )

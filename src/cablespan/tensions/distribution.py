@@ -136,7 +136,7 @@ def tensions(
     Raises
     ------
     ConfigError
-        A cable without a finite upper tension limit.
+        A cable without finite tension limits [min, max].
     ValueError
         Shapes that do not fit the robot, NaN or infinity, an unknown method or reference.
     """
