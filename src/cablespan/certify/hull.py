@@ -36,15 +36,10 @@ from itertools import combinations
 
 import numpy as np
 
-from ..cone.basis import normalise, reorthogonalise, shortest_row
 from ..cone.threads import run_chunks
 from ..jit import njit
 
 __all__ = ["HULL_TOL", "hull_margin"]
-
-#: The files this kernel compiles in (numba's cache checks only a function's own file): the
-#: facet normal's steps of :mod:`cablespan.cone.basis`, and this file.
-SOURCES = ("certify/hull.py", "cone/basis.py")
 
 #: η relative to the largest unit-wrench norm (module docstring).
 HULL_TOL: float = 1e-9
@@ -76,7 +71,7 @@ def hull_margin(rows: np.ndarray, chunk: int = 256) -> np.ndarray:
     return out
 
 
-@njit(cache=True, sources=SOURCES, nogil=True, fastmath=False, error_model="numpy")
+@njit(cache=True, nogil=True, fastmath=False, error_model="numpy")
 def _hull_chunk(lo, hi, chunk, W, combos, out, eta_rel, pivot):
     m = W.shape[1]
     n = W.shape[2]
@@ -128,15 +123,32 @@ def _hull_chunk(lo, hi, chunk, W, combos, out, eta_rel, pivot):
                     Q[q, d] *= r
             if not ok:
                 continue
-            dm = shortest_row(Q, nl, n)
+            dm = 0
+            rmin = np.inf
+            for d in range(n):
+                t = 0.0
+                for q in range(nl):
+                    t += Q[q, d] * Q[q, d]
+                if t < rmin:
+                    rmin = t
+                    dm = d
             for d in range(n):
                 c[d] = 0.0
             c[dm] = 1.0
             for _ in range(2):
-                reorthogonalise(Q, nl, n, c)
-            normalise(c, n)
+                for q in range(nl):
+                    t = 0.0
+                    for d in range(n):
+                        t += Q[q, d] * c[d]
+                    for d in range(n):
+                        c[d] -= t * Q[q, d]
+            t = 0.0
+            for d in range(n):
+                t += c[d] * c[d]
+            t = 1.0 / math.sqrt(t)
             h = 0.0
             for d in range(n):
+                c[d] *= t
                 h += c[d] * W[k, j0, d]
             if h < 0.0:
                 h = -h

@@ -8,26 +8,17 @@
   the kernels' rare rebuild of a Gram inverse that rounding has spoilt. It replaces
   ``np.linalg.pinv`` there, whose LAPACK wrappers cost 4 s of every first run's compile (they
   are compiled into each caller up to the sweep's entry point: ``scripts/compile_time.py``);
-* :func:`column_gram`, :func:`cholesky` and :func:`cholesky_solve` — ``G = Wᵀ W`` of a few
-  columns, its Cholesky factor in place and the solve with it (forward, then back substitution,
-  dividing by the diagonal), for the closure kernel's refit (:mod:`cablespan.cone.pose`) and
-  certificate (:mod:`cablespan.cone.certificates`), the feasibility certificate
-  (:mod:`cablespan.feasible.certificate`) and the tension distribution
-  (:mod:`cablespan.tensions.kernel`). They are inlined (``inline="always"``): each caller
-  compiles the same loops it had, and keeps this file in its ``njit(sources=...)``;
-* :func:`shortest_row`, :func:`reorthogonalise`, :func:`normalise` — the steps of a unit normal
-  to the span of nl orthonormal rows Q: the complement ``e_d − Q Qᵀ e_d`` starts at the
-  coordinate whose row of Q is shortest, is orthogonalised again against Q (a modified
-  Gram–Schmidt pass) and normalised; the facet normals of the zonotope
-  (:mod:`cablespan.feasible.facets`) and of the unit wrenches' hull (:mod:`cablespan.certify.hull`)
-  take them from here.
+* :func:`cholesky` and :func:`cholesky_solve` — the Cholesky factor of a small symmetric
+  positive definite matrix in place and the solve with it (forward, then back substitution,
+  dividing by the diagonal), for the closure kernel's refit (:mod:`cablespan.cone.pose`) and,
+  the solve, the tension distribution (:mod:`cablespan.tensions.kernel`). They are inlined
+  (``inline="always"``): each caller compiles the same loops it had, and keeps this file in its
+  ``njit(sources=...)``.
 """
 
 from __future__ import annotations
 
 import math
-
-import numpy as np
 
 from ..jit import njit
 
@@ -172,18 +163,6 @@ def symmetric_pinv(G, k, V, M):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def column_gram(W, m, n, G):
-    """The lower triangle of ``G = Wᵀ W`` (n × n) for the first m rows of ``W``:
-    ``G[a, b] = Σ_j W[j, a] W[j, b]`` for b ≤ a, summed in the order of j."""
-    for a in range(n):
-        for b in range(a + 1):
-            s = 0.0
-            for j in range(m):
-                s += W[j, a] * W[j, b]
-            G[a, b] = s
-
-
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
 def cholesky(G, k, floor):
     """``G[:k, :k] = C Cᵀ`` in place, C lower triangular (the lower triangle of G read, C written
     over it). False as soon as a pivot is not above ``floor`` (0: not positive definite at
@@ -217,42 +196,3 @@ def cholesky_solve(C, k, y):
         for e in range(i + 1, k):
             s -= C[e, i] * y[e]
         y[i] = s / C[i, i]
-
-
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def shortest_row(Q, nl, n):
-    """The coordinate d whose row ``Q[:nl, d]`` is shortest (the first one on ties): the
-    complement ``e_d − Q Qᵀ e_d`` of the span of Q's nl orthonormal rows is longest there."""
-    dm = 0
-    rmin = np.inf
-    for d in range(n):
-        s = 0.0
-        for q in range(nl):
-            s += Q[q, d] * Q[q, d]
-        if s < rmin:
-            rmin = s
-            dm = d
-    return dm
-
-
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def reorthogonalise(Q, nl, n, c):
-    """One modified Gram–Schmidt pass of ``c`` against the orthonormal rows ``Q[:nl]``:
-    ``c ← c − (Q_q·c) Q_q`` for q = 0 … nl − 1 in turn."""
-    for q in range(nl):
-        s = 0.0
-        for d in range(n):
-            s += Q[q, d] * c[d]
-        for d in range(n):
-            c[d] -= s * Q[q, d]
-
-
-@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
-def normalise(c, n):
-    """``c ← c / |c|`` (multiplied by the reciprocal of the norm)."""
-    s = 0.0
-    for d in range(n):
-        s += c[d] * c[d]
-    r = 1.0 / math.sqrt(s)
-    for d in range(n):
-        c[d] *= r

@@ -16,7 +16,6 @@ import numpy as np
 
 from ..jit import njit
 from .active import dot, norm
-from .basis import column_gram
 from .lanes import arc
 from .params import P_ROUNDING, P_UNIT, SOURCES
 
@@ -31,7 +30,12 @@ def _gram_cholesky(U, mz, n, S, zb):
     """``W Wᵀ = C Cᵀ`` (C in the lower triangle of S[:n], ``1/C_dd`` in S[n]) and
     ``σ = 1/|C⁻¹|_F ≤ σ_min(W)``; σ = 0 if ``W Wᵀ`` is not positive definite at working
     precision."""
-    column_gram(U, mz, n, S)
+    for d in range(n):
+        for e in range(d + 1):
+            s = 0.0
+            for j in range(mz):
+                s += U[j, d] * U[j, e]
+            S[d, e] = s
     for d in range(n):
         for e in range(d + 1):
             s = S[d, e]

@@ -10,7 +10,6 @@ import math
 
 import numpy as np
 
-from ..cone.basis import cholesky, cholesky_solve, column_gram
 from ..jit import njit
 from .params import P_ROUNDING, P_UNIT, SOURCES
 
@@ -39,16 +38,30 @@ def certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct, prm):
     :func:`cablespan.feasible.feasible_tensions`, to the same floor). False proves nothing: the
     caller then scans the facets. The tensions found are kept in ``Tw`` for the next pose.
     """
-    G, y, t = ct
+    G, y, r, t = ct
     m = Wc.shape[0]
     k = X.shape[0]
-    column_gram(Wc, m, n, G)
+    for a in range(n):
+        for b in range(a + 1):
+            s = 0.0
+            for j in range(m):
+                s += Wc[j, a] * Wc[j, b]
+            G[a, b] = s
     gmax = 0.0
     for a in range(n):
         if G[a, a] > gmax:
             gmax = G[a, a]
-    if not cholesky(G, n, _CERT_CHOL * gmax):  # ill-conditioned W Wᵀ: leave it to the facets
-        return False
+    for a in range(n):  # Cholesky, lower triangle in place
+        for b in range(a + 1):
+            s = G[a, b]
+            for q in range(b):
+                s -= G[a, q] * G[b, q]
+            if a == b:
+                if not s > _CERT_CHOL * gmax:  # ill-conditioned W Wᵀ: leave it to the facets
+                    return False
+                G[a, a] = math.sqrt(s)
+            else:
+                G[a, b] = s / G[b, b]
     unit = prm[P_ROUNDING] * n * prm[P_UNIT]
     for i in range(k):
         for j in range(m):
@@ -59,8 +72,17 @@ def certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct, prm):
                 s = 0.0
                 for j in range(m):
                     s += Wc[j, d] * t[j]
-                y[d] = -(base[d] + X[i, d]) - s  # the residual, then (W Wᵀ)⁻¹ of it
-            cholesky_solve(G, n, y)
+                r[d] = -(base[d] + X[i, d]) - s
+            for a in range(n):
+                s = r[a]
+                for q in range(a):
+                    s -= G[a, q] * y[q]
+                y[a] = s / G[a, a]
+            for a in range(n - 1, -1, -1):
+                s = y[a]
+                for q in range(a + 1, n):
+                    s -= G[q, a] * y[q]
+                y[a] = s / G[a, a]
             inside = True
             for j in range(m):
                 s = 0.0
@@ -100,4 +122,4 @@ def certify(Wc, n, lo, hi, tc, base, X, Tw, have, ct, prm):
 
 @njit(cache=True, sources=SOURCES, fastmath=False, error_model="numpy")
 def certificate_scratch(m, n, k):
-    return (np.zeros((n, n)), np.zeros(n), np.zeros(m)), np.zeros((k, m))
+    return (np.zeros((n, n)), np.zeros(n), np.zeros(n), np.zeros(m)), np.zeros((k, m))

@@ -71,26 +71,6 @@ def decide(p, Wc, n, gen, combos, half, lo, hi, tc, base, X, H, want, prm, st, c
         wst[2] = 0
 
 
-@njit(cache=True, sources=SOURCES, fastmath=False, error_model="numpy")
-def _chunk_state(m, n, k):
-    """What :func:`decide` carries from pose to pose within a chunk, fresh: the facets' and the
-    certificate's scratch, the previous pose's tensions (``Tw``, k required wrenches) and the
-    warm-start state ``wst``."""
-    st = facet_scratch(m, n, k)
-    ct, Tw = certificate_scratch(m, n, k)
-    return st, ct, Tw, np.zeros(4, dtype=np.int64)
-
-
-@njit(cache=True, sources=SOURCES, fastmath=False, error_model="numpy", inline="always")
-def _invalid(p, want, feas, marg, wst):
-    """An invalid pose: not feasible, margin −∞, and the next pose starts with no warm state."""
-    feas[p] = False
-    if want:
-        marg[p] = -np.inf
-    wst[1] = 0
-    wst[2] = 0
-
-
 # --------------------------------------------------------------------------------------------------
 # Batches of structure matrices
 # --------------------------------------------------------------------------------------------------
@@ -99,7 +79,9 @@ def chunk_matrices(lo, hi, chunk, W, valid, gen, combos, half, tlo, thi, tc, B, 
                     feas, marg, nfac):  # fmt: skip
     n = W.shape[1]
     m = W.shape[2]
-    st, ct, Tw, wst = _chunk_state(m, n, X.shape[0])
+    st = facet_scratch(m, n, X.shape[0])
+    ct, Tw = certificate_scratch(m, n, X.shape[0])
+    wst = np.zeros(4, dtype=np.int64)
     Wc = np.zeros((m, n))
     base = np.zeros(n)
     H = np.zeros((0, n))  # no zonotope of required wrenches here
@@ -107,7 +89,9 @@ def chunk_matrices(lo, hi, chunk, W, valid, gen, combos, half, tlo, thi, tc, B, 
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
-            st, ct, Tw, wst = _chunk_state(m, n, X.shape[0])
+            st = facet_scratch(m, n, X.shape[0])
+            ct, Tw = certificate_scratch(m, n, X.shape[0])
+            wst = np.zeros(4, dtype=np.int64)
         ok = valid[p]
         if ok:
             for j in range(m):
@@ -122,7 +106,11 @@ def chunk_matrices(lo, hi, chunk, W, valid, gen, combos, half, tlo, thi, tc, B, 
                 if not abs(base[d]) < np.inf:
                     ok = False
         if not ok:
-            _invalid(p, want, feas, marg, wst)
+            feas[p] = False
+            if want:
+                marg[p] = -np.inf
+            wst[1] = 0
+            wst[2] = 0
             continue
         decide(p, Wc, n, gen, combos, half, tlo, thi, tc, base, X, H, want, prm, st, ct, Tw,
                 wst, feas, marg)  # fmt: skip
@@ -158,7 +146,9 @@ def chunk_poses(
 ):  # fmt: skip
     m = A.shape[0]
     n = X.shape[1]
-    st, ct, Tw, wst = _chunk_state(m, n, X.shape[0])
+    st = facet_scratch(m, n, X.shape[0])
+    ct, Tw = certificate_scratch(m, n, X.shape[0])
+    wst = np.zeros(4, dtype=np.int64)
     Wc = np.zeros((m, n))
     base = np.zeros(n)
     Rm = np.eye(3)
@@ -170,12 +160,18 @@ def chunk_poses(
     for p in range(lo, hi):
         if p == fresh:  # each chunk starts afresh, whichever thread runs it (cone.threads)
             fresh += chunk
-            st, ct, Tw, wst = _chunk_state(m, n, X.shape[0])
+            st = facet_scratch(m, n, X.shape[0])
+            ct, Tw = certificate_scratch(m, n, X.shape[0])
+            wst = np.zeros(4, dtype=np.int64)
         pose_rotation(code, Rs, thetas, p, Rm)
         ok = cable_columns(code, A, Bt, P, p, Rm, Wc, n, prm)
         valid[p] = ok
         if not ok:
-            _invalid(p, want, feas, marg, wst)
+            feas[p] = False
+            if want:
+                marg[p] = -np.inf
+            wst[1] = 0
+            wst[2] = 0
             continue
         _gravity(code, Rm, com, fg, base, n, prm)
         if remap:

@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 
-from ..cone.basis import normalise, reorthogonalise, shortest_row
 from ..jit import njit
 from .params import P_FLAT, P_PIVOT, SOURCES
 
@@ -99,7 +98,15 @@ def facet_margin(Wc, n, gen, ng, combos, half, tc, base, X, H, want, start, coun
         if not ok:
             continue
         # c = e_d − Q Qᵀ e_d for the shortest row d of Q, re-orthogonalised, normalised
-        dm = shortest_row(Q, nl, n)
+        dm = 0
+        rmin = np.inf
+        for d in range(n):
+            s = 0.0
+            for q in range(nl):
+                s += Q[q, d] * Q[q, d]
+            if s < rmin:
+                rmin = s
+                dm = d
         for d in range(n):
             c[d] = 0.0
         c[dm] = 1.0
@@ -107,8 +114,18 @@ def facet_margin(Wc, n, gen, ng, combos, half, tc, base, X, H, want, start, coun
             s = Q[q, dm]
             for d in range(n):
                 c[d] -= s * Q[q, d]
-        reorthogonalise(Q, nl, n, c)
-        normalise(c, n)
+        for q in range(nl):
+            s = 0.0
+            for d in range(n):
+                s += Q[q, d] * c[d]
+            for d in range(n):
+                c[d] -= s * Q[q, d]
+        s = 0.0
+        for d in range(n):
+            s += c[d] * c[d]
+        r = 1.0 / math.sqrt(s)
+        for d in range(n):
+            c[d] *= r
         # half-width R(c) and the flatness test
         R = 0.0
         sine = 0.0

@@ -4,8 +4,7 @@ The compiled functions of the wrench-feasibility kernel (:mod:`cablespan.feasibl
 in one file per idea: :mod:`.facets` (the capacity margin by the zonotope's facets),
 :mod:`.certificate` (tensions that prove feasibility), :mod:`.chunks` (one pose's decision and
 the per-chunk loops), :mod:`.distances` (the distance to AWS), and they compile in the cable
-geometry of :mod:`cablespan.cone.columns` and the Cholesky factor and solve of
-:mod:`cablespan.cone.basis`. numba's on-disk cache checks only a function's own
+geometry of :mod:`cablespan.cone.columns`. numba's on-disk cache checks only a function's own
 file, so each of them is decorated with ``njit(..., sources=SOURCES)``
 (:func:`cablespan.jit.njit`): an edit of any file of :data:`SOURCES` compiles the kernel anew.
 """
@@ -24,7 +23,6 @@ __all__ = ["SOURCES", "feasible_params"]
 
 #: The files whose compiled code the feasibility kernel's functions compile into each other.
 SOURCES = (
-    "cone/basis.py",
     "cone/columns.py",
     "feasible/certificate.py",
     "feasible/chunks.py",
