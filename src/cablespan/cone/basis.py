@@ -7,7 +7,13 @@
 * :func:`symmetric_pinv` — the pseudo-inverse of a small symmetric matrix by cyclic Jacobi, for
   the kernels' rare rebuild of a Gram inverse that rounding has spoilt. It replaces
   ``np.linalg.pinv`` there, whose LAPACK wrappers cost 4 s of every first run's compile (they
-  are compiled into each caller up to the sweep's entry point: ``scripts/compile_time.py``).
+  are compiled into each caller up to the sweep's entry point: ``scripts/compile_time.py``);
+* :func:`cholesky` and :func:`cholesky_solve` — the Cholesky factor of a small symmetric
+  positive definite matrix in place and the solve with it (forward, then back substitution,
+  dividing by the diagonal), for the closure kernel's refit (:mod:`cablespan.cone.pose`) and,
+  the solve, the tension distribution (:mod:`cablespan.tensions.kernel`). They are inlined
+  (``inline="always"``): each caller compiles the same loops it had, and keeps this file in its
+  ``njit(sources=...)``.
 """
 
 from __future__ import annotations
@@ -154,3 +160,39 @@ def symmetric_pinv(G, k, V, M):
                 if abs(lam) > cut:
                     s += V[p, i] * V[q, i] / lam
             M[p, q] = s
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
+def cholesky(G, k, floor):
+    """``G[:k, :k] = C Cᵀ`` in place, C lower triangular (the lower triangle of G read, C written
+    over it). False as soon as a pivot is not above ``floor`` (0: not positive definite at
+    working precision; a NaN fails too), when C is incomplete."""
+    for i in range(k):
+        for j in range(i + 1):
+            s = G[i, j]
+            for e in range(j):
+                s -= G[i, e] * G[j, e]
+            if i == j:
+                if not s > floor:
+                    return False
+                G[i, i] = math.sqrt(s)
+            else:
+                G[i, j] = s / G[j, j]
+    return True
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always", _nrt=False)
+def cholesky_solve(C, k, y):
+    """``y ← (C Cᵀ)⁻¹ y`` in place (first k entries), C the factor of :func:`cholesky` (or any
+    lower-triangular k × k block): forward ``C z = y``, then back ``Cᵀ y = z``, dividing by the
+    diagonal."""
+    for i in range(k):
+        s = y[i]
+        for e in range(i):
+            s -= C[i, e] * y[e]
+        y[i] = s / C[i, i]
+    for i in range(k - 1, -1, -1):
+        s = y[i]
+        for e in range(i + 1, k):
+            s -= C[e, i] * y[e]
+        y[i] = s / C[i, i]

@@ -50,6 +50,7 @@ from ..deprecation import renamed_attribute
 from ..errors import ConfigError
 from ..feasible import feasible_poses, feasible_tensions, gravity_wrench
 from ..model.orientation import rotation_about_z
+from ..model.robot import check_finite_limits
 from ..model.structure import CABLE_LENGTH_REL, structure_matrices
 from ..model.structure import KERNEL_MOTION as _KERNEL_MOTION
 from ..model.structure import pose_positions as _positions
@@ -61,6 +62,7 @@ if TYPE_CHECKING:
     from ..model.robot import CableRobot
 
 __all__ = [
+    "CAPACITY_FIELDS",
     "STATIC",
     "WRENCH_FEASIBLE",
     "WrenchFeasible",
@@ -104,20 +106,6 @@ class WrenchFeasible:
     moment_length: float
 
     margin = renamed_attribute("capacity_margin")
-
-
-def check_finite_limits(robot: CableRobot, criterion: str = "wrench feasibility") -> None:
-    """Raise a one-line :class:`ConfigError` if some cable has no finite upper tension limit."""
-    hi = np.asarray(robot.tension_limits)[:, 1]
-    bad = np.flatnonzero(~np.isfinite(hi))
-    if bad.size:
-        i = int(bad[0])
-        raise ConfigError(
-            getattr(robot, "path", None),
-            f"cables[{i}] ({robot.cable_names[i]!r}).tension",
-            f"{criterion} needs finite tension limits [min, max] (N) on every cable, got "
-            f"[{robot.tension_limits[i, 0]:g}, inf]",
-        )
 
 
 def require(criterion: Any, robot: CableRobot) -> None:
@@ -245,7 +233,7 @@ def wrench_feasible(
     Raises
     ------
     ConfigError
-        A cable without a finite upper tension limit.
+        A cable without finite tension limits [min, max].
     ValueError
         Shapes that do not fit the robot, NaN or infinity, matrices that are not rotations.
     """
@@ -411,13 +399,19 @@ def _margin_variable(what: str) -> Variable:
     )
 
 
-_LABELS = (
-    Label("invalid", (214, 39, 40, 255)),
-    Label("infeasible", (205, 205, 205, 255)),
-    Label("feasible", (44, 160, 44, 255)),
+#: What every capacity-margin criterion (wrench_feasible, static, dynamic) declares alike: the
+#: valid flag, the metric's kind and name (the margin itself is each one's own), the labels.
+CAPACITY_FIELDS: dict[str, Any] = dict(
+    valid=Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"}),
+    metric_kind="margin",
+    metric_always=True,
+    metric_name="capacity margin [N]",
+    labels=(
+        Label("invalid", (214, 39, 40, 255)),
+        Label("infeasible", (205, 205, 205, 255)),
+        Label("feasible", (44, 160, 44, 255)),
+    ),
 )
-
-_VALID = Variable("valid", "bool", {"long_name": "pose valid (no zero-length cable)"})
 
 WRENCH_FEASIBLE = register(
     Criterion(
@@ -433,12 +427,8 @@ WRENCH_FEASIBLE = register(
                 "by tensions within the limits"
             },
         ),
-        valid=_VALID,
         metric=_margin_variable("the required wrench set"),
-        metric_kind="margin",
-        metric_always=True,
-        metric_name="capacity margin [N]",
-        labels=_LABELS,
+        **CAPACITY_FIELDS,
         aliases=("feasible",),
         describe=_describe(static=False),
     )
@@ -455,12 +445,8 @@ STATIC = register(
             "bool",
             {"long_name": "static: gravity balanced by tensions within the limits"},
         ),
-        valid=_VALID,
         metric=_margin_variable("gravity alone"),
-        metric_kind="margin",
-        metric_always=True,
-        metric_name="capacity margin [N]",
-        labels=_LABELS,
+        **CAPACITY_FIELDS,
         aliases=("static_workspace",),
         describe=_describe(static=True),
     )

@@ -67,6 +67,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from itertools import combinations
+from typing import Any
 
 import numpy as np
 
@@ -74,7 +75,7 @@ from ..cone.columns import MOTIONS, centred_attachments, pose_arrays, wrenches_a
 from ..cone.threads import run_chunks
 from .chunks import chunk_matrices, chunk_poses
 from .params import feasible_params
-from .zonotope import check_limits
+from .zonotope import check_limits, check_pose_rows, check_valid
 
 __all__ = ["MOTIONS", "FeasibleBatch", "feasible_batch", "feasible_poses"]
 
@@ -174,14 +175,8 @@ def feasible_batch(
     N, n, m = W.shape
     gen, combos, tlo, thi, X = _setup(n, m, t_min, t_max, wrenches)
     half, tc = (thi - tlo) / 2.0, (thi + tlo) / 2.0
-    B = np.zeros((1, n)) if offsets is None else np.asarray(offsets, dtype=np.float64)
-    if B.ndim == 1:
-        B = B[None]
-    if B.ndim != 2 or B.shape[1] != n or B.shape[0] not in (1, N):
-        raise ValueError(f"offsets: expected shape ({N}, {n}) or ({n},), got {B.shape}")
-    v = np.ones(N, dtype=np.bool_) if valid is None else np.asarray(valid, dtype=np.bool_)
-    if v.shape != (N,):
-        raise ValueError(f"valid: expected shape ({N},), got {v.shape}")
+    B = check_pose_rows(np.zeros(n) if offsets is None else offsets, N, n, "offsets")
+    v = check_valid(valid, N)
     feas = np.zeros(N, dtype=np.bool_)
     marg = np.zeros(N if margin else 0)
     nfac = np.zeros(N, dtype=np.int32)
@@ -196,6 +191,17 @@ def feasible_batch(
     return FeasibleBatch(
         feasible=feas, margin=marg if margin else None, valid=v.copy(), facets=nfac
     )
+
+
+def _vector3(value: Any, name: str) -> np.ndarray:
+    """A vector of 2 or 3 finite numbers as 3 (z = 0 for 2); zeros for None."""
+    out = np.zeros(3)
+    if value is not None:
+        v = np.asarray(value, dtype=np.float64).ravel()
+        if v.shape not in ((2,), (3,)) or not np.all(np.isfinite(v)):
+            raise ValueError(f"{name}: expected a finite vector of 2 or 3, got {v.tolist()}")
+        out[: v.size] = v
+    return out
 
 
 def feasible_poses(
@@ -270,21 +276,10 @@ def feasible_poses(
         raise ValueError(f"min_length: expected a finite number ≥ 0, got {min_length!r}")
     if not (np.isfinite(mass) and mass >= 0.0):
         raise ValueError(f"mass: expected a finite number ≥ 0, got {mass!r}")
-    g = np.zeros(3)
-    if gravity is not None:
-        gg = np.asarray(gravity, dtype=np.float64).ravel()
-        if gg.shape not in ((2,), (3,)) or not np.all(np.isfinite(gg)):
-            raise ValueError(f"gravity: expected a finite vector of 2 or 3, got {gg.tolist()}")
-        g[: gg.size] = gg
-    elif code >= 2:
+    g = _vector3(gravity, "gravity")
+    if gravity is None and code >= 2:
         g[2] = -9.81
-    c3 = np.zeros(3)
-    if com is not None:
-        cc = np.asarray(com, dtype=np.float64).ravel()
-        if cc.shape not in ((2,), (3,)) or not np.all(np.isfinite(cc)):
-            raise ValueError(f"com: expected a finite vector of 2 or 3, got {cc.tolist()}")
-        c3[: cc.size] = cc
-    c3 = c3 - centre  # the centre of mass relative to the moment reference point
+    c3 = _vector3(com, "com") - centre  # the centre of mass relative to the moment reference point
     gen, combos, tlo, thi, X = _setup(n, m, t_min, t_max, wrenches)
     half, tc = (thi - tlo) / 2.0, (thi + tlo) / 2.0
     H = np.zeros((0, n)) if generators is None else np.asarray(generators, dtype=np.float64)
