@@ -267,32 +267,34 @@ CLOSURE = register(
     )
 )
 
-STATIC = register(
-    Certifiable(
-        name="static",
-        title="static workspace (capacity margin of gravity alone)",
-        margin=_feasible_margin(static=True),
-        set_motion=_aws_motion,
-        set_scale=_aws_scale,
-        point_motion=_gravity_motion(with_requirements=False),
-        point_scale=_gravity_scale(with_requirements=False),
-        check=lambda robot: require(_STATIC, robot),
-        aliases=("static_workspace",),
-        targets=_feasible_targets(static=True),
-    )
-)
 
-FEASIBLE = register(
-    Certifiable(
-        name="feasible",
-        title="wrench-feasible workspace (capacity margin of gravity and the required wrenches)",
-        margin=_feasible_margin(static=False),
+def _capacity(static: bool, name: str, title: str, check, alias: str) -> Certifiable:
+    """The static or the wrench-feasible workspace: the capacity margin of gravity alone, or of
+    gravity and the required wrenches (every part takes the flag)."""
+    return Certifiable(
+        name=name,
+        title=title,
+        margin=_feasible_margin(static=static),
         set_motion=_aws_motion,
         set_scale=_aws_scale,
-        point_motion=_gravity_motion(with_requirements=True),
-        point_scale=_gravity_scale(with_requirements=True),
-        check=check_finite_limits,
-        aliases=("wrench_feasible",),
-        targets=_feasible_targets(static=False),
+        point_motion=_gravity_motion(with_requirements=not static),
+        point_scale=_gravity_scale(with_requirements=not static),
+        check=check,
+        aliases=(alias,),
+        targets=_feasible_targets(static=static),
     )
-)
+
+
+STATIC = register(
+    _capacity(
+        True, "static", "static workspace (capacity margin of gravity alone)",
+        lambda robot: require(_STATIC, robot), "static_workspace",
+    )
+)  # fmt: skip
+FEASIBLE = register(
+    _capacity(
+        False, "feasible",
+        "wrench-feasible workspace (capacity margin of gravity and the required wrenches)",
+        check_finite_limits, "wrench_feasible",
+    )
+)  # fmt: skip
