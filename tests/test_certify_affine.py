@@ -262,3 +262,65 @@ def test_tension_centres_lie_inside_the_limits():
     t = mu[:, :, None] + np.einsum("kqm,qp->kmp", N, grid)
     exists = np.any(np.all((t >= lo[None, :, None]) & (t <= hi[None, :, None]), axis=1), axis=1)
     assert exists.sum() >= 50 and np.all(found[exists])
+
+
+def _orientation_box_disagreements(criterion, theta, monkeypatch=None, factor=1.0, picks=120):
+    """Planar_basic over an orientation box: inside boxes are held (HiGHS) at random poses and
+    orientations of the box, cell edges included; outside boxes fail at some cell's orientation
+    (every cell centre and edge is tried)."""
+    from test_certify import _lp_truth
+
+    if factor != 1.0:
+        real = affine.rotation_motion
+        monkeypatch.setattr(core, "rotation_motion", lambda *a: tuple(factor * x for x in real(*a)))
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    c = core.certify(robot, criterion=criterion, orientations=theta, max_boxes=40_000)
+    assert any(r["inside_affine"] for r in c.profile)  # the affine proofs ran on the cells
+    edges = np.linspace(
+        theta[0], theta[1], 2 * max(1, round((theta[1] - theta[0]) / core.ORIENTATION_CELL)) + 1
+    )
+    rng = np.random.default_rng(5)
+    wrong = checked = 0
+    near = c.inside[np.argsort(np.prod(c.inside[:, 1] - c.inside[:, 0], axis=1))[:picks]]
+    for b in near:  # the smallest inside boxes: the ones nearest the boundary
+        for p in (b[0], b[1], [b[0, 0], b[1, 1]], [b[1, 0], b[0, 1]]):  # its corners
+            for th in (rng.choice(edges), rng.uniform(*theta)):
+                checked += 1
+                wrong += int(not _lp_truth(robot, criterion, np.asarray(p), th))
+    for b in c.outside[rng.permutation(len(c.outside))[: picks // 3]]:
+        p = rng.uniform(b[0], b[1])
+        checked += 1
+        wrong += int(all(_lp_truth(robot, criterion, p, th) for th in edges))
+    return len(c.inside), len(c.outside), checked, wrong
+
+
+@pytest.mark.parametrize(
+    ("criterion", "theta"),
+    [("closure", np.radians([-5.0, 5.0])), ("static", np.radians([-2.0, 2.0]))],
+)
+def test_orientation_box_affine_proofs_agree_with_highs(criterion, theta):
+    n_in, n_out, checked, wrong = _orientation_box_disagreements(criterion, theta)
+    assert n_in >= 50 and n_out >= 20 and checked >= 300
+    assert wrong == 0
+
+
+def test_orientation_cell_mutant_is_caught(monkeypatch):
+    """The columns' and lengths' motion over a cell × 0.2: inside boxes then hold poses that
+    HiGHS finds open at an orientation of the cell (measured 7 of 1000 poses; × 0.5 is not
+    caught: the motion bound of a 1° cell is some 2–5 times the true motion)."""
+    args = ("closure", np.radians([-5.0, 5.0]))
+    assert _orientation_box_disagreements(*args, monkeypatch=monkeypatch, factor=0.2)[3] > 0
+
+
+def test_as_many_boxes_as_wrench_rows():
+    """K = n boxes (6, CoGiRo static): the required point (n,) was taken for a per-box array
+    and cut to the boxes whose first certificate failed: a crash, or with one such box a wrong
+    required point. The labels of six boxes must not depend on the batch they come in."""
+    robot = load_robot(ROBOTS / "cogiro.toml")
+    rng = np.random.default_rng(8)
+    centres = rng.uniform([-6.0, -4.0, 0.5], [6.0, 4.0, 4.5], (400, 3))
+    half = np.full((400, 3), 0.05)
+    alone = [_proven(robot, "static", centres[k : k + 6], half[:6], np.eye(3)) for k in (0, 6, 12)]
+    batch = _proven(robot, "static", centres[:18], half[:18], np.eye(3))
+    assert np.array_equal(np.concatenate(alone), batch)
+    assert 0 < batch.sum() < 18

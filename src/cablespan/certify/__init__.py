@@ -1,8 +1,9 @@
 """Certified workspaces: boxes of poses proven inside or outside, and a volume bracket.
 
 * :mod:`.bounds` — the proven bound on how far a margin moves over a box (the proof);
-* :mod:`.affine` — inside by a tension certificate over affine columns (one orientation);
-* :mod:`.separate` — outside by a fixed separating direction over affine columns;
+* :mod:`.affine` — inside by a tension certificate over affine columns (per orientation cell);
+* :mod:`.separate` — outside by a separating direction over affine columns;
+* :mod:`.centring` — the certificate's starting tensions (compiled);
 * :mod:`.margins` — the seam: criteria with a margin and a bound (closure, static, feasible);
 * :mod:`.core` — :func:`certify`, branch and bound over the sweep box;
 * :mod:`.store` — the certificate as an xarray Dataset / Zarr store.

@@ -1,7 +1,8 @@
-"""Inside by a tension certificate over affine columns, at one orientation.
+"""Inside by a tension certificate over affine columns, at one orientation or over a cell.
 
 This proof labels a box **inside** when the Lipschitz bound of :mod:`.bounds` cannot. It holds
-for a fixed orientation R (φ = 0) and for wrench closure, the static workspace and the
+for a fixed orientation R (φ = 0; a cell of orientations within φ: "An orientation cell") and
+for wrench closure, the static workspace and the
 wrench-feasible workspace.
 
 **Affine columns.** Scale each cable's wrench by the constant ``α_i = 1/ℓ_i`` (ℓ_i the cable's
@@ -63,6 +64,21 @@ remainder), and ``ρ_i(p) = 1 + ρ_L + ρ_R`` with ``ρ_L = −û·Δp/ℓ_i`` (
 value. Each tension's interval is the intersection of ``[μ_i − D_i, μ_i + D_i]`` with the
 product above (each holds t_i(p), so both do), all multiplied by ``1 + η``.
 
+**An orientation cell.** For an orientation R within an angle φ of the cell's centre R_j
+(:mod:`.bounds`: ``|R b − R_j b| ≤ φ |b|``), write ``W(p, R) = W(p, R_j) + Ε`` with the columns
+of W(p, R_j) those above. With ``v = a_i − p − R_j b_i``, ``v' = a_i − p − R b_i``,
+``|v' − v| ≤ φ|b_i|`` and ``(R b̃) × v' − (R_j b̃) × v = ((R − R_j) b̃) × v' + (R_j b̃) × (v' − v)``,
+so column i of Ε has the norm at most
+
+    ε_i = α_i φ √(|b_i|² + (|b̃_i| (ℓ_i + |h| + (1 + φ)|b_i|) / L)²)
+
+(:func:`rotation_motion`; |v'| ≤ ℓ_i + |h| + φ|b_i|), and ρ_i moves by at most
+``κ_i = α_i φ |b_i|`` more. The required point moves by at most δb (:mod:`.bounds`, Step 3).
+Then ``‖Ε P‖₂ ≤ Σ_k ε_k |P_k|`` joins e, ``|P_i| Σ_k ε_k |P_k|`` joins q_i,
+``Σ_k ε_k |μ_k| + δb`` joins |z| (and, times |P_i|, Δ_i), κ_i widens ``[ρ_lo, ρ_hi]`` and ρ₂,
+and every cable must be longer than ``min_length`` by ``|h| + φ|b_i|``. A box of an orientation
+box is inside when it is inside at every cell (each with its own μ).
+
 **Rounding.** W₀, G_j, P, r₀ are computed in float64; the true W₀ and G_j differ from the
 computed ones by a few units in the last place of their entries (|c_i| ≈ 1, |g_ij| ≤ α_i (1 +
 |b̃_i|/L)). The bound adds ``η (1 + ‖W₀‖_F) ‖P‖_F`` to e (times |P_i| to q_i) and
@@ -77,7 +93,14 @@ import numpy as np
 
 from .centring import tension_centres
 
-__all__ = ["CLOSURE_SPAN", "ETA", "SEARCH_STEPS", "affine_columns", "tension_certificate"]
+__all__ = [
+    "CLOSURE_SPAN",
+    "ETA",
+    "SEARCH_STEPS",
+    "affine_columns",
+    "rotation_motion",
+    "tension_certificate",
+]
 
 #: Rounding allowance η (module docstring).
 ETA: float = 1e-9
@@ -148,6 +171,22 @@ def affine_columns(geo, code: int, centres: np.ndarray, rotation: np.ndarray):
     return np.ascontiguousarray(C0), ell, np.ascontiguousarray(G)
 
 
+def rotation_motion(geo, ell: np.ndarray, half: np.ndarray, phi: float):
+    """``(ε, κ)``, each (K, m): how far each affine column and each length ratio can move over
+    an orientation cell of half-angle φ (module docstring, "An orientation cell"); zeros at
+    φ = 0."""
+    K, m = ell.shape
+    if phi == 0.0:
+        return np.zeros((K, m)), np.zeros((K, m))
+    radius = np.linalg.norm(np.abs(half), axis=1)[:, None]
+    b, bc = geo.bnorm[None], geo.bcnorm[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        arm = bc * (ell + radius + (1.0 + phi) * b) / geo.L
+        eps = phi * np.sqrt(b**2 + arm**2) / ell * (1.0 + ETA)
+        kappa = phi * b / ell * (1.0 + ETA)
+    return np.where(np.isfinite(eps), eps, np.inf), np.where(np.isfinite(kappa), kappa, np.inf)
+
+
 def length_ratio_bounds(C0: np.ndarray, ell: np.ndarray, half: np.ndarray):
     """``(ρ_lo, ρ_hi)``, each (K, m): the bounds of ``ρ_i(p) = |v_i(p)|/ℓ_i`` over the box
     (module docstring), from the position rows of the columns (``û_i``), their lengths ℓ_i and
@@ -181,13 +220,17 @@ def _weights(mu, t_min, t_max):
 class _Prepared:
     """The μ-independent part of the certificate for K boxes: P, e, ρ (module docstring)."""
 
-    def __init__(self, C0, G, ell, half, b, t_min, t_max, min_length, weights=None):
-        K, n, _ = C0.shape
+    def __init__(self, C0, G, ell, half, b, t_min, t_max, min_length, weights=None, rot=None):
+        K, n, m = C0.shape
         self.h = h = np.abs(half)
         radius = np.linalg.norm(h, axis=1)
         self.b = np.broadcast_to(np.asarray(b, dtype=float), (K, n))
+        # an orientation cell ("An orientation cell"): ε (K, m), κ (K, m), δb (K,)
+        eps, kappa, db = rot if rot is not None else (np.zeros((K, m)), np.zeros((K, m)), 0.0)
+        self.eps, self.db = eps, np.broadcast_to(np.asarray(db, dtype=float), (K,))
         good = np.all(np.isfinite(C0), axis=(1, 2)) & np.all(np.isfinite(G), axis=(1, 2, 3))
-        good &= np.all(ell - radius[:, None] > min_length, axis=1)
+        good &= np.all(ell * (1.0 - kappa) - radius[:, None] > min_length, axis=1)
+        good &= np.all(np.isfinite(eps), axis=1) & np.isfinite(self.db)
         self.C = C = np.where(np.isfinite(C0), C0, 0.0)
         self.G = Gs = np.where(np.isfinite(G), G, 0.0)
         CD = C if weights is None else C * weights[:, None, :]
@@ -206,7 +249,8 @@ class _Prepared:
         aEP = np.abs(EP)  # ‖·‖₂ ≤ min(‖·‖_F, √(‖·‖₁ ‖·‖_∞)), both cheap
         spec = np.sqrt(aEP.sum(axis=2).max(axis=2) * aEP.sum(axis=3).max(axis=2))
         spec = np.minimum(spec, np.linalg.norm(EP, axis=(2, 3)))
-        e = Fn + np.einsum("kj,kj->k", h, spec)
+        rotE = np.einsum("km,km->k", np.where(np.isfinite(eps), eps, 0.0), self.Pn)  # ‖ΕP‖₂
+        e = Fn + np.einsum("kj,kj->k", h, spec) + rotE
         e = (e + tiny) * (1.0 + ETA)
         good &= e < 1.0
         # rows of P E: |(P F)_i| + Σ_j h_j |(P G_j P)_i| (+ the rounding allowance)
@@ -214,7 +258,7 @@ class _Prepared:
         self.PGP = PGP = np.linalg.norm(PEP, axis=3)  # |(P G_j P)_i|, (K, d, m)
         rows = np.linalg.norm(P @ F, axis=2)
         rows = rows + np.einsum("kj,kjm->km", h, PGP)
-        rows = (rows + tiny[:, None] * self.Pn) * (1.0 + ETA)
+        rows = (rows + (tiny + rotE)[:, None] * self.Pn) * (1.0 + ETA)
         with np.errstate(divide="ignore", invalid="ignore"):
             self.amp = np.where(good[:, None], rows / (1.0 - e)[:, None], np.inf)  # (K, m)
             self.damp = np.where(good[:, None], self.amp / (1.0 - e)[:, None], np.inf)
@@ -223,6 +267,7 @@ class _Prepared:
         self.Cn = np.linalg.norm(C, axis=1)  # |c_i|, (K, m)
         self.ell, self.radius = ell, radius
         self.rlo, self.rhi = length_ratio_bounds(C0, ell, h)
+        self.rlo, self.rhi = self.rlo - kappa, self.rhi + kappa
         good &= np.all(self.rlo > 0.0, axis=1)
         d = h.shape[1]
         self.U = np.where(np.isfinite(C0[:, :d]), C0[:, :d], 0.0)  # û_ij, (K, d, m)
@@ -230,6 +275,7 @@ class _Prepared:
         with np.errstate(divide="ignore", invalid="ignore"):
             rho2 = radius[:, None] ** 2 / (2.0 * ell * (ell - self.slen))
         self.rho2 = np.where((ell > self.slen) & np.isfinite(rho2), rho2, np.inf) + 1e-12
+        self.rho2 = self.rho2 + kappa  # ρ_R ∈ [−κ, ρ₂ + κ]
         self.good = good
         self.t_min, self.t_max = np.asarray(t_min, float), np.asarray(t_max, float)
 
@@ -252,8 +298,11 @@ class _Prepared:
         Gmu = np.einsum("kjnm,km->kjn", self.G, mu)  # G_j μ, (K, d, n)
         PGmu = np.einsum("kmn,kjn->kmj", P, Gmu)  # (K, m, d)
         r0 = self.b - np.einsum("knm,km->kn", self.C, mu)
+        turn = np.einsum("km,km->k", self.eps, np.abs(mu)) + self.db  # |Ε μ| + δb
         first = np.abs(np.einsum("kmn,kn->km", P, r0)) + np.einsum("kmj,kj->km", np.abs(PGmu), h)
+        first = first + self.Pn * turn[:, None]
         z = np.linalg.norm(r0, axis=1) + np.einsum("kj,kj->k", h, np.linalg.norm(Gmu, axis=2))
+        z = z + turn
         with np.errstate(invalid="ignore"):
             second = self.amp * z[:, None]
         scale = np.linalg.norm(self.b, axis=1) + np.einsum("km,km->k", np.abs(mu), self.Cn)
@@ -368,6 +417,7 @@ def tension_certificate(
     min_length: float,
     search: int = SEARCH_STEPS,
     scores: bool = False,
+    rot=None,
 ):
     """Which boxes the certificate proves inside (module docstring), shape (K,) bool; with
     ``scores`` also each axis's cost in the final certificate, (K, d) (:meth:`_Prepared.slack`;
@@ -395,7 +445,7 @@ def tension_certificate(
     closure = not np.any(np.isfinite(t_max))
     mu = np.array(mu, dtype=float)
     args = (C0, G, ell, half, b, t_min, t_max, min_length)
-    pre = _Prepared(*args, weights=_weights(mu, t_min, t_max))
+    pre = _Prepared(*args, weights=_weights(mu, t_min, t_max), rot=rot)
     best, axis_cost = pre.slack(mu, closure, scores=True)
     todo = np.flatnonzero(~(best > 0) & pre.good)
     if not len(todo) or m <= n or (search <= 0 and not (closure and m - n == 2)):
@@ -423,8 +473,11 @@ def tension_certificate(
         x[bad] = 0.5 * (pre.t_min + pre.t_max)[None]  # a poor start; the search moves it
         step = np.full(len(todo), 0.25 * float(np.max(pre.t_max - pre.t_min)))
         step = np.where(bad, step, 0.05 * step)  # from the centre, a finer search
-    sub = _Prepared(*(a[todo] if np.ndim(a) and len(a) == len(C0) else a for a in args),
-                    weights=_weights(x, t_min, t_max))  # fmt: skip
+    sub_rot = None if rot is None else tuple(np.broadcast_to(r, (len(C0), *np.shape(r)[1:]))[todo]
+                                             for r in rot)  # fmt: skip
+    b_sub = b[todo] if np.ndim(b) == 2 else b  # per box (K, n) or one point (n,)
+    sub = _Prepared(C0[todo], G[todo], ell[todo], half[todo], b_sub, t_min, t_max, min_length,
+                    weights=_weights(x, t_min, t_max), rot=sub_rot)  # fmt: skip
     cur = sub.slack(x, closure)
     live = np.ones(len(todo), dtype=bool)
     dirs = [(q, sgn) for q in range(m - n) for sgn in (1.0, -1.0)]

@@ -29,7 +29,7 @@ from ..errors import ArgumentError
 from ..model.orientation import from_rpy
 from ..model.structure import CABLE_LENGTH_REL
 from . import margins as _margins
-from .affine import affine_columns, tension_certificate
+from .affine import affine_columns, rotation_motion, tension_certificate
 from .bounds import INFLATE, SLACK, BoxGeometry, unit_wrench_motion
 from .separate import closure_direction, separated, separating_direction
 
@@ -208,20 +208,26 @@ def _orientation_cells(robot, orientations) -> tuple[np.ndarray, np.ndarray, flo
 
 
 def _affine_decide(
-    robot, crit, geo, code, centres, half, rotation, orient, min_length, centre_in=None
-):
+    robot, crit, geo, code, centres, half, rotation, orient, min_length, centre_in=None,
+    phi=0.0,
+):  # fmt: skip
     """(inside, outside, scores) by :func:`.affine.tension_certificate` (every required point)
     and :func:`.separate.separated` (one required point). ``centre_in`` (K,) bool, optional: the
     centre's margin is > 0; only those boxes try the inside proof, only the others the outside
     one (a box holds its centre; the margin only chooses which proof to try: either proves
     whatever it says by itself). ``scores`` (K, d): what each position axis costs the proof
     that was tried (the first required point whose certificate failed; the sum over the
-    separating directions), NaN where none was computed: the axis to bisect."""
+    separating directions), NaN where none was computed: the axis to bisect. ``phi``: the
+    proofs hold for every orientation within φ of ``rotation`` (an orientation cell)."""
     K = len(centres)
     d = half.shape[1]
     try_in = np.ones(K, dtype=bool) if centre_in is None else np.asarray(centre_in, dtype=bool)
     try_out = np.ones(K, dtype=bool) if centre_in is None else ~try_in
     C0, ell, G = affine_columns(geo, code, centres, rotation)
+    rot = None
+    if phi > 0.0:
+        turn, kappa = rotation_motion(geo, ell, half, phi)
+        rot = (turn, kappa, crit.point_motion(robot, geo, half, phi))
     ins = try_in.copy()
     outs = np.zeros(K, dtype=bool)
     sc_in = np.full((K, d), np.nan)
@@ -230,8 +236,9 @@ def _affine_decide(
         i = np.flatnonzero(ins)
         if len(i):
             ins[i], sc = tension_certificate(
-                C0[i], G[i], ell[i], half[i], mu[i], b, lo, hi, min_length, scores=True
-            )
+                C0[i], G[i], ell[i], half[i], mu[i], b, lo, hi, min_length, scores=True,
+                rot=None if rot is None else tuple(r[i] for r in rot),
+            )  # fmt: skip
             sc_in[i] = sc
         j = np.flatnonzero(try_out & ~outs)
         if len(j):
@@ -239,7 +246,10 @@ def _affine_decide(
             if crit.name == "closure":  # the most separating facet of the hull, where found
                 nf = closure_direction(C0[j])
                 nu = np.where(np.isfinite(nf[:, :1]), nf, nu)
-            outs[j], sc = separated(C0[j], G[j], ell[j], half[j], nu, b, lo, hi, scores=True)
+            outs[j], sc = separated(
+                C0[j], G[j], ell[j], half[j], nu, b, lo, hi, scores=True,
+                rot=None if rot is None else tuple(r[j] for r in rot),
+            )  # fmt: skip
             sc_out[j] += sc
     scores = np.where(try_in[:, None], sc_in, np.where(try_out[:, None], sc_out, np.nan))
     return ins & ~outs, outs & ~ins, scores
@@ -271,7 +281,7 @@ class _Context:
 def _decide(ctx: _Context, active: np.ndarray):
     """(inside, outside, stat, scores) of the boxes ``active`` (K, 2, d): the Lipschitz bound
     of :mod:`.bounds` at every orientation cell in one compiled call, then the affine proofs of
-    :mod:`.affine` and :mod:`.separate` on the boxes it leaves undetermined (one orientation).
+    :mod:`.affine` and :mod:`.separate` on the boxes it leaves undetermined, cell by cell.
     ``scores`` (K, d): each axis's cost in the affine proof (NaN: none; :func:`_split_axis`).
     Each box is decided from its own numbers only: chunks of a level give the same labels."""
     robot, crit = ctx.robot, _margins.get(ctx.criterion)
@@ -319,14 +329,34 @@ def _decide(ctx: _Context, active: np.ndarray):
     n_in, n_out = int(inside.sum()), int(outside.sum())
     t_affine = time.perf_counter()
     scores = np.full((K, d), np.nan)
-    if affine_ok:  # the tension certificate of .affine, where the bound did not decide
+    if affine_ok:  # the affine proofs, cell by cell, where the bound did not decide
         und = np.flatnonzero(~inside & ~outside)
+        cell_in = finite & (s > bound) & valid  # (K, C): proven inside at that cell
+        possible = np.ones(len(und), dtype=bool)  # no cell refuted inside yet
+        out_u = np.zeros(len(und), dtype=bool)
+        total = np.zeros((len(und), d))
+        for j in range(C):
+            if not len(und):
+                break
+            ci = finite[und, j] & (s[und, j] > 0.0)  # the centre holds at this cell
+            try_in = ci & possible & ~cell_in[und, j]
+            try_out = ~ci & ~out_u  # a held centre cannot be outside at this cell
+            todo = np.flatnonzero(try_in | try_out)
+            if len(todo):
+                k = und[todo]
+                orient = orient0 if C == 1 else (thetas[j] if code == 1 else Rs[j])
+                ins_j, out_j, sc = _affine_decide(
+                    robot, crit, geo, code, c3[k], half[k], Rs[j], orient, min_length,
+                    try_in[todo], phi=phi,
+                )  # fmt: skip
+                cell_in[k, j] |= ins_j
+                out_u[todo] |= out_j
+                total[todo] += np.where(np.isfinite(sc), sc, 0.0)
+            possible &= cell_in[und, j]  # inside needs every cell
         if len(und):
-            centre_in = finite[und, 0] & (s[und, 0] > 0.0)
-            ins_a, out_a, scores[und] = _affine_decide(
-                robot, crit, geo, code, c3[und], half[und], Rs[0], orient0, min_length, centre_in
-            )
-            inside[und], outside[und] = ins_a, out_a
+            ins_a = np.all(cell_in[und], axis=1) & ~out_u
+            inside[und], outside[und] = ins_a, out_u & ~ins_a
+            scores[und] = np.where(np.any(total > 0, axis=1)[:, None], total, np.nan)
     t_affine = time.perf_counter() - t_affine
     stat = {
         "kernel_s": t_kernel,
@@ -457,8 +487,8 @@ def certify(
 
     use_affine : bool
         Also try the tension certificate over affine columns (:mod:`.affine`) on the boxes the
-        Lipschitz bound leaves undetermined, at one orientation (default True; False measures
-        what it adds).
+        Lipschitz bound leaves undetermined, at every orientation cell (default True; False
+        measures what it adds).
     split : str
         How an undetermined box is bisected: ``"cost"`` (default) along the edge that costs
         its affine proof most (:func:`_split_axis`; near a flat face of the workspace the
@@ -495,7 +525,7 @@ def certify(
     scale = crit.point_scale(robot, geo) + crit.set_scale(robot, geo.wrench_norm())
     eps = SLACK * scale
     min_length = CABLE_LENGTH_REL * float(robot.scale)  # the kernels' zero-length rule
-    affine_ok = use_affine and C == 1 and phi == 0.0 and crit.targets is not None
+    affine_ok = use_affine and crit.targets is not None
     orient0 = None
     if code == 1:
         orient0 = float(thetas[0])

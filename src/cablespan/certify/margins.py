@@ -70,7 +70,7 @@ class Certifiable:
     #: ``targets(robot, centres, orient)`` → ``[(μ, b, t_min, t_max, t*), …]``, one per required
     #: point: μ (K, m) the centre's QP tensions (NaN where infeasible), b (n,), the limits (m,)
     #: and t* (K, m) the QP's least-violation tensions, for the proofs of :mod:`.affine` and
-    #: :mod:`.separate` at one orientation (None: no such proofs).
+    #: :mod:`.separate` at one orientation cell (None: no such proofs).
     targets: Callable[..., list] | None = None
 
 

@@ -1,4 +1,4 @@
-"""Outside by a fixed separating direction over affine columns, at one orientation.
+"""Outside by a separating direction over affine columns, at one orientation or over a cell.
 
 This proof labels a box **outside** when the Lipschitz bound of :mod:`.bounds` cannot. With the
 affine columns of :mod:`.affine` (``c_i(p) = c_i(p₀) + Σ_j Δp_j g_ij`` exactly at a fixed R, unit
@@ -60,6 +60,12 @@ chooses instead the most separating hyperplane through n of the unit columns
 smallest ``max_i ν̂_S·û_i`` is taken (when 0 lies beyond a facet of ``conv{û_i}``, its normal
 separates with the facet's distance; near the workspace's face that is the origin's distance to
 the hull). Any ν is sound: the choice only decides how often the test succeeds.
+
+**An orientation cell** (:mod:`.affine`, "An orientation cell"): at an orientation within φ of
+the cell's centre each column moves by at most ε_i more, so ``|ν(p)·Ε_i| ≤ ε_i |ν(p)|`` joins
+β_i (β'_i) with ``|ν(p)| ≤ 1 + Σ_j h_j |η_j|``, ``[ρ_lo, ρ_hi]`` widens by κ_i, and ν(p)·b by at
+most δb |ν(p)|, which joins the left side. A box of an orientation box is outside when one cell
+proves it (every pose at that cell's orientations is outside).
 
 **Rounding.** γ_i, β_i and S are sums of a few products of numbers of size |c_i| ≈ 1, |g_ij|
 and the limits; ε = η (|b| + Σ_i τ_i (|c_i| + Σ_j h_j |g_ij|)) with η = 1e-9 (τ_i the larger
@@ -129,6 +135,7 @@ def separated(
     t_min: np.ndarray,
     t_max: np.ndarray,
     scores: bool = False,
+    rot=None,
 ):
     """Which boxes ν proves outside (module docstring), shape (K,) bool; with ``scores`` also
     each axis's share of the bound, (K, d) (closure: ``h_j |ν·g_ij|`` of the column nearest to
@@ -143,15 +150,24 @@ def separated(
     b : ndarray, shape (n,)
         The required point (closure: 0, with ``t_max`` infinite).
     t_min, t_max : ndarray, shape (m,)
+    rot : tuple, optional
+        ``(ε, κ, δb)`` of an orientation cell (:func:`cablespan.certify.affine.rotation_motion`,
+        module docstring "An orientation cell"): each column moves by ε_i more, each length
+        ratio by κ_i, the required point by δb.
     """
     h = np.abs(half)
     fin = np.all(np.isfinite(nu), axis=1) & np.all(np.isfinite(C0), axis=(1, 2))
     nu = np.where(np.isfinite(nu), nu, 0.0)
     C = np.where(np.isfinite(C0), C0, 0.0)
     Gs = np.where(np.isfinite(G), G, 0.0)
+    K, _, m = C.shape
+    turn, kappa, db = rot if rot is not None else (np.zeros((K, m)), np.zeros((K, m)), 0.0)
+    db = np.broadcast_to(np.asarray(db, dtype=float), (K,))
+    fin &= np.all(np.isfinite(turn), axis=1) & np.isfinite(db)
+    turn = np.where(np.isfinite(turn), turn, 0.0)
     gamma = np.einsum("kn,knm->km", nu, C)
     nug = np.abs(np.einsum("kn,kjnm->kjm", nu, Gs))  # |ν·g_ij|, (K, d, m)
-    beta = np.einsum("kj,kjm->km", h, nug) * _FACTOR
+    beta = (np.einsum("kj,kjm->km", h, nug) + turn) * _FACTOR
     reach = np.linalg.norm(C, axis=1) + np.einsum("kj,kjm->km", h, np.linalg.norm(Gs, axis=2))
     closure = not np.any(np.isfinite(t_max))
     if closure:
@@ -162,20 +178,22 @@ def separated(
         worst = np.argmax(gamma + beta, axis=1)
         return out, h * nug[np.arange(len(h)), :, worst]
     rlo, rhi = length_ratio_bounds(C0, ell, h)
+    rlo, rhi = rlo - kappa, rhi + kappa
     fin &= np.all(rlo > 0.0, axis=1)
     bb = np.asarray(b, dtype=float)
     tau = np.maximum(np.abs(t_min), np.abs(t_max))
     with np.errstate(invalid="ignore"):
         sigma = np.maximum(1.0 / rlo - 1.0, 1.0 - 1.0 / rhi)  # |1/ρ_i − 1| ≤ σ_i
     # the fixed direction ν (η = 0): the eight corners of every column
-    plain = _corners(gamma, beta, rlo, rhi, t_min, t_max).sum(axis=1) - nu @ bb
+    plain = _corners(gamma, beta, rlo, rhi, t_min, t_max).sum(axis=1) - nu @ bb + db
     # the tracking direction ν(p) = ν + Σ_j Δp_j η_j ("Tracking", module docstring)
     eta = _tracking(C, nu, Gs, gamma, t_min, t_max)  # (K, d, n)
     a = nug_signed = np.einsum("kn,kjnm->kjm", nu, Gs)
     a = nug_signed + np.einsum("kjn,knm->kjm", eta, C)  # a_ij, (K, d, m)
     etag = np.abs(np.einsum("kjn,klnm->kjlm", eta, Gs))  # |η_j·g_il|, (K, d, d, m)
     Q = np.einsum("kj,kl,kjlm->km", h, h, etag)
-    beta2 = np.einsum("kj,kjm->km", h, np.abs(a)) * _FACTOR + Q
+    etan = 1.0 + np.einsum("kj,kj->k", h, np.linalg.norm(eta, axis=2))  # the largest |ν(p)|
+    beta2 = (np.einsum("kj,kjm->km", h, np.abs(a)) + turn * etan[:, None]) * _FACTOR + Q
     glo, ghi = gamma - beta2, gamma + beta2
     fixed = (glo > 0.0) | (ghi < 0.0)
     tstar = np.where(fixed, np.where(ghi < 0.0, t_min[None], t_max[None]), 0.0)
@@ -187,8 +205,8 @@ def separated(
             + np.einsum("kj,kj->k", h, np.abs(lin)) * _FACTOR
             + np.einsum("km,km->k", np.abs(tstar), Q + (np.abs(gamma) + beta2) * sigma)
             + np.sum(np.where(fixed, 0.0, _corners(gamma, beta2, rlo, rhi, t_min, t_max)), 1)
+            + db * etan
         )
-    etan = 1.0 + np.einsum("kj,kj->k", h, np.linalg.norm(eta, axis=2))
     eps = ETA * (np.linalg.norm(bb) + reach @ tau) * etan
     gap = np.minimum(plain, np.where(np.isfinite(tracked), tracked, np.inf))
     out = fin & np.isfinite(gap) & (gap < -eps)

@@ -25,8 +25,8 @@ __all__ = ["certificate_from_dataset", "to_dataset", "write_store"]
 PROOF = (
     "every pose of an 'inside' box satisfies the criterion (strictly), no pose of an 'outside' "
     "box does; proven from the margin at the box centre and a bound on its motion over the box "
-    "(cablespan.certify.bounds), or at one orientation by a tension certificate over affine "
-    "columns (inside, cablespan.certify.affine) or a fixed separating direction (outside, "
+    "(cablespan.certify.bounds), or at each orientation cell by a tension certificate over "
+    "affine columns (inside, cablespan.certify.affine) or a separating direction (outside, "
     "cablespan.certify.separate); the workspace volume within bounds lies in "
     "[volume_inside, volume_inside + volume_undetermined]"
 )
