@@ -324,3 +324,75 @@ def test_as_many_boxes_as_wrench_rows():
     batch = _proven(robot, "static", centres[:18], half[:18], np.eye(3))
     assert np.array_equal(np.concatenate(alone), batch)
     assert 0 < batch.sum() < 18
+
+
+def _random_cell_cases(rng, count, phi):
+    """Random robots (every motion code), a box and an orientation cell, and a required point
+    b strictly inside the available wrench set at a near-corner pose and an orientation of the
+    cell: no outside proof may hold (found by a review: the rotation's motion of the columns of
+    one sign was missing from the tracking bound)."""
+    from types import SimpleNamespace
+
+    from scipy.optimize import lsq_linear
+
+    def rz(t):
+        c, s = np.cos(t), np.sin(t)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    for _ in range(count):
+        code = int(rng.integers(4))
+        n, d = (2, 3, 3, 6)[code], (2, 2, 3, 3)[code]
+        m = n + int(rng.integers(0, 3))
+        A = rng.normal(size=(m, 3)) * rng.uniform(2, 6)
+        B = rng.normal(size=(m, 3)) * rng.uniform(0.2, 1.0) if code in (1, 3) else np.zeros((m, 3))
+        if d == 2:
+            A[:, 2] = B[:, 2] = 0.0
+        Bc = B - B.mean(axis=0) if code in (1, 3) else B.copy()
+        L = float(np.max(np.linalg.norm(Bc, axis=1))) if code in (1, 3) else 1.0
+        geo = SimpleNamespace(A=A, B=B, Bc=Bc, L=L, bnorm=np.linalg.norm(B, axis=1),
+                              bcnorm=np.linalg.norm(Bc, axis=1), rigid=code in (1, 3))  # fmt: skip
+        if code == 3:
+            q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+            Rj = q * np.sign(np.linalg.det(q))
+            axis = rng.normal(size=3)
+            axis /= np.linalg.norm(axis)
+            ang = rng.uniform(0, phi)
+            K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+            Rp = Rj @ (np.eye(3) + np.sin(ang) * K + (1 - np.cos(ang)) * K @ K)
+        elif code == 1:
+            Rj = rz(rng.uniform(0, 6))
+            Rp = Rj @ rz(rng.uniform(-phi, phi))
+        else:
+            Rj = Rp = np.eye(3)
+        p0 = np.zeros((1, 3))
+        p0[0, :d] = rng.normal(size=d) * 0.3
+        half = np.full((1, d), 10 ** rng.uniform(-2.5, -0.7))
+        C0, ell, G = affine.affine_columns(geo, code, p0, Rj)
+        lo, hi = np.full(m, 1.0), np.full(m, 10.0)
+        dp = np.zeros(3)
+        dp[:d] = np.sign(rng.normal(size=d)) * half[0] * rng.uniform(0.8, 1.0, size=d)
+        Cp, _, _ = affine.affine_columns(geo, code, p0 + dp, Rp)
+        t = rng.uniform(1, 10, size=m)
+        k = int(rng.integers(0, m + 1))
+        idx = rng.permutation(m)[:k]
+        t[idx] = np.where(rng.random(k) < 0.5, 1.0 + 1e-6, 10.0 - 1e-6)
+        b = Cp[0] @ t  # held at (p0 + dp, Rp): strictly within the limits
+        res = lsq_linear(C0[0], b, bounds=(lo, hi), tol=1e-12)
+        r = b - C0[0] @ res.x
+        if np.linalg.norm(r) < 1e-9:
+            continue
+        rot = None
+        if code in (1, 3):
+            eps, kappa = affine.rotation_motion(geo, ell, half, phi)
+            rot = (eps, kappa, 0.0)
+        yield C0, G, ell, half, (r / np.linalg.norm(r))[None], b, lo, hi, rot
+
+
+def test_no_outside_proof_at_a_held_pose_of_an_orientation_cell():
+    rng = np.random.default_rng(2)
+    tested = wrong = 0
+    for C0, G, ell, half, nu, b, lo, hi, rot in _random_cell_cases(rng, 1500, 0.1):
+        tested += 1
+        wrong += int(separate.separated(C0, G, ell, half, nu, b, lo, hi, rot=rot)[0])
+    assert tested > 500
+    assert wrong == 0  # before the fix: 4 of 654

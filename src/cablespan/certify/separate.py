@@ -62,10 +62,12 @@ separates with the facet's distance; near the workspace's face that is the origi
 the hull). Any ν is sound: the choice only decides how often the test succeeds.
 
 **An orientation cell** (:mod:`.affine`, "An orientation cell"): at an orientation within φ of
-the cell's centre each column moves by at most ε_i more, so ``|ν(p)·Ε_i| ≤ ε_i |ν(p)|`` joins
-β_i (β'_i) with ``|ν(p)| ≤ 1 + Σ_j h_j |η_j|``, ``[ρ_lo, ρ_hi]`` widens by κ_i, and ν(p)·b by at
-most δb |ν(p)|, which joins the left side. A box of an orientation box is outside when one cell
-proves it (every pose at that cell's orientations is outside).
+the cell's centre each column moves by at most ε_i more, so ``x_i`` gains ``ν(p)·Ε_i``,
+``|ν(p)·Ε_i| ≤ ε_i |ν(p)|`` with ``|ν(p)| ≤ 1 + Σ_j h_j |η_j|``. It joins β_i (β'_i: the
+corners and the sign of the columns), and, for the columns of F, whose affine part is summed
+exactly, ``Σ_F |t*_i| ε_i |ν(p)|`` joins the left side; ``[ρ_lo, ρ_hi]`` widens by κ_i, and
+ν(p)·b moves by at most δb |ν(p)|, which joins the left side too. A box of an orientation box
+is outside when one cell proves it (every pose at that cell's orientations is outside).
 
 **Rounding.** γ_i, β_i and S are sums of a few products of numbers of size |c_i| ≈ 1, |g_ij|
 and the limits; ε = η (|b| + Σ_i τ_i (|c_i| + Σ_j h_j |g_ij|)) with η = 1e-9 (τ_i the larger
@@ -205,6 +207,7 @@ def separated(
             + np.einsum("kj,kj->k", h, np.abs(lin)) * _FACTOR
             + np.einsum("km,km->k", np.abs(tstar), Q + (np.abs(gamma) + beta2) * sigma)
             + np.sum(np.where(fixed, 0.0, _corners(gamma, beta2, rlo, rhi, t_min, t_max)), 1)
+            + np.einsum("km,km->k", np.abs(tstar), turn) * etan  # ν(p)·Ε_i of the columns in F
             + db * etan
         )
     eps = ETA * (np.linalg.norm(bb) + reach @ tau) * etan
