@@ -265,7 +265,7 @@ class _Prepared:
             self.inv1e = np.where(good, 1.0 / (1.0 - e), np.inf)
         self.spec = spec  # (K, d): the bound of ‖G_j P‖₂ in e
         self.Cn = np.linalg.norm(C, axis=1)  # |c_i|, (K, m)
-        self.ell, self.radius = ell, radius
+        self.ell = ell
         self.rlo, self.rhi = length_ratio_bounds(C0, ell, h)
         self.rlo, self.rhi = self.rlo - kappa, self.rhi + kappa
         good &= np.all(self.rlo > 0.0, axis=1)

@@ -243,7 +243,7 @@ def _affine_decide(
         j = np.flatnonzero(try_out & ~outs)
         if len(j):
             nu = separating_direction(C0[j], tstar[j], b)
-            if crit.name == "closure":  # the most separating facet of the hull, where found
+            if not np.any(np.isfinite(hi)):  # closure: the hull's most separating facet
                 nf = closure_direction(C0[j])
                 nu = np.where(np.isfinite(nf[:, :1]), nf, nu)
             outs[j], sc = separated(
@@ -253,11 +253,6 @@ def _affine_decide(
             sc_out[j] += sc
     scores = np.where(try_in[:, None], sc_in, np.where(try_out[:, None], sc_out, np.nan))
     return ins & ~outs, outs & ~ins, scores
-
-
-def _affine_inside(robot, crit, geo, code, centres, half, rotation, orient, min_length):
-    """Boxes proven inside by :func:`.affine.tension_certificate`, every required point."""
-    return _affine_decide(robot, crit, geo, code, centres, half, rotation, orient, min_length)[0]
 
 
 @dataclass(frozen=True)
