@@ -396,3 +396,12 @@ def test_no_outside_proof_at_a_held_pose_of_an_orientation_cell():
         wrong += int(separate.separated(C0, G, ell, half, nu, b, lo, hi, rot=rot)[0])
     assert tested > 500
     assert wrong == 0  # before the fix: 4 of 654
+
+
+def test_summary_names_the_orientation_box():
+    """An orientation box certifies the total workspace, its budget shared by the cells: the
+    summary says which box; one orientation adds no line."""
+    robot = load_robot(ROBOTS / "planar_basic.toml")
+    text = str(core.certify(robot, orientations=np.radians([-5.0, 5.0]), max_boxes=500))
+    assert "every θ in [-5°, 5°] (total workspace; cells of at most 1°)" in text
+    assert "orient." not in str(core.certify(robot, orientations=0.0, max_boxes=500))

@@ -105,6 +105,17 @@ class Certificate:
         """``(volume_inside, volume_inside + volume_undetermined)``."""
         return self.volume_inside, self.volume_inside + self.volume_undetermined
 
+    def _orientation_line(self) -> list[str]:
+        """An orientation box certifies the total workspace, cell by cell: say so (its budget
+        is shared by the cells)."""
+        o = self.orientations
+        if o.get("kind") != "box":
+            return []
+        what = (f"θ in {_degrees([o['theta']])}" if "theta" in o
+                else f"roll, pitch, yaw in {_degrees(o['rpy'])}")  # fmt: skip
+        return [f"{'orient.':<10} every {what} (total workspace; cells of at most "
+                f"{math.degrees(ORIENTATION_CELL):.3g}°)"]  # fmt: skip
+
     def __str__(self) -> str:
         lo, hi = self.bracket
         what = "area" if len(self.axes) == 2 else "volume"
@@ -117,11 +128,16 @@ class Certificate:
                 f"{100 * self.volume_undetermined / total:.3g} % of the box)",
                 f"{'boxes':<10} {len(self.inside)} inside, {len(self.undetermined)} undetermined, "
                 f"{len(self.outside)} outside",
+                *self._orientation_line(),
                 f"{'cost':<10} {self.evaluations} box margins, {self.levels} levels, "
                 f"{self.elapsed:.2f} s; tol {self.tol:.3g} m"
                 + ("; box budget spent" if self.budget_spent else ""),
             ]
         )
+
+
+def _degrees(ranges) -> str:
+    return ", ".join(f"[{math.degrees(lo):.3g}°, {math.degrees(hi):.3g}°]" for lo, hi in ranges)
 
 
 def _default_bounds(robot) -> np.ndarray:
